@@ -1,0 +1,155 @@
+//! The sampled-data controller: measured J at time t → (v, Ω), with the high-pass filter's
+//! state, the robot's limits and command quantisation. It is independent of any simulator:
+//! the sampled simulation, the FMUs and the zenoh node all drive this type.
+
+use crate::filter::HighPass;
+use crate::law::VelocityLaw;
+use crate::scenario::Scenario;
+use crate::unicycle::{Command, Limits};
+
+/// Why an update produced no command (the caller must then send [`Command::STOP`]).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum ControllerError {
+    #[error("measurement J = {0} is not a finite number")]
+    NonFiniteMeasurement(f64),
+    #[error("time t = {0} is not a finite number")]
+    NonFiniteTime(f64),
+    #[error("time went back from t = {previous} to t = {now}")]
+    TimeWentBack { previous: f64, now: f64 },
+    #[error("the law gave a non-finite speed at t = {0}")]
+    NonFiniteCommand(f64),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Controller {
+    pub law: VelocityLaw,
+    /// The constant turn rate Ω the law pairs with, rad/s.
+    pub turn_rate: f64,
+    pub limits: Limits,
+    filter: Option<HighPass>,
+    initial_filter_state: f64,
+    previous: Option<(f64, f64)>,
+    j_tilde: f64,
+    command: Command,
+}
+
+impl Controller {
+    pub fn new(law: VelocityLaw, turn_rate: f64, filter: Option<HighPass>, limits: Limits) -> Self {
+        Self {
+            law,
+            turn_rate,
+            limits,
+            initial_filter_state: filter.map_or(0.0, |f| f.h),
+            filter,
+            previous: None,
+            j_tilde: 0.0,
+            command: Command::STOP,
+        }
+    }
+
+    pub fn from_scenario(s: &Scenario) -> Self {
+        let filter = s.filter.enabled.then(|| HighPass::new(s.filter.e, s.filter.h0));
+        Self::new(s.velocity_law(), s.law.omega, filter, s.limits())
+    }
+
+    /// The command for measurement `j_measured` taken at `t`. Between updates the filter
+    /// integrates the previous measurement held constant.
+    pub fn update(&mut self, t: f64, j_measured: f64) -> Result<Command, ControllerError> {
+        if !t.is_finite() {
+            return Err(ControllerError::NonFiniteTime(t));
+        }
+        if !j_measured.is_finite() {
+            return Err(ControllerError::NonFiniteMeasurement(j_measured));
+        }
+        if let Some((previous, j_previous)) = self.previous {
+            if t < previous {
+                return Err(ControllerError::TimeWentBack { previous, now: t });
+            }
+            if let Some(f) = &mut self.filter {
+                f.hold_step(j_previous, t - previous);
+            }
+        }
+        let j_tilde = match &self.filter {
+            Some(f) => HighPass::output(f.e, f.h, j_measured),
+            None => j_measured,
+        };
+        let v = self.law.velocity_at(t, j_tilde);
+        if !v.is_finite() {
+            return Err(ControllerError::NonFiniteCommand(t));
+        }
+        self.previous = Some((t, j_measured));
+        self.j_tilde = j_tilde;
+        self.command = self.limits.apply(Command {
+            v,
+            omega: self.turn_rate,
+        });
+        Ok(self.command)
+    }
+
+    /// Forgets the history: the next update starts the filter from its initial state.
+    pub fn reset(&mut self) {
+        if let Some(f) = &mut self.filter {
+            f.h = self.initial_filter_state;
+        }
+        self.previous = None;
+        self.j_tilde = 0.0;
+        self.command = Command::STOP;
+    }
+
+    /// The filter state h (0 without the filter).
+    pub fn filter_state(&self) -> f64 {
+        self.filter.map_or(0.0, |f| f.h)
+    }
+
+    /// J̃ of the last update.
+    pub fn j_tilde(&self) -> f64 {
+        self.j_tilde
+    }
+
+    /// The last command returned by [`Controller::update`] (STOP before the first).
+    pub fn command(&self) -> Command {
+        self.command
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::presets::preset;
+
+    #[test]
+    fn first_command_is_the_papers_v0() {
+        let mut c = Controller::from_scenario(&preset("table2").unwrap());
+        let cmd = c.update(0.0, 0.2592).unwrap();
+        assert!((cmd.v - 0.2199).abs() < 1e-4 && cmd.omega == 1.4);
+    }
+
+    #[test]
+    fn bad_inputs_are_errors_and_leave_the_state_alone() {
+        let mut c = Controller::from_scenario(&preset("table2").unwrap());
+        c.update(0.0, 0.2592).unwrap();
+        let h = c.filter_state();
+        assert!(matches!(
+            c.update(0.02, f64::NAN),
+            Err(ControllerError::NonFiniteMeasurement(_))
+        ));
+        assert!(matches!(
+            c.update(-1.0, 0.2),
+            Err(ControllerError::TimeWentBack { .. })
+        ));
+        assert_eq!(c.filter_state(), h);
+        c.update(0.02, 0.2592).unwrap();
+        // h after 0.02 s of J = 0.2592 held, e = 1: 0.2592 (1 − e^−0.02).
+        assert!((c.filter_state() - 0.2592 * (1.0 - (-0.02f64).exp())).abs() < 1e-15);
+    }
+
+    #[test]
+    fn limits_apply_to_the_command() {
+        let mut s = preset("table1").unwrap();
+        s.robot.v_max = 0.22;
+        let mut c = Controller::from_scenario(&s);
+        assert_eq!(c.update(0.0, 0.2592).unwrap().v, 0.22);
+        c.reset();
+        assert_eq!(c.command(), Command::STOP);
+    }
+}

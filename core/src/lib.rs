@@ -1,0 +1,38 @@
+//! # esc-core: exponentially convergent extremum seeking for a unicycle
+//!
+//! The paper's closed loop, module by module in the paper's order.
+//!
+//! * [`law`]: the dithers of conditions C1 and C3 and the velocity laws they make,
+//!   `v = 2 ω^(3/4) (3 c J̃ sin 3ωt + a cos ωt)` (third order) and the first-order baseline.
+//! * [`filter`]: the optional high-pass filter `J̃ = J − e h`, `ḣ = J − e h`.
+//! * [`unicycle`]: the kinematics `ẋ = v cos θ`, `ẏ = v sin θ`, `θ̇ = Ω`, exact arcs under held
+//!   commands, and the robot's speed limits and command quantisation.
+//! * [`objective`]: the fields J the robot minimises: the paper's quartic, quadratic, even
+//!   powers, and a light sensor's reading.
+//! * [`measurement`]: what the controller sees of J: transport delay, seeded Gaussian noise
+//!   held over a sample time, quantisation.
+//! * [`integrate`]: fixed-step RK4 with an exactly split last step, and rotating phasors that
+//!   replace sin/cos in the inner loop.
+//! * [`controller`]: the sampled-data controller (measured J at t → v, Ω) that the sampled
+//!   simulation, the FMUs and the zenoh node share.
+//! * [`simulate`]: the closed loop in `continuous` or `sampled` mode, divergence detection,
+//!   output rows and the run summary.
+//! * [`lbs`]: the Lie bracket systems (averaged models) of both laws, Theorem 1 and the
+//!   averaged model's exact exponential rate.
+//! * [`scenario`]: a whole experiment as sections and keys, with validation that names the
+//!   key and the value, and the paper's scenarios as presets.
+
+pub mod controller;
+pub mod filter;
+pub mod integrate;
+pub mod law;
+pub mod lbs;
+pub mod measurement;
+pub mod objective;
+pub mod scenario;
+pub mod simulate;
+pub mod unicycle;
+
+pub use controller::{Controller, ControllerError};
+pub use scenario::{presets::preset, Scenario, ScenarioError};
+pub use simulate::{run, Sample, Simulation, Summary};

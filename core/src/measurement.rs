@@ -1,0 +1,238 @@
+//! What the controller sees of J: transport delay, additive Gaussian noise, quantisation,
+//! applied in that order (the paper's Simulink Transport Delay and Random Number blocks).
+
+use std::collections::VecDeque;
+
+/// A seeded xoshiro256++ generator with Box–Muller normals: the same seed gives the same
+/// noise on every platform and build.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NoiseSource {
+    state: [u64; 4],
+    spare: Option<f64>,
+}
+
+impl NoiseSource {
+    pub fn new(seed: u64) -> Self {
+        let mut s = seed;
+        let mut split_mix = || {
+            s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = s;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        };
+        Self {
+            state: [split_mix(), split_mix(), split_mix(), split_mix()],
+            spare: None,
+        }
+    }
+
+    fn next_u64(&mut self) -> u64 {
+        let s = &mut self.state;
+        let result = s[0].wrapping_add(s[3]).rotate_left(23).wrapping_add(s[0]);
+        let t = s[1] << 17;
+        s[2] ^= s[0];
+        s[3] ^= s[1];
+        s[1] ^= s[2];
+        s[0] ^= s[3];
+        s[2] ^= t;
+        s[3] = s[3].rotate_left(45);
+        result
+    }
+
+    /// Uniform in (0, 1].
+    fn uniform(&mut self) -> f64 {
+        ((self.next_u64() >> 11) + 1) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// A standard normal draw.
+    pub fn standard_normal(&mut self) -> f64 {
+        if let Some(z) = self.spare.take() {
+            return z;
+        }
+        let radius = (-2.0 * self.uniform().ln()).sqrt();
+        let (s, c) = (std::f64::consts::TAU * self.uniform()).sin_cos();
+        self.spare = Some(radius * s);
+        radius * c
+    }
+}
+
+/// Zero-mean Gaussian noise of a given variance, each draw held over `sample_time` seconds
+/// (draw k covers `[k·Ts, (k+1)·Ts)`), so the sequence does not depend on the integrator step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeldNoise {
+    std_dev: f64,
+    sample_time: f64,
+    source: NoiseSource,
+    index: i64,
+    value: f64,
+}
+
+impl HeldNoise {
+    pub fn new(variance: f64, sample_time: f64, seed: u64) -> Self {
+        Self {
+            std_dev: variance.sqrt(),
+            sample_time,
+            source: NoiseSource::new(seed),
+            index: -1,
+            value: 0.0,
+        }
+    }
+
+    /// The noise at time `t ≥ 0`; times must not go back past the current sample.
+    pub fn at(&mut self, t: f64) -> f64 {
+        let k = (t / self.sample_time).floor() as i64;
+        while self.index < k {
+            self.value = self.std_dev * self.source.standard_normal();
+            self.index += 1;
+        }
+        self.value
+    }
+}
+
+/// A transport delay of any τ ≥ 0 on a signal recorded at increasing times, with linear
+/// interpolation between records and the initial value before τ (as Simulink's block).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TransportDelay {
+    delay: f64,
+    initial: f64,
+    history: VecDeque<(f64, f64)>,
+}
+
+impl TransportDelay {
+    /// A delay line that outputs `initial` until the first record is τ old.
+    pub fn new(delay: f64, initial: f64) -> Self {
+        Self {
+            delay,
+            initial,
+            history: VecDeque::with_capacity(1024),
+        }
+    }
+
+    /// Records the signal's value at `t` (after the last record).
+    pub fn record(&mut self, t: f64, value: f64) {
+        self.history.push_back((t, value));
+    }
+
+    /// The delayed signal at `t`, where `current` is the signal's value at `t` itself (used when
+    /// τ is shorter than the spacing of the records). Queries must not go back in time: records
+    /// older than the one before `t − τ` are dropped.
+    pub fn output(&mut self, t: f64, current: f64) -> f64 {
+        let s = t - self.delay;
+        match self.history.front() {
+            Some(&(first, _)) if s >= first => {}
+            _ => return self.initial,
+        }
+        while self.history.len() > 1 && self.history[1].0 <= s {
+            self.history.pop_front();
+        }
+        let (t0, v0) = self.history[0];
+        let (t1, v1) = self.history.get(1).copied().unwrap_or((t, current));
+        if t1 <= t0 {
+            return v0;
+        }
+        v0 + (v1 - v0) * ((s - t0) / (t1 - t0))
+    }
+}
+
+/// Rounds to the nearest multiple of `quantum` (0 disables).
+#[inline]
+pub fn quantise(value: f64, quantum: f64) -> f64 {
+    if quantum > 0.0 {
+        (value / quantum).round() * quantum
+    } else {
+        value
+    }
+}
+
+/// The measurement path from the true J to the controller's input.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasurementChain {
+    pub delay: Option<TransportDelay>,
+    pub noise: Option<HeldNoise>,
+    pub quantum: f64,
+}
+
+impl MeasurementChain {
+    /// The measured J at `t` for the true value `j` at `t`.
+    pub fn measure(&mut self, t: f64, j: f64) -> f64 {
+        let delayed = match &mut self.delay {
+            Some(d) => d.output(t, j),
+            None => j,
+        };
+        let noisy = match &mut self.noise {
+            Some(n) => delayed + n.at(t),
+            None => delayed,
+        };
+        quantise(noisy, self.quantum)
+    }
+
+    /// Records the true J at an accepted time point (feeds the delay line).
+    pub fn record(&mut self, t: f64, j: f64) {
+        if let Some(d) = &mut self.delay {
+            d.record(t, j);
+        }
+    }
+
+    pub fn is_ideal(&self) -> bool {
+        self.delay.is_none() && self.noise.is_none() && self.quantum == 0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn noise_has_the_requested_variance_and_is_reproducible() {
+        let mut n = HeldNoise::new(0.02, 1.0, 7);
+        let draws: Vec<f64> = (0..200_000).map(|k| n.at(f64::from(k))).collect();
+        let mean = draws.iter().sum::<f64>() / draws.len() as f64;
+        let var = draws.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / draws.len() as f64;
+        assert!(mean.abs() < 1e-3, "{mean}");
+        assert!((var - 0.02).abs() < 5e-4, "{var}");
+        let mut again = HeldNoise::new(0.02, 1.0, 7);
+        assert_eq!(again.at(0.0), draws[0]);
+        assert_ne!(HeldNoise::new(0.02, 1.0, 8).at(0.0), draws[0]);
+    }
+
+    #[test]
+    fn noise_is_held_over_its_sample_time() {
+        let mut n = HeldNoise::new(1.0, 0.1, 1);
+        let a = n.at(0.0);
+        assert_eq!(n.at(0.0999), a);
+        assert_ne!(n.at(0.1), a);
+    }
+
+    #[test]
+    fn delay_interpolates_and_holds_the_initial_value() {
+        // Signal sin(t) recorded every 0.01 s, delayed by 0.123 s (not a multiple of 0.01).
+        let mut d = TransportDelay::new(0.123, 5.0);
+        assert_eq!(d.output(0.0, 0.0), 5.0);
+        for k in 0..=100 {
+            let t = 0.01 * f64::from(k);
+            d.record(t, t.sin());
+            let out = d.output(t, t.sin());
+            if t >= 0.123 {
+                assert!((out - (t - 0.123).sin()).abs() < 2e-5, "{t}");
+            } else {
+                assert_eq!(out, 5.0);
+            }
+        }
+    }
+
+    #[test]
+    fn delay_shorter_than_the_record_spacing_uses_the_current_value() {
+        let mut d = TransportDelay::new(0.25, 0.0);
+        d.record(0.0, 0.0);
+        d.record(1.0, 1.0);
+        // Between records at 1.0 (value 1) and the current time 2.0 (value 3).
+        assert!((d.output(2.0, 3.0) - 2.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn quantisation_rounds() {
+        assert_eq!(quantise(0.123, 0.05), 0.1);
+        assert_eq!(quantise(0.126, 0.0), 0.126);
+    }
+}

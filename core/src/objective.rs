@@ -1,0 +1,219 @@
+//! Objective functions J(x, y) the robot minimises, each with an additive offset.
+//!
+//! * `quartic`: `C1 (x−xd)^4 + C2 (y−yd)^4` (the paper's eq. objective_function)
+//! * `quadratic`: `C1 (x−xd)^2 + C2 (y−yd)^2`
+//! * `power`: `C1 (x−xd)^m + C2 (y−yd)^m`, m even
+//! * `light`: a photoresistor reading that falls as light rises,
+//!   `ambient − peak · exp(−(r²/(2 width²))^k)` around the light at (xd, yd), with k = 2 for the
+//!   `flat-top` profile (quartic near the peak: the third-order law converges) and k = 1 for
+//!   the `gaussian` profile (quadratic near the peak: the third-order law circles at about
+//!   √3·width, the first-order law converges).
+
+/// A scalar field over the plane with the derivatives the averaged models need.
+pub trait Field {
+    fn value(&self, x: f64, y: f64) -> f64;
+
+    /// The minimiser (xd, yd).
+    fn target(&self) -> (f64, f64);
+
+    /// ∇J, by central differences unless a field knows better.
+    fn gradient(&self, x: f64, y: f64) -> (f64, f64) {
+        let h = 1e-6;
+        (
+            (self.value(x + h, y) - self.value(x - h, y)) / (2.0 * h),
+            (self.value(x, y + h) - self.value(x, y - h)) / (2.0 * h),
+        )
+    }
+
+    /// The third directional derivative `D³J(x, y)[e, e, e]` along `e = (cos θ, sin θ)`.
+    fn third_directional(&self, x: f64, y: f64, cos: f64, sin: f64) -> f64 {
+        let h = 1e-2;
+        let f = |s: f64| self.value(x + s * cos, y + s * sin);
+        (f(2.0 * h) - 2.0 * f(h) + 2.0 * f(-h) - f(-2.0 * h)) / (2.0 * h * h * h)
+    }
+}
+
+/// `c1 (x−xd)^m + c2 (y−yd)^m + offset` with m even (quadratic, quartic and higher powers).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EvenPower<const M: i32> {
+    pub c1: f64,
+    pub c2: f64,
+    pub xd: f64,
+    pub yd: f64,
+    pub offset: f64,
+}
+
+/// The paper's objective.
+pub type Quartic = EvenPower<4>;
+pub type Quadratic = EvenPower<2>;
+
+impl<const M: i32> Field for EvenPower<M> {
+    #[inline(always)]
+    fn value(&self, x: f64, y: f64) -> f64 {
+        let dx = x - self.xd;
+        let dy = y - self.yd;
+        match M {
+            2 => self.c1 * dx * dx + self.c2 * dy * dy + self.offset,
+            4 => {
+                let (dx2, dy2) = (dx * dx, dy * dy);
+                self.c1 * dx2 * dx2 + self.c2 * dy2 * dy2 + self.offset
+            }
+            _ => self.c1 * dx.powi(M) + self.c2 * dy.powi(M) + self.offset,
+        }
+    }
+
+    fn target(&self) -> (f64, f64) {
+        (self.xd, self.yd)
+    }
+
+    fn gradient(&self, x: f64, y: f64) -> (f64, f64) {
+        let m = f64::from(M);
+        (
+            self.c1 * m * (x - self.xd).powi(M - 1),
+            self.c2 * m * (y - self.yd).powi(M - 1),
+        )
+    }
+
+    fn third_directional(&self, x: f64, y: f64, cos: f64, sin: f64) -> f64 {
+        let m = f64::from(M);
+        let k = m * (m - 1.0) * (m - 2.0);
+        let third = |c: f64, d: f64| if M < 3 { 0.0 } else { c * k * d.powi(M - 3) };
+        third(self.c1, x - self.xd) * cos.powi(3) + third(self.c2, y - self.yd) * sin.powi(3)
+    }
+}
+
+/// Local shape of the light peak.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LightProfile {
+    /// `exp(−(r²/2σ²)²)`: quartic near the peak.
+    FlatTop,
+    /// `exp(−r²/2σ²)`: quadratic near the peak.
+    Gaussian,
+}
+
+/// A light sensor's reading around a lamp at (xd, yd).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Light {
+    pub xd: f64,
+    pub yd: f64,
+    pub ambient: f64,
+    pub peak: f64,
+    pub width: f64,
+    pub profile: LightProfile,
+    pub offset: f64,
+}
+
+impl Field for Light {
+    #[inline(always)]
+    fn value(&self, x: f64, y: f64) -> f64 {
+        let dx = x - self.xd;
+        let dy = y - self.yd;
+        let q = (dx * dx + dy * dy) / (2.0 * self.width * self.width);
+        let shape = match self.profile {
+            LightProfile::FlatTop => q * q,
+            LightProfile::Gaussian => q,
+        };
+        self.offset + self.ambient - self.peak * (-shape).exp()
+    }
+
+    fn target(&self) -> (f64, f64) {
+        (self.xd, self.yd)
+    }
+}
+
+/// Any of the objectives, built from a scenario's `[objective]` section.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Objective {
+    Quadratic(Quadratic),
+    Quartic(Quartic),
+    Sextic(EvenPower<6>),
+    Octic(EvenPower<8>),
+    Light(Light),
+}
+
+/// Calls `$body` with `$f` bound to the concrete field inside an [`Objective`], so that hot
+/// loops are compiled once per field type instead of matching on every evaluation.
+#[macro_export]
+macro_rules! with_field {
+    ($objective:expr, $f:ident => $body:expr) => {
+        match $objective {
+            $crate::objective::Objective::Quadratic($f) => $body,
+            $crate::objective::Objective::Quartic($f) => $body,
+            $crate::objective::Objective::Sextic($f) => $body,
+            $crate::objective::Objective::Octic($f) => $body,
+            $crate::objective::Objective::Light($f) => $body,
+        }
+    };
+}
+
+impl Field for Objective {
+    fn value(&self, x: f64, y: f64) -> f64 {
+        with_field!(self, f => f.value(x, y))
+    }
+    fn target(&self) -> (f64, f64) {
+        with_field!(self, f => f.target())
+    }
+    fn gradient(&self, x: f64, y: f64) -> (f64, f64) {
+        with_field!(self, f => f.gradient(x, y))
+    }
+    fn third_directional(&self, x: f64, y: f64, cos: f64, sin: f64) -> f64 {
+        with_field!(self, f => f.third_directional(x, y, cos, sin))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PAPER: Quartic = EvenPower {
+        c1: 1.0,
+        c2: 1.0,
+        xd: 1.0,
+        yd: -2.0,
+        offset: 0.0,
+    };
+
+    #[test]
+    fn quartic_is_the_papers() {
+        assert!((PAPER.value(1.6, -1.4) - 0.2592).abs() < 1e-12);
+        assert_eq!(PAPER.value(1.0, -2.0), 0.0);
+    }
+
+    #[test]
+    fn analytic_derivatives_agree_with_finite_differences() {
+        struct Numeric(Quartic);
+        impl Field for Numeric {
+            fn value(&self, x: f64, y: f64) -> f64 {
+                self.0.value(x, y)
+            }
+            fn target(&self) -> (f64, f64) {
+                self.0.target()
+            }
+        }
+        let (x, y, th) = (1.7, -1.1, 0.4f64);
+        let n = Numeric(PAPER);
+        let (g, gn) = (PAPER.gradient(x, y), n.gradient(x, y));
+        assert!((g.0 - gn.0).abs() < 1e-6 && (g.1 - gn.1).abs() < 1e-6);
+        let (a, b) = (
+            PAPER.third_directional(x, y, th.cos(), th.sin()),
+            n.third_directional(x, y, th.cos(), th.sin()),
+        );
+        assert!((a - b).abs() < 1e-3 * a.abs(), "{a} {b}");
+    }
+
+    #[test]
+    fn light_reading_falls_toward_the_lamp() {
+        let l = Light {
+            xd: 0.8,
+            yd: -2.2,
+            ambient: 3000.0,
+            peak: 2000.0,
+            width: 1.0,
+            profile: LightProfile::FlatTop,
+            offset: 0.0,
+        };
+        assert!((l.value(0.8, -2.2) - 1000.0).abs() < 1e-9);
+        assert!(l.value(1.0, -2.2) < l.value(1.5, -2.2));
+    }
+}

@@ -1,0 +1,173 @@
+//! The paper's scenarios (SPEC §2), one preset each.
+
+use super::{ControlMode, ObjectiveKind, Scenario, ScenarioError};
+use crate::law::Order;
+use crate::objective::LightProfile;
+
+/// TurtleBot3 Burger: 0.22 m/s, 2.84 rad/s.
+pub const BURGER_V_MAX: f64 = 0.22;
+pub const BURGER_OMEGA_MAX: f64 = 2.84;
+
+/// Name and one-line description of every preset, in the paper's order.
+pub const PRESETS: &[(&str, &str)] = &[
+    (
+        "table1",
+        "Table 1 simulation, third-order law: converges within ~20 s; v(0) = 705.724",
+    ),
+    (
+        "table1-first-order",
+        "Table 1 with the first-order law (Dürr et al.): not converged at 100 s",
+    ),
+    (
+        "table2",
+        "Table 2 experiment, third order, HPF e = 1, Burger limits, sampled at 50 Hz; v(0) = 0.2199",
+    ),
+    (
+        "table2-first-order",
+        "Table 2 experiment with the first-order law, Burger limits, sampled at 50 Hz",
+    ),
+    (
+        "table3",
+        "Table 3 low-rate simulation (a = 0.1, ε = 0.075); v(0) = 5.5382",
+    ),
+    (
+        "table4-light",
+        "Table 4 light seeking: flat-top light field, HPF e = 6, Burger limits, sampled at 50 Hz",
+    ),
+    ("ic-a", "Table 1 from (0.6, −1.251)"),
+    ("ic-b", "Table 1 from (1.6, −2.6)"),
+    ("ic-c", "Table 1 from (1.7552, −1.6126)"),
+    ("far-ic", "Table 1 from (−0.3, −0.7), farther from the target"),
+    (
+        "noise-low",
+        "Table 1 with Gaussian noise of variance 1e-2 on J (held 0.01 s, seed 1)",
+    ),
+    (
+        "noise-medium",
+        "Table 1 with Gaussian noise of variance 1.5e-2 on J (held 0.01 s, seed 1)",
+    ),
+    (
+        "noise-high",
+        "Table 1 with Gaussian noise of variance 2e-2 on J (held 0.01 s, seed 1)",
+    ),
+    ("delay-0.05", "Table 1 with a 0.05 s transport delay on J"),
+    ("delay-0.1", "Table 1 with a 0.1 s transport delay on J"),
+    ("delay-0.2", "Table 1 with a 0.2 s transport delay on J"),
+];
+
+fn table1() -> Scenario {
+    Scenario::default()
+}
+
+fn burger_sampled(mut s: Scenario) -> Scenario {
+    s.robot.v_max = BURGER_V_MAX;
+    s.robot.omega_max = BURGER_OMEGA_MAX;
+    s.control.mode = ControlMode::Sampled;
+    s.control.rate_hz = 50.0;
+    s
+}
+
+fn table2(order: Order) -> Scenario {
+    let mut s = Scenario::default();
+    s.law.order = order;
+    s.law.a = 0.01121;
+    s.law.c = 10.0;
+    s.law.epsilon = 0.2992;
+    s.filter.enabled = true;
+    s.filter.e = 1.0;
+    s.sim.t_end = 1200.0;
+    s.sim.output_interval = 0.1;
+    burger_sampled(s)
+}
+
+fn table3() -> Scenario {
+    let mut s = Scenario::default();
+    s.law.a = 0.1;
+    s.law.epsilon = 0.075;
+    s
+}
+
+/// The light field is a model of ours (the paper measures it): a lamp at the paper's peak
+/// (0.8035, −2.202), ambient reading 3000 falling by 2000 at the lamp, flat-top profile of
+/// width 1 m so that the start (1.3, −1.7), 0.71 m away, lies inside the quartic region.
+fn table4_light() -> Scenario {
+    let mut s = Scenario::default();
+    s.law.a = 0.006665;
+    s.law.c = 0.001;
+    s.law.epsilon = 0.1496;
+    s.filter.enabled = true;
+    s.filter.e = 6.0;
+    s.objective.kind = ObjectiveKind::Light;
+    s.objective.xd = 0.8035;
+    s.objective.yd = -2.202;
+    s.objective.ambient = 3000.0;
+    s.objective.peak = 2000.0;
+    s.objective.width = 1.0;
+    s.objective.profile = LightProfile::FlatTop;
+    s.robot.x0 = 1.3;
+    s.robot.y0 = -1.7;
+    s.sim.t_end = 600.0;
+    s.sim.output_interval = 0.1;
+    burger_sampled(s)
+}
+
+fn from(x0: f64, y0: f64) -> Scenario {
+    let mut s = Scenario::default();
+    s.robot.x0 = x0;
+    s.robot.y0 = y0;
+    s
+}
+
+fn noisy(variance: f64) -> Scenario {
+    let mut s = Scenario::default();
+    s.measurement.noise_variance = variance;
+    s
+}
+
+fn delayed(delay: f64) -> Scenario {
+    let mut s = Scenario::default();
+    s.measurement.delay = delay;
+    s
+}
+
+/// The preset of this name.
+pub fn preset(name: &str) -> Result<Scenario, ScenarioError> {
+    Ok(match name {
+        "table1" => table1(),
+        "table1-first-order" => {
+            let mut s = table1();
+            s.law.order = Order::First;
+            s
+        }
+        "table2" => table2(Order::Third),
+        "table2-first-order" => table2(Order::First),
+        "table3" => table3(),
+        "table4-light" => table4_light(),
+        "ic-a" => from(0.6, -1.251),
+        "ic-b" => from(1.6, -2.6),
+        "ic-c" => from(1.7552, -1.6126),
+        "far-ic" => from(-0.3, -0.7),
+        "noise-low" => noisy(1e-2),
+        "noise-medium" => noisy(1.5e-2),
+        "noise-high" => noisy(2e-2),
+        "delay-0.05" => delayed(0.05),
+        "delay-0.1" => delayed(0.1),
+        "delay-0.2" => delayed(0.2),
+        other => return Err(ScenarioError::UnknownPreset(other.to_string())),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_listed_preset_exists_and_is_valid() {
+        for (name, _) in PRESETS {
+            let s = preset(name).unwrap();
+            s.validate().unwrap();
+            assert_eq!(Scenario::from_toml(&s.to_toml()).unwrap(), s, "{name}");
+        }
+        assert!(preset("table9").is_err());
+    }
+}

@@ -1,0 +1,699 @@
+//! The closed loop of a [`Scenario`]: objective → measurement → (filter) → law → limits →
+//! unicycle, in `continuous` mode (the law inside a fixed-step RK4, the paper's simulations)
+//! or `sampled` mode (the [`Controller`] at `rate_hz`, commands held between samples, the
+//! unicycle's arcs integrated exactly).
+
+use crate::controller::Controller;
+use crate::filter::HighPass;
+use crate::integrate::{rk4_step, Phasor, StagePoint, StepPlan};
+use crate::law::{DitherPhase, VelocityLaw};
+use crate::measurement::{HeldNoise, MeasurementChain, TransportDelay};
+use crate::objective::{Field, Objective};
+use crate::scenario::{ControlMode, Scenario, ScenarioError};
+use crate::unicycle::{Command, Limits, Pose};
+use crate::with_field;
+use nalgebra::Vector3;
+
+/// The loop's state at one instant (a CSV row).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Sample {
+    pub time: f64,
+    pub x: f64,
+    pub y: f64,
+    pub theta: f64,
+    /// The true objective at (x, y).
+    #[serde(rename = "J")]
+    pub j: f64,
+    /// What the controller sees: delayed, noisy, quantised J.
+    #[serde(rename = "J_measured")]
+    pub j_measured: f64,
+    /// The speed applied to the robot.
+    pub v: f64,
+    /// The high-pass filter's state (0 without the filter).
+    pub h: f64,
+}
+
+/// Why and when a run was stopped.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Divergence {
+    pub time: f64,
+    pub reason: DivergenceReason,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DivergenceReason {
+    /// The state stopped being a finite number.
+    NonFinite,
+    /// The robot went farther from the target than `sim.divergence_distance`.
+    TooFar,
+}
+
+/// What every closed-loop engine offers; one per control mode, chosen once per run.
+trait Engine: Send {
+    fn advance_to(&mut self, t: f64);
+    fn sample(&mut self) -> Sample;
+    fn time(&self) -> f64;
+    fn steps(&self) -> u64;
+    fn max_abs_v(&self) -> f64;
+    fn divergence(&self) -> Option<Divergence>;
+    fn boxed_clone(&self) -> Box<dyn Engine>;
+}
+
+/// Stops a run that left the finite numbers or the allowed disc around the target.
+#[derive(Debug, Clone, Copy)]
+struct Guard {
+    xd: f64,
+    yd: f64,
+    max_distance_squared: f64,
+}
+
+impl Guard {
+    fn new(s: &Scenario, objective: &Objective) -> Self {
+        let (xd, yd) = objective.target();
+        Self {
+            xd,
+            yd,
+            max_distance_squared: s.sim.divergence_distance.powi(2),
+        }
+    }
+
+    #[inline(always)]
+    fn check(&self, x: f64, y: f64, h: f64) -> Option<DivergenceReason> {
+        let d2 = (x - self.xd).powi(2) + (y - self.yd).powi(2);
+        if !(d2.is_finite() && h.is_finite()) {
+            Some(DivergenceReason::NonFinite)
+        } else if d2 > self.max_distance_squared {
+            Some(DivergenceReason::TooFar)
+        } else {
+            None
+        }
+    }
+}
+
+/// The measurement path inside the integrator: ideal (J itself) or a [`MeasurementChain`].
+trait Measure: Clone + Send + 'static {
+    fn measure(&mut self, t: f64, j: f64) -> f64;
+    fn record(&mut self, t: f64, j: f64);
+}
+
+#[derive(Clone, Copy)]
+struct Ideal;
+
+impl Measure for Ideal {
+    #[inline(always)]
+    fn measure(&mut self, _t: f64, j: f64) -> f64 {
+        j
+    }
+    #[inline(always)]
+    fn record(&mut self, _t: f64, _j: f64) {}
+}
+
+impl Measure for MeasurementChain {
+    #[inline(always)]
+    fn measure(&mut self, t: f64, j: f64) -> f64 {
+        MeasurementChain::measure(self, t, j)
+    }
+    #[inline(always)]
+    fn record(&mut self, t: f64, j: f64) {
+        MeasurementChain::record(self, t, j)
+    }
+}
+
+fn measurement_chain(s: &Scenario, j0: f64) -> MeasurementChain {
+    let m = &s.measurement;
+    let mut chain = MeasurementChain {
+        delay: (m.delay > 0.0).then(|| TransportDelay::new(m.delay, j0)),
+        noise: (m.noise_variance > 0.0)
+            .then(|| HeldNoise::new(m.noise_variance, m.noise_sample_time, m.seed)),
+        quantum: m.quantum,
+    };
+    chain.record(0.0, j0);
+    chain
+}
+
+/// Sinusoids re-anchored with sin/cos every this many steps (rotations drift by ~1e-16 a step).
+const ANCHOR_EVERY: u64 = 256;
+
+/// Times within this fraction of a step of a grid point `n·h` are that grid point. The step
+/// times are always `n·h` (one rounding, never accumulated), so the trajectory does not depend
+/// on how often it is sampled.
+const GRID_SNAP: f64 = 1e-6;
+
+/// The continuous loop: state (x, y, h) under RK4, the heading θ0 + Ω t and the dither
+/// advanced by rotations. Monomorphised per field, measurement path, filter and limits, so
+/// the step has no dispatch and no branch on configuration.
+#[derive(Clone)]
+struct Continuous<F: Field, M: Measure, const FILTER: bool, const LIMITED: bool> {
+    field: F,
+    measure: M,
+    law: VelocityLaw,
+    limits: Limits,
+    e: f64,
+    guard: Guard,
+    h: f64,
+    t: f64,
+    grid_index: u64,
+    state: Vector3<f64>,
+    dither: Phasor,
+    heading: Phasor,
+    steps: u64,
+    max_abs_v: f64,
+    divergence: Option<Divergence>,
+}
+
+/// Cosine and sine of the dither phase and of the heading at one stage point.
+#[derive(Clone, Copy)]
+struct StageTrig {
+    dither: DitherPhase,
+    cos_theta: f64,
+    sin_theta: f64,
+}
+
+impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LIMITED: bool>
+    Continuous<F, M, FILTER, LIMITED>
+{
+    fn new(s: &Scenario, field: F, measure: M, guard: Guard) -> Self {
+        let h = s.step();
+        let law = s.velocity_law();
+        let limits = s.limits();
+        let turn_rate = Limits::limit(s.law.omega, limits.omega_max, limits.omega_quantum);
+        Self {
+            field,
+            measure,
+            law,
+            limits,
+            e: s.filter.e,
+            guard,
+            h,
+            t: 0.0,
+            grid_index: 0,
+            state: Vector3::new(s.robot.x0, s.robot.y0, if FILTER { s.filter.h0 } else { 0.0 }),
+            dither: Phasor::new(law.dither_frequency, 0.0, 0.5 * h),
+            heading: Phasor::new(turn_rate, s.robot.theta0, 0.5 * h),
+            steps: 0,
+            max_abs_v: 0.0,
+            divergence: None,
+        }
+    }
+
+    #[inline(always)]
+    fn speed(law: &VelocityLaw, limits: &Limits, j_tilde: f64, dither: &DitherPhase) -> f64 {
+        let v = law.velocity(j_tilde, dither);
+        if LIMITED {
+            Limits::limit(v, limits.v_max, limits.v_quantum)
+        } else {
+            v
+        }
+    }
+
+    #[inline(always)]
+    fn j_tilde(e: f64, j_measured: f64, h: f64) -> f64 {
+        if FILTER {
+            HighPass::output(e, h, j_measured)
+        } else {
+            j_measured
+        }
+    }
+
+    /// One RK4 step of length `dt` from `self.t`, given sin/cos at its start, middle and end.
+    #[inline(always)]
+    fn step(&mut self, dt: f64, trig: [StageTrig; 3]) -> bool {
+        let t = self.t;
+        let (field, law, limits, e) = (&self.field, &self.law, &self.limits, self.e);
+        let measure = &mut self.measure;
+        let mut v_start = 0.0;
+        let state = rk4_step(&self.state, dt, |point, s| {
+            let k = match point {
+                StagePoint::Start => 0,
+                StagePoint::Middle => 1,
+                StagePoint::End => 2,
+            };
+            let j = field.value(s[0], s[1]);
+            let jt = Self::j_tilde(e, measure.measure(t + point.offset(dt), j), s[2]);
+            let v = Self::speed(law, limits, jt, &trig[k].dither);
+            if k == 0 {
+                v_start = v;
+            }
+            Vector3::new(v * trig[k].cos_theta, v * trig[k].sin_theta, jt)
+        });
+        self.max_abs_v = self.max_abs_v.max(v_start.abs());
+        let t_next = t + dt;
+        if let Some(reason) = self.guard.check(state[0], state[1], state[2]) {
+            self.divergence = Some(Divergence { time: t_next, reason });
+            return false;
+        }
+        self.state = state;
+        self.measure.record(t_next, self.field.value(state[0], state[1]));
+        self.steps += 1;
+        true
+    }
+
+    /// A step of its own length from `self.t` to `stop`, sin/cos evaluated directly.
+    fn partial_step(&mut self, stop: f64) -> bool {
+        let dt = stop - self.t;
+        let trig = [
+            self.trig_at(self.t),
+            self.trig_at(self.t + 0.5 * dt),
+            self.trig_at(stop),
+        ];
+        if !self.step(dt, trig) {
+            return false;
+        }
+        self.t = stop;
+        true
+    }
+
+    fn trig_at(&self, t: f64) -> StageTrig {
+        let (sin_theta, cos_theta) = (self.heading.phase0 + self.heading.frequency * t).sin_cos();
+        StageTrig {
+            dither: DitherPhase::at(self.law.dither_frequency, t),
+            cos_theta,
+            sin_theta,
+        }
+    }
+}
+
+impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LIMITED: bool> Engine
+    for Continuous<F, M, FILTER, LIMITED>
+{
+    fn advance_to(&mut self, t_target: f64) {
+        let snap = GRID_SNAP * self.h;
+        if self.divergence.is_some() || t_target <= self.t + snap {
+            return;
+        }
+        // Off the grid after a split step: first back onto it (or to the target).
+        let next_grid = (self.grid_index + 1) as f64 * self.h;
+        if self.t > self.grid_index as f64 * self.h + snap {
+            let stop = if next_grid <= t_target + snap {
+                next_grid
+            } else {
+                t_target
+            };
+            if !self.partial_step(stop) {
+                return;
+            }
+            if stop == next_grid {
+                self.grid_index += 1;
+            }
+        }
+        // Whole steps on the grid t = n·h, the sinusoids advanced by rotations.
+        let last = ((t_target + snap) / self.h).floor() as u64;
+        while self.grid_index < last {
+            let grid_time = self.grid_index as f64 * self.h;
+            self.dither.anchor(grid_time);
+            self.heading.anchor(grid_time);
+            let (mut dc, mut ds) = (self.dither.cos, self.dither.sin);
+            let (mut hc, mut hs) = (self.heading.cos, self.heading.sin);
+            let block_end = last.min(self.grid_index + ANCHOR_EVERY);
+            while self.grid_index < block_end {
+                let (dmc, dms) = self.dither.rotate_half(dc, ds);
+                let (dec, des) = self.dither.rotate_half(dmc, dms);
+                let (hmc, hms) = self.heading.rotate_half(hc, hs);
+                let (hec, hes) = self.heading.rotate_half(hmc, hms);
+                let trig = [
+                    StageTrig {
+                        dither: DitherPhase::from_unit(dc, ds),
+                        cos_theta: hc,
+                        sin_theta: hs,
+                    },
+                    StageTrig {
+                        dither: DitherPhase::from_unit(dmc, dms),
+                        cos_theta: hmc,
+                        sin_theta: hms,
+                    },
+                    StageTrig {
+                        dither: DitherPhase::from_unit(dec, des),
+                        cos_theta: hec,
+                        sin_theta: hes,
+                    },
+                ];
+                if !self.step(self.h, trig) {
+                    return;
+                }
+                self.grid_index += 1;
+                self.t = self.grid_index as f64 * self.h;
+                (dc, ds, hc, hs) = (dec, des, hec, hes);
+            }
+        }
+        // A target between grid points: a split step onto it.
+        if t_target > self.t + snap {
+            self.partial_step(t_target);
+        } else if self.divergence.is_none() {
+            self.t = t_target;
+        }
+    }
+
+    fn sample(&mut self) -> Sample {
+        let s = self.state;
+        let j = self.field.value(s[0], s[1]);
+        let j_measured = self.measure.measure(self.t, j);
+        let trig = self.trig_at(self.t);
+        Sample {
+            time: self.t,
+            x: s[0],
+            y: s[1],
+            theta: self.heading.phase0 + self.heading.frequency * self.t,
+            j,
+            j_measured,
+            v: Self::speed(
+                &self.law,
+                &self.limits,
+                Self::j_tilde(self.e, j_measured, s[2]),
+                &trig.dither,
+            ),
+            h: s[2],
+        }
+    }
+
+    fn time(&self) -> f64 {
+        self.t
+    }
+    fn steps(&self) -> u64 {
+        self.steps
+    }
+    fn max_abs_v(&self) -> f64 {
+        self.max_abs_v
+    }
+    fn divergence(&self) -> Option<Divergence> {
+        self.divergence
+    }
+    fn boxed_clone(&self) -> Box<dyn Engine> {
+        Box::new(self.clone())
+    }
+}
+
+/// The sampled-data loop: the controller at `k·T`, commands held, the plant advanced along a
+/// grid of `T/n` (where the delay line records J) by exact arcs.
+#[derive(Clone)]
+struct Sampled {
+    objective: Objective,
+    measure: MeasurementChain,
+    controller: Controller,
+    guard: Guard,
+    pose: Pose,
+    command: Command,
+    t: f64,
+    grid_step: f64,
+    grid_per_sample: u64,
+    next_grid: u64,
+    steps: u64,
+    max_abs_v: f64,
+    last_measured: f64,
+    divergence: Option<Divergence>,
+}
+
+impl Sampled {
+    fn new(s: &Scenario, objective: Objective, guard: Guard) -> Self {
+        let period = 1.0 / s.control.rate_hz;
+        let grid_per_sample = ((period / s.step()) - 1e-9).ceil().max(1.0) as u64;
+        let pose = Pose {
+            x: s.robot.x0,
+            y: s.robot.y0,
+            theta: s.robot.theta0,
+        };
+        let j0 = objective.value(pose.x, pose.y);
+        let mut this = Self {
+            objective,
+            measure: measurement_chain(s, j0),
+            controller: Controller::from_scenario(s),
+            guard,
+            pose,
+            command: Command::STOP,
+            t: 0.0,
+            grid_step: period / grid_per_sample as f64,
+            grid_per_sample,
+            next_grid: 0,
+            steps: 0,
+            max_abs_v: 0.0,
+            last_measured: j0,
+            divergence: None,
+        };
+        this.grid_event();
+        this
+    }
+
+    /// At a grid point: record J for the delay line and, every `n`-th point, sample.
+    fn grid_event(&mut self) {
+        let j = self.objective.value(self.pose.x, self.pose.y);
+        if self.next_grid > 0 {
+            self.measure.record(self.t, j);
+        }
+        if self.next_grid.is_multiple_of(self.grid_per_sample) {
+            self.last_measured = self.measure.measure(self.t, j);
+            self.command = self
+                .controller
+                .update(self.t, self.last_measured)
+                .unwrap_or(Command::STOP);
+            self.max_abs_v = self.max_abs_v.max(self.command.v.abs());
+        }
+        self.next_grid += 1;
+    }
+
+    fn move_to(&mut self, t: f64) -> bool {
+        let pose = self.pose.advanced(self.command, t - self.t);
+        if let Some(reason) = self.guard.check(pose.x, pose.y, self.controller.filter_state()) {
+            self.divergence = Some(Divergence { time: t, reason });
+            return false;
+        }
+        self.pose = pose;
+        self.t = t;
+        true
+    }
+}
+
+impl Engine for Sampled {
+    fn advance_to(&mut self, t_target: f64) {
+        while self.divergence.is_none() && self.t < t_target {
+            let grid_time = self.next_grid as f64 * self.grid_step;
+            if grid_time <= t_target + 1e-9 * self.grid_step {
+                if !self.move_to(grid_time) {
+                    return;
+                }
+                self.steps += 1;
+                self.grid_event();
+            } else {
+                self.move_to(t_target);
+            }
+        }
+        if self.divergence.is_none() {
+            self.t = t_target;
+        }
+    }
+
+    fn sample(&mut self) -> Sample {
+        Sample {
+            time: self.t,
+            x: self.pose.x,
+            y: self.pose.y,
+            theta: self.pose.theta,
+            j: self.objective.value(self.pose.x, self.pose.y),
+            j_measured: self.last_measured,
+            v: self.command.v,
+            h: self.controller.filter_state(),
+        }
+    }
+
+    fn time(&self) -> f64 {
+        self.t
+    }
+    fn steps(&self) -> u64 {
+        self.steps
+    }
+    fn max_abs_v(&self) -> f64 {
+        self.max_abs_v
+    }
+    fn divergence(&self) -> Option<Divergence> {
+        self.divergence
+    }
+    fn boxed_clone(&self) -> Box<dyn Engine> {
+        Box::new(self.clone())
+    }
+}
+
+fn continuous<F: Field + Clone + Send + 'static>(s: &Scenario, field: F, guard: Guard) -> Box<dyn Engine> {
+    let j0 = field.value(s.robot.x0, s.robot.y0);
+    let chain = measurement_chain(s, j0);
+    let limited = s.limits() != Limits::NONE;
+    macro_rules! build {
+        ($m:expr, $filter:literal, $limited:literal) => {
+            Box::new(Continuous::<F, _, $filter, $limited>::new(
+                s, field, $m, guard,
+            ))
+        };
+    }
+    match (chain.is_ideal(), s.filter.enabled, limited) {
+        (true, false, false) => build!(Ideal, false, false),
+        (true, false, true) => build!(Ideal, false, true),
+        (true, true, false) => build!(Ideal, true, false),
+        (true, true, true) => build!(Ideal, true, true),
+        (false, false, false) => build!(chain, false, false),
+        (false, false, true) => build!(chain, false, true),
+        (false, true, false) => build!(chain, true, false),
+        (false, true, true) => build!(chain, true, true),
+    }
+}
+
+/// A closed-loop run in progress.
+pub struct Simulation {
+    engine: Box<dyn Engine>,
+    target: (f64, f64),
+}
+
+impl Clone for Simulation {
+    fn clone(&self) -> Self {
+        Self {
+            engine: self.engine.boxed_clone(),
+            target: self.target,
+        }
+    }
+}
+
+impl Simulation {
+    pub fn new(s: &Scenario) -> Result<Self, ScenarioError> {
+        s.validate()?;
+        let objective = s.objective();
+        let guard = Guard::new(s, &objective);
+        let engine = match s.control.mode {
+            ControlMode::Continuous => with_field!(objective, f => continuous(s, f, guard)),
+            ControlMode::Sampled => Box::new(Sampled::new(s, objective, guard)) as Box<dyn Engine>,
+        };
+        Ok(Self {
+            engine,
+            target: objective.target(),
+        })
+    }
+
+    /// Integrates up to `t` (stops early, at the step that failed, on divergence).
+    pub fn advance_to(&mut self, t: f64) {
+        self.engine.advance_to(t)
+    }
+
+    /// The state now; never contains a non-finite number (a diverged run keeps its last
+    /// finite state).
+    pub fn sample(&mut self) -> Sample {
+        self.engine.sample()
+    }
+
+    pub fn time(&self) -> f64 {
+        self.engine.time()
+    }
+
+    /// Integrator steps taken (RK4 steps, or plant grid steps in sampled mode).
+    pub fn steps(&self) -> u64 {
+        self.engine.steps()
+    }
+
+    /// The largest |v| commanded at any step start.
+    pub fn max_abs_v(&self) -> f64 {
+        self.engine.max_abs_v()
+    }
+
+    pub fn divergence(&self) -> Option<Divergence> {
+        self.engine.divergence()
+    }
+
+    pub fn target(&self) -> (f64, f64) {
+        self.target
+    }
+}
+
+/// A run's outcome, as `summary.json` reports it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Summary {
+    pub diverged: bool,
+    pub divergence: Option<Divergence>,
+    pub final_time: f64,
+    pub final_x: f64,
+    pub final_y: f64,
+    pub final_distance: f64,
+    /// First output time after which the distance stays below [`CONVERGENCE_TOLERANCE`].
+    #[serde(rename = "time_to_0.01")]
+    pub time_to_tolerance: Option<f64>,
+    pub max_abs_v: f64,
+    pub steps: u64,
+}
+
+/// The distance (m) `time_to_0.01` refers to.
+pub const CONVERGENCE_TOLERANCE: f64 = 0.01;
+
+/// Accumulates a [`Summary`] from the output samples of a run.
+#[derive(Debug, Clone)]
+pub struct SummaryBuilder {
+    target: (f64, f64),
+    inside_since: Option<f64>,
+    last: Option<Sample>,
+}
+
+impl SummaryBuilder {
+    pub fn new(target: (f64, f64)) -> Self {
+        Self {
+            target,
+            inside_since: None,
+            last: None,
+        }
+    }
+
+    pub fn add(&mut self, s: &Sample) {
+        let d = (s.x - self.target.0).hypot(s.y - self.target.1);
+        if d < CONVERGENCE_TOLERANCE {
+            self.inside_since.get_or_insert(s.time);
+        } else {
+            self.inside_since = None;
+        }
+        self.last = Some(*s);
+    }
+
+    pub fn finish(&self, sim: &Simulation) -> Summary {
+        let last = self.last.unwrap_or(Sample {
+            time: 0.0,
+            x: f64::NAN,
+            y: f64::NAN,
+            theta: 0.0,
+            j: 0.0,
+            j_measured: 0.0,
+            v: 0.0,
+            h: 0.0,
+        });
+        let divergence = sim.divergence();
+        Summary {
+            diverged: divergence.is_some(),
+            divergence,
+            final_time: last.time,
+            final_x: last.x,
+            final_y: last.y,
+            final_distance: (last.x - self.target.0).hypot(last.y - self.target.1),
+            time_to_tolerance: if divergence.is_some() {
+                None
+            } else {
+                self.inside_since
+            },
+            max_abs_v: sim.max_abs_v(),
+            steps: sim.steps(),
+        }
+    }
+}
+
+/// Runs a scenario to `sim.t_end`, handing each output row (every `sim.output_interval`, the
+/// first at t = 0, a last one at `t_end`) to `on_row`.
+pub fn run(s: &Scenario, mut on_row: impl FnMut(&Sample)) -> Result<Summary, ScenarioError> {
+    let mut sim = Simulation::new(s)?;
+    let mut summary = SummaryBuilder::new(sim.target());
+    for t in output_times(s.sim.t_end, s.sim.output_interval) {
+        sim.advance_to(t);
+        let row = sim.sample();
+        summary.add(&row);
+        on_row(&row);
+        if sim.divergence().is_some() {
+            break;
+        }
+    }
+    Ok(summary.finish(&sim))
+}
+
+/// `0, Δ, 2Δ, …` up to `t_end`, and `t_end` itself when it is not on that grid.
+pub fn output_times(t_end: f64, interval: f64) -> impl Iterator<Item = f64> {
+    let plan = StepPlan::new(0.0, t_end, interval);
+    let last = plan.steps();
+    (0..=last).map(move |k| if k == last { t_end } else { k as f64 * interval })
+}
