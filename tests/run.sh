@@ -7,6 +7,8 @@ cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
 cargo clippy --release --workspace --all-targets -- -D warnings
 cargo test --release --workspace
+# The cross-language tests drive the release binaries.
+cargo build --release --workspace --bins
 
 if [ -f tests/requirements.txt ]; then
   python3 -m venv .venv
