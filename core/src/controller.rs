@@ -20,6 +20,15 @@ pub enum ControllerError {
     NonFiniteCommand(f64),
 }
 
+/// What a controller remembers between updates (for FMU state save and restore).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ControllerState {
+    pub filter_state: f64,
+    pub previous: Option<(f64, f64)>,
+    pub j_tilde: f64,
+    pub command: Command,
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Controller {
     pub law: VelocityLaw,
@@ -94,6 +103,24 @@ impl Controller {
         self.previous = None;
         self.j_tilde = 0.0;
         self.command = Command::STOP;
+    }
+
+    pub fn state(&self) -> ControllerState {
+        ControllerState {
+            filter_state: self.filter_state(),
+            previous: self.previous,
+            j_tilde: self.j_tilde,
+            command: self.command,
+        }
+    }
+
+    pub fn set_state(&mut self, state: ControllerState) {
+        if let Some(f) = &mut self.filter {
+            f.h = state.filter_state;
+        }
+        self.previous = state.previous;
+        self.j_tilde = state.j_tilde;
+        self.command = state.command;
     }
 
     /// The filter state h (0 without the filter).

@@ -17,6 +17,7 @@
 //!   simulation, the FMUs and the zenoh node share.
 //! * [`simulate`]: the closed loop in `continuous` or `sampled` mode, divergence detection,
 //!   output rows and the run summary.
+//! * [`snapshot`]: a run's state as a checked byte string, for FMU state save and restore.
 //! * [`lbs`]: the Lie bracket systems (averaged models) of both laws, Theorem 1 and the
 //!   averaged model's exact exponential rate.
 //! * [`scenario`]: a whole experiment as sections and keys, with validation that names the
@@ -31,6 +32,7 @@ pub mod measurement;
 pub mod objective;
 pub mod scenario;
 pub mod simulate;
+pub mod snapshot;
 pub mod unicycle;
 
 pub use controller::{Controller, ControllerError};

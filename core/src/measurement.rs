@@ -1,11 +1,12 @@
 //! What the controller sees of J: transport delay, additive Gaussian noise, quantisation,
 //! applied in that order (the paper's Simulink Transport Delay and Random Number blocks).
 
+use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
 /// A seeded xoshiro256++ generator with Box–Muller normals: the same seed gives the same
 /// noise on every platform and build.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct NoiseSource {
     state: [u64; 4],
     spare: Option<f64>,
@@ -59,7 +60,7 @@ impl NoiseSource {
 
 /// Zero-mean Gaussian noise of a given variance, each draw held over `sample_time` seconds
 /// (draw k covers `[k·Ts, (k+1)·Ts)`), so the sequence does not depend on the integrator step.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HeldNoise {
     std_dev: f64,
     sample_time: f64,
@@ -92,7 +93,7 @@ impl HeldNoise {
 
 /// A transport delay of any τ ≥ 0 on a signal recorded at increasing times, with linear
 /// interpolation between records and the initial value before τ (as Simulink's block).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TransportDelay {
     delay: f64,
     initial: f64,
@@ -146,7 +147,7 @@ pub fn quantise(value: f64, quantum: f64) -> f64 {
 }
 
 /// The measurement path from the true J to the controller's input.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MeasurementChain {
     pub delay: Option<TransportDelay>,
     pub noise: Option<HeldNoise>,

@@ -34,13 +34,13 @@ pub struct Sample {
 }
 
 /// Why and when a run was stopped.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Divergence {
     pub time: f64,
     pub reason: DivergenceReason,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DivergenceReason {
     /// The state stopped being a finite number.
@@ -58,6 +58,11 @@ trait Engine: Send {
     fn max_abs_v(&self) -> f64;
     fn divergence(&self) -> Option<Divergence>;
     fn boxed_clone(&self) -> Box<dyn Engine>;
+    /// Gains a and c, which may change between steps.
+    fn set_gains(&mut self, a: f64, c: f64);
+    /// The dynamic state (what a fresh engine of the same scenario lacks).
+    fn save(&self) -> serde_json::Value;
+    fn load(&mut self, state: serde_json::Value) -> Result<(), serde_json::Error>;
 }
 
 /// Stops a run that left the finite numbers or the allowed disc around the target.
@@ -92,12 +97,12 @@ impl Guard {
 }
 
 /// The measurement path inside the integrator: ideal (J itself) or a [`MeasurementChain`].
-trait Measure: Clone + Send + 'static {
+trait Measure: Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static {
     fn measure(&mut self, t: f64, j: f64) -> f64;
     fn record(&mut self, t: f64, j: f64);
 }
 
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, serde::Serialize, serde::Deserialize)]
 struct Ideal;
 
 impl Measure for Ideal {
@@ -381,6 +386,41 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
     fn boxed_clone(&self) -> Box<dyn Engine> {
         Box::new(self.clone())
     }
+    fn set_gains(&mut self, a: f64, c: f64) {
+        self.law.a = a;
+        self.law.c = c;
+    }
+    fn save(&self) -> serde_json::Value {
+        serde_json::json!({
+            "t": self.t, "grid_index": self.grid_index, "state": [self.state[0], self.state[1], self.state[2]],
+            "measure": self.measure, "steps": self.steps, "max_abs_v": self.max_abs_v,
+            "divergence": self.divergence, "a": self.law.a, "c": self.law.c,
+        })
+    }
+    fn load(&mut self, v: serde_json::Value) -> Result<(), serde_json::Error> {
+        #[derive(serde::Deserialize)]
+        struct Saved<M> {
+            t: f64,
+            grid_index: u64,
+            state: [f64; 3],
+            measure: M,
+            steps: u64,
+            max_abs_v: f64,
+            divergence: Option<Divergence>,
+            a: f64,
+            c: f64,
+        }
+        let saved: Saved<M> = serde_json::from_value(v)?;
+        self.t = saved.t;
+        self.grid_index = saved.grid_index;
+        self.state = Vector3::from(saved.state);
+        self.measure = saved.measure;
+        self.steps = saved.steps;
+        self.max_abs_v = saved.max_abs_v;
+        self.divergence = saved.divergence;
+        self.set_gains(saved.a, saved.c);
+        Ok(())
+    }
 }
 
 /// The sampled-data loop: the controller at `k·T`, commands held, the plant advanced along a
@@ -509,6 +549,48 @@ impl Engine for Sampled {
     fn boxed_clone(&self) -> Box<dyn Engine> {
         Box::new(self.clone())
     }
+    fn set_gains(&mut self, a: f64, c: f64) {
+        self.controller.law.a = a;
+        self.controller.law.c = c;
+    }
+    fn save(&self) -> serde_json::Value {
+        serde_json::json!({
+            "t": self.t, "pose": self.pose, "command": self.command, "next_grid": self.next_grid,
+            "controller": self.controller.state(), "measure": self.measure, "steps": self.steps,
+            "max_abs_v": self.max_abs_v, "last_measured": self.last_measured, "divergence": self.divergence,
+            "a": self.controller.law.a, "c": self.controller.law.c,
+        })
+    }
+    fn load(&mut self, v: serde_json::Value) -> Result<(), serde_json::Error> {
+        #[derive(serde::Deserialize)]
+        struct Saved {
+            t: f64,
+            pose: Pose,
+            command: Command,
+            next_grid: u64,
+            controller: crate::controller::ControllerState,
+            measure: MeasurementChain,
+            steps: u64,
+            max_abs_v: f64,
+            last_measured: f64,
+            divergence: Option<Divergence>,
+            a: f64,
+            c: f64,
+        }
+        let saved: Saved = serde_json::from_value(v)?;
+        self.t = saved.t;
+        self.pose = saved.pose;
+        self.command = saved.command;
+        self.next_grid = saved.next_grid;
+        self.controller.set_state(saved.controller);
+        self.measure = saved.measure;
+        self.steps = saved.steps;
+        self.max_abs_v = saved.max_abs_v;
+        self.last_measured = saved.last_measured;
+        self.divergence = saved.divergence;
+        self.set_gains(saved.a, saved.c);
+        Ok(())
+    }
 }
 
 fn continuous<F: Field + Clone + Send + 'static>(s: &Scenario, field: F, guard: Guard) -> Box<dyn Engine> {
@@ -595,6 +677,29 @@ impl Simulation {
 
     pub fn target(&self) -> (f64, f64) {
         self.target
+    }
+
+    /// Changes the gains a and c from now on (the tunable parameters of a running loop).
+    pub fn set_gains(&mut self, a: f64, c: f64) {
+        self.engine.set_gains(a, c)
+    }
+
+    /// The run's dynamic state as bytes: restoring them into a simulation of the same scenario
+    /// continues bit-identically. A magic tag, a version and a checksum guard the payload.
+    pub fn save_state(&self) -> Vec<u8> {
+        crate::snapshot::seal(&self.engine.save())
+    }
+
+    /// Restores bytes from [`Simulation::save_state`]; corrupt bytes are an error and leave the
+    /// simulation as it was.
+    pub fn restore_state(&mut self, bytes: &[u8]) -> Result<(), crate::snapshot::SnapshotError> {
+        let value = crate::snapshot::open(bytes)?;
+        let mut engine = self.engine.boxed_clone();
+        engine
+            .load(value)
+            .map_err(|e| crate::snapshot::SnapshotError::Mismatch(e.to_string()))?;
+        self.engine = engine;
+        Ok(())
     }
 }
 
@@ -696,4 +801,96 @@ pub fn output_times(t_end: f64, interval: f64) -> impl Iterator<Item = f64> {
     let plan = StepPlan::new(0.0, t_end, interval);
     let last = plan.steps();
     (0..=last).map(move |k| if k == last { t_end } else { k as f64 * interval })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::presets::preset;
+
+    fn scenario(name: &str, set: &[&str]) -> Scenario {
+        preset(name).unwrap().with_assignments(set).unwrap()
+    }
+
+    #[test]
+    fn saved_state_continues_bit_identically() {
+        for s in [
+            scenario(
+                "table1",
+                &["measurement.delay=0.0123", "measurement.noise_variance=0.01"],
+            ),
+            scenario("table2", &["measurement.delay=0.05"]),
+            scenario("table1", &["filter.enabled=true", "robot.v_max=500"]),
+        ] {
+            let mut a = Simulation::new(&s).unwrap();
+            a.advance_to(0.37);
+            let bytes = a.save_state();
+            a.advance_to(1.0);
+            let mut b = Simulation::new(&s).unwrap();
+            b.restore_state(&bytes).unwrap();
+            b.advance_to(1.0);
+            assert_eq!(a.sample(), b.sample());
+            assert_eq!(a.steps(), b.steps());
+        }
+    }
+
+    #[test]
+    fn corrupt_state_is_rejected_and_changes_nothing() {
+        let s = scenario("table1", &[]);
+        let mut a = Simulation::new(&s).unwrap();
+        a.advance_to(0.1);
+        let mut bytes = a.save_state();
+        let before = a.sample();
+        let last = bytes.len() - 3;
+        bytes[last] ^= 0x01;
+        assert!(a.restore_state(&bytes).is_err());
+        assert!(a.restore_state(b"ESC").is_err());
+        assert_eq!(a.sample(), before);
+        let other = Simulation::new(&scenario("table2", &[])).unwrap().save_state();
+        assert!(a.restore_state(&other).is_err());
+    }
+
+    #[test]
+    fn output_sampling_does_not_change_the_trajectory() {
+        // (With a delay the loop amplifies rounding differences during the transient, so the
+        // comparison is made without one.)
+        let s = scenario("table1", &["sim.t_end=2", "filter.enabled=true"]);
+        let mut a = Simulation::new(&s).unwrap();
+        let mut b = Simulation::new(&s).unwrap();
+        for t in output_times(2.0, 0.013) {
+            a.advance_to(t);
+        }
+        b.advance_to(2.0);
+        let (sa, sb) = (a.sample(), b.sample());
+        assert!(
+            (sa.x - sb.x).abs() < 1e-9 && (sa.y - sb.y).abs() < 1e-9,
+            "{sa:?} {sb:?}"
+        );
+    }
+
+    #[test]
+    fn divergence_keeps_the_last_finite_state() {
+        let s = scenario("table1", &["measurement.delay=0.0005", "sim.t_end=40"]);
+        let mut rows = Vec::new();
+        let summary = run(&s, |r| rows.push(*r)).unwrap();
+        assert!(summary.diverged && summary.time_to_tolerance.is_none());
+        assert!(rows
+            .iter()
+            .all(|r| [r.x, r.y, r.theta, r.j, r.j_measured, r.v, r.h]
+                .iter()
+                .all(|v| v.is_finite())));
+    }
+
+    #[test]
+    fn gains_can_change_between_steps() {
+        let s = scenario("table1", &["sim.t_end=1"]);
+        let mut a = Simulation::new(&s).unwrap();
+        a.advance_to(0.5);
+        a.set_gains(0.25, 0.5);
+        a.advance_to(0.5 + 1e-9);
+        // The dither term halves: v at a dither-period boundary is 2 ω^(3/4) a.
+        let v = a.sample().v;
+        let law = VelocityLaw::new(crate::law::Order::Third, 0.25, 0.5, 0.001, 1);
+        assert!((v - law.dither_speed_amplitude()).abs() < 1.0, "{v}");
+    }
 }
