@@ -1,1 +1,58 @@
-fn main() {}
+//! `esc`: run the paper's extremum-seeking scenarios and write their trajectories.
+
+use clap::{Parser, Subcommand};
+use std::io;
+use std::process::ExitCode;
+
+mod output;
+mod plot;
+mod presets;
+mod progress;
+mod scenario;
+mod simulate;
+
+#[derive(Parser)]
+#[command(
+    name = "esc",
+    version,
+    about = "Model-free source seeking for a unicycle: simulate the ESC paper's scenarios",
+    long_about = "Model-free source seeking for a unicycle robot by exponentially convergent \
+                  extremum-seeking control.\n\nStart with `esc presets`, run one with \
+                  `esc simulate --preset NAME`, and print one as an editable scenario file \
+                  with `esc scenario NAME`."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    Simulate(simulate::SimulateArgs),
+    Presets(presets::PresetsArgs),
+    Scenario(scenario::ScenarioArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Simulate(args) => simulate::run(args),
+        Command::Presets(args) => presets::run(args),
+        Command::Scenario(args) => scenario::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        // `esc scenario table1 | head` is not a failure.
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("esc: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain()
+        .filter_map(|cause| cause.downcast_ref::<io::Error>())
+        .any(|io| io.kind() == io::ErrorKind::BrokenPipe)
+}

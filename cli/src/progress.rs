@@ -1,0 +1,81 @@
+//! A progress bar per run, on a terminal and for long runs only.
+
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+use std::time::{Duration, Instant};
+
+/// Runs shorter than this never show a bar.
+const SHOW_AFTER: Duration = Duration::from_millis(800);
+/// At most ~20 redraws a second.
+const REDRAW_EVERY: Duration = Duration::from_millis(50);
+
+/// Where the bars of one command are drawn: stdout when it is a terminal, else nowhere.
+#[derive(Clone)]
+pub struct Bars {
+    multi: Option<MultiProgress>,
+}
+
+impl Bars {
+    pub fn for_stdout() -> Self {
+        let multi = std::io::stdout()
+            .is_terminal()
+            .then(|| MultiProgress::with_draw_target(ProgressDrawTarget::stdout_with_hz(20)));
+        Self { multi }
+    }
+
+    pub fn row_progress(&self, label: &str, rows: u64) -> RowProgress {
+        let now = Instant::now();
+        RowProgress {
+            multi: self.multi.clone(),
+            bar: None,
+            label: label.to_string(),
+            rows,
+            started: now,
+            last_redraw: now,
+        }
+    }
+}
+
+/// Output rows written by one run, shown once the run has lasted [`SHOW_AFTER`].
+pub struct RowProgress {
+    multi: Option<MultiProgress>,
+    bar: Option<ProgressBar>,
+    label: String,
+    rows: u64,
+    started: Instant,
+    last_redraw: Instant,
+}
+
+impl RowProgress {
+    pub fn rows_done(&mut self, done: u64, time: f64) {
+        let Some(multi) = &self.multi else {
+            return;
+        };
+        let now = Instant::now();
+        if now.duration_since(self.last_redraw) < REDRAW_EVERY
+            || now.duration_since(self.started) < SHOW_AFTER
+        {
+            return;
+        }
+        self.last_redraw = now;
+        let bar = self.bar.get_or_insert_with(|| {
+            let style = ProgressStyle::with_template(
+                "{prefix:>20} [{bar:40}] t = {msg} s, {percent:>3}%, {elapsed} (eta {eta})",
+            )
+            .expect("the template is valid")
+            .progress_chars("=> ");
+            let bar = ProgressBar::new(self.rows)
+                .with_style(style)
+                .with_prefix(self.label.clone());
+            multi.add(bar)
+        });
+        bar.set_message(format!("{time:.1}"));
+        bar.set_position(done);
+    }
+
+    pub fn finish(self) {
+        if let Some(bar) = self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}

@@ -1,0 +1,340 @@
+//! `esc simulate`: one scenario (or both laws of it) to a run directory.
+
+use crate::output::{
+    write_scenario, write_summary, RunSummary, TrajectoryCsv, SCENARIO_TOML, SUMMARY_JSON, TRAJECTORY_CSV,
+    TRAJECTORY_SVG,
+};
+use crate::plot::{self, Figure, Trace};
+use crate::progress::Bars;
+use anyhow::{anyhow, Context, Result};
+use esc_core::law::Order;
+use esc_core::scenario::ControlMode;
+use esc_core::simulate::{output_times, DivergenceReason, SummaryBuilder, CONVERGENCE_TOLERANCE};
+use esc_core::{preset, Scenario, Simulation, Summary};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+const DEFAULT_PRESET: &str = "table1";
+/// The SVG keeps at most about this many points per trace; the CSV keeps every row.
+const PLOT_POINTS: usize = 4000;
+
+/// Run a scenario and write its trajectory, summary and plot.
+///
+/// The scenario is the preset (table1 when neither --preset nor --scenario is given), then the
+/// file's keys over it, then each --set in order. Writes, in DIR:
+///   trajectory.csv  time,x,y,theta,J,J_measured,v,h, one row per sim.output_interval from t = 0
+///   summary.json    preset, diverged, final_x, final_y, final_distance, time_to_0.01, max_abs_v,
+///                   steps, wall_seconds, and divergence, final_time, law_order, scenario, set
+///   trajectory.svg  x(t), y(t) and the path y(x), as in the paper's Figure 3
+///   scenario.toml   the resolved scenario (`esc simulate --scenario DIR/scenario.toml` repeats the run)
+/// A diverged run is a result: its files are written and the exit status is 0.
+#[derive(clap::Args)]
+#[command(verbatim_doc_comment)]
+pub struct SimulateArgs {
+    /// Preset to start from; `esc presets` lists them [default: table1]
+    #[arg(long, value_name = "NAME")]
+    pub preset: Option<String>,
+
+    /// Scenario file (TOML); its keys override the preset's. `esc scenario NAME` prints one
+    #[arg(long, value_name = "FILE.toml")]
+    pub scenario: Option<PathBuf>,
+
+    /// Set one key after the preset and the file, e.g. `--set law.epsilon=0.002`; repeatable,
+    /// applied in order
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    pub set: Vec<String>,
+
+    /// Output directory [default: runs/<preset name, or the scenario file's stem>]
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+
+    /// Run the scenario with both laws, law.order = third and law.order = first. DIR/third/ and
+    /// DIR/first/ each get the four files of a run; DIR/trajectory.csv and DIR/summary.json are
+    /// those of the scenario's own law.order, and DIR/trajectory.svg overlays both laws
+    #[arg(long)]
+    pub compare: bool,
+}
+
+/// What a run needs besides its scenario: where it came from, for the summary and the title.
+struct Origin<'a> {
+    name: String,
+    file: Option<&'a Path>,
+    set: &'a [String],
+}
+
+pub fn run(args: SimulateArgs) -> Result<()> {
+    let (origin, scenario) = resolve(&args)?;
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("runs").join(&origin.name));
+    let bars = Bars::for_stdout();
+    if args.compare {
+        compare(&origin, &scenario, &dir, &bars)
+    } else {
+        create_dir(&dir)?;
+        let outcome = simulate(&scenario, &dir, &bars, &origin.name)?;
+        write_run_files(&dir, &origin, &scenario, &outcome)?;
+        print_report(&origin.name, &scenario, &outcome);
+        println!("  wrote {}: {}", dir.display(), file_list());
+        Ok(())
+    }
+}
+
+fn resolve(args: &SimulateArgs) -> Result<(Origin<'_>, Scenario)> {
+    let mut scenario = preset(args.preset.as_deref().unwrap_or(DEFAULT_PRESET))?;
+    if let Some(path) = &args.scenario {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("reading scenario file {}", path.display()))?;
+        scenario = Scenario::from_toml_over(&scenario, &text)
+            .with_context(|| format!("in scenario file {}", path.display()))?;
+    }
+    if !args.set.is_empty() {
+        scenario = scenario.with_assignments(&args.set).context("in --set")?;
+    }
+    let name = match (&args.preset, &args.scenario) {
+        (Some(name), _) => name.clone(),
+        (None, Some(path)) => path
+            .file_stem()
+            .map_or_else(|| "scenario".to_string(), |s| s.to_string_lossy().into_owned()),
+        (None, None) => DEFAULT_PRESET.to_string(),
+    };
+    let origin = Origin {
+        name,
+        file: args.scenario.as_deref(),
+        set: &args.set,
+    };
+    Ok((origin, scenario))
+}
+
+fn compare(origin: &Origin, scenario: &Scenario, dir: &Path, bars: &Bars) -> Result<()> {
+    let with_order = |order| {
+        let mut s = scenario.clone();
+        s.law.order = order;
+        s
+    };
+    let runs =
+        [Order::Third, Order::First].map(|order| (order, with_order(order), dir.join(order_name(order))));
+    for (_, _, run_dir) in &runs {
+        create_dir(run_dir)?;
+    }
+    let [third, first] = &runs;
+    let label = |order| format!("{} ({})", origin.name, order_name(order));
+    let (third_outcome, first_outcome) = std::thread::scope(|scope| {
+        let third_run = scope.spawn(|| simulate(&third.1, &third.2, bars, &label(third.0)));
+        let first_outcome = simulate(&first.1, &first.2, bars, &label(first.0));
+        let third_outcome = third_run
+            .join()
+            .map_err(|_| anyhow!("the third-order run stopped unexpectedly"))
+            .and_then(|outcome| outcome);
+        (third_outcome, first_outcome)
+    });
+    let outcomes = [third_outcome?, first_outcome?];
+
+    for ((_, run_scenario, run_dir), outcome) in runs.iter().zip(&outcomes) {
+        write_run_files(run_dir, origin, run_scenario, outcome)?;
+    }
+    let own = runs
+        .iter()
+        .position(|(order, _, _)| *order == scenario.law.order)
+        .expect("both orders ran");
+    for file in [TRAJECTORY_CSV, SUMMARY_JSON] {
+        let (from, to) = (runs[own].2.join(file), dir.join(file));
+        std::fs::copy(&from, &to)
+            .with_context(|| format!("copying {} to {}", from.display(), to.display()))?;
+    }
+    write_scenario(&dir.join(SCENARIO_TOML), scenario)?;
+    let traces: Vec<Trace> = runs
+        .iter()
+        .zip(&outcomes)
+        .map(|((order, _, _), outcome)| trace(*order, outcome))
+        .collect();
+    let figure = Figure {
+        title: format!(
+            "{}: third-order (C3) and first-order (C1) laws, {}",
+            origin.name,
+            gains(scenario)
+        ),
+        start: (scenario.robot.x0, scenario.robot.y0),
+        target: outcomes[0].target,
+        traces: &traces,
+    };
+    plot::write_svg(&dir.join(TRAJECTORY_SVG), &figure)?;
+
+    for ((_, run_scenario, run_dir), outcome) in runs.iter().zip(&outcomes) {
+        print_report(&origin.name, run_scenario, outcome);
+        println!("  wrote {}: {}", run_dir.display(), file_list());
+    }
+    println!(
+        "final distance: third order {} m, first order {} m",
+        metres(outcomes[0].summary.final_distance),
+        metres(outcomes[1].summary.final_distance)
+    );
+    println!(
+        "wrote {}: {TRAJECTORY_CSV} and {SUMMARY_JSON} of law.order = {}, {TRAJECTORY_SVG} of both, {SCENARIO_TOML}",
+        dir.display(),
+        order_name(scenario.law.order)
+    );
+    Ok(())
+}
+
+/// A finished run: the core's summary, the loop's wall time and the points to plot.
+struct Outcome {
+    summary: Summary,
+    wall_seconds: f64,
+    target: (f64, f64),
+    plot_points: Vec<[f64; 3]>,
+}
+
+/// Runs `scenario` to `sim.t_end` (or divergence), writing `dir/trajectory.csv` as it goes.
+fn simulate(scenario: &Scenario, dir: &Path, bars: &Bars, label: &str) -> Result<Outcome> {
+    let mut sim = Simulation::new(scenario)?;
+    let mut csv = TrajectoryCsv::create(&dir.join(TRAJECTORY_CSV))?;
+    let mut summary = SummaryBuilder::new(sim.target());
+    let times = output_times(scenario.sim.t_end, scenario.sim.output_interval);
+    let rows = times.size_hint().0;
+    let mut progress = bars.row_progress(label, rows as u64);
+    let stride = rows.div_ceil(PLOT_POINTS).max(1);
+    let mut plot_points = Vec::with_capacity(rows / stride + 2);
+    let mut last = None;
+    let started = Instant::now();
+    for (index, t) in times.enumerate() {
+        sim.advance_to(t);
+        let row = sim.sample();
+        summary.add(&row);
+        csv.write(&row)?;
+        let point = [row.time, row.x, row.y];
+        if index % stride == 0 {
+            plot_points.push(point);
+        }
+        last = Some((index, point));
+        progress.rows_done(index as u64 + 1, row.time);
+        if sim.divergence().is_some() {
+            break;
+        }
+    }
+    csv.finish()?;
+    let wall_seconds = started.elapsed().as_secs_f64();
+    progress.finish();
+    if let Some((_, point)) = last.filter(|(index, _)| index % stride != 0) {
+        plot_points.push(point);
+    }
+    Ok(Outcome {
+        summary: summary.finish(&sim),
+        wall_seconds,
+        target: sim.target(),
+        plot_points,
+    })
+}
+
+fn write_run_files(dir: &Path, origin: &Origin, scenario: &Scenario, outcome: &Outcome) -> Result<()> {
+    let summary = RunSummary {
+        preset: &origin.name,
+        scenario: origin.file,
+        set: origin.set,
+        law_order: scenario.law.order,
+        summary: &outcome.summary,
+        wall_seconds: outcome.wall_seconds,
+    };
+    write_summary(&dir.join(SUMMARY_JSON), &summary)?;
+    write_scenario(&dir.join(SCENARIO_TOML), scenario)?;
+    let traces = [trace(scenario.law.order, outcome)];
+    let figure = Figure {
+        title: format!(
+            "{}: {}, {}",
+            origin.name,
+            law_name(scenario.law.order),
+            gains(scenario)
+        ),
+        start: (scenario.robot.x0, scenario.robot.y0),
+        target: outcome.target,
+        traces: &traces,
+    };
+    plot::write_svg(&dir.join(TRAJECTORY_SVG), &figure)
+}
+
+fn trace(order: Order, outcome: &Outcome) -> Trace {
+    Trace {
+        label: law_name(order).to_string(),
+        color: match order {
+            Order::Third => plot::THIRD_ORDER_COLOR,
+            Order::First => plot::FIRST_ORDER_COLOR,
+        },
+        points: outcome.plot_points.clone(),
+    }
+}
+
+fn print_report(name: &str, scenario: &Scenario, outcome: &Outcome) {
+    let s = &outcome.summary;
+    let mode = match scenario.control.mode {
+        ControlMode::Continuous => "continuous control".to_string(),
+        ControlMode::Sampled => format!("sampled at {} Hz", scenario.control.rate_hz),
+    };
+    let (xd, yd) = outcome.target;
+    println!(
+        "{name}: {}, {mode}, t_end = {} s",
+        law_name(scenario.law.order),
+        scenario.sim.t_end
+    );
+    match (&s.divergence, s.time_to_tolerance) {
+        (Some(d), _) => {
+            let reason = match d.reason {
+                DivergenceReason::NonFinite => "the state stopped being finite".to_string(),
+                DivergenceReason::TooFar => format!(
+                    "more than sim.divergence_distance = {} m from the target",
+                    scenario.sim.divergence_distance
+                ),
+            };
+            println!("  diverged at t = {} s ({reason})", d.time);
+        }
+        (None, Some(t)) => println!(
+            "  converged: within {CONVERGENCE_TOLERANCE} m of the target ({xd}, {yd}) from t = {t} s"
+        ),
+        (None, None) => println!(
+            "  not converged: not within {CONVERGENCE_TOLERANCE} m of the target ({xd}, {yd}) at t_end"
+        ),
+    }
+    println!(
+        "  final distance {} m at t = {} s; max |v| = {:.4} m/s",
+        metres(s.final_distance),
+        s.final_time,
+        s.max_abs_v
+    );
+    println!("  {} steps in {:.3} s", s.steps, outcome.wall_seconds);
+}
+
+fn create_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating output directory {}", dir.display()))
+}
+
+fn file_list() -> String {
+    [TRAJECTORY_CSV, SUMMARY_JSON, TRAJECTORY_SVG, SCENARIO_TOML].join(", ")
+}
+
+fn order_name(order: Order) -> &'static str {
+    match order {
+        Order::Third => "third",
+        Order::First => "first",
+    }
+}
+
+fn law_name(order: Order) -> &'static str {
+    match order {
+        Order::Third => "third-order law (C3)",
+        Order::First => "first-order law (C1)",
+    }
+}
+
+fn gains(scenario: &Scenario) -> String {
+    let l = &scenario.law;
+    format!("a = {}, c = {}, ε = {} s", l.a, l.c, l.epsilon)
+}
+
+/// A distance in metres with three significant digits, however small.
+fn metres(d: f64) -> String {
+    if d >= 0.01 {
+        format!("{d:.3}")
+    } else {
+        format!("{d:.2e}")
+    }
+}
