@@ -20,11 +20,11 @@ pub const PRESETS: &[(&str, &str)] = &[
     ),
     (
         "table2",
-        "Table 2 experiment, third order, HPF e = 1, Burger limits, sampled at 50 Hz; v(0) = 0.2199",
+        "Table 2 experiment, third order, HPF e = 1, Burger limits, sampled at 100 Hz; v(0) = 0.2199",
     ),
     (
         "table2-first-order",
-        "Table 2 experiment with the first-order law, Burger limits, sampled at 50 Hz",
+        "Table 2 experiment with the first-order law, Burger limits, sampled at 100 Hz",
     ),
     (
         "table3",
@@ -32,7 +32,7 @@ pub const PRESETS: &[(&str, &str)] = &[
     ),
     (
         "table4-light",
-        "Table 4 light seeking: flat-top light field, HPF e = 6, Burger limits, sampled at 50 Hz",
+        "Table 4 light seeking: flat-top light field, HPF e = 6, Burger limits, sampled at 100 Hz",
     ),
     ("ic-a", "Table 1 from (0.6, −1.251)"),
     ("ic-b", "Table 1 from (1.6, −2.6)"),
@@ -59,11 +59,14 @@ fn table1() -> Scenario {
     Scenario::default()
 }
 
+/// Burger's limits and a 100 Hz sampled loop: ten samples per period of the third-order law's
+/// fastest harmonic 3ω (10 Hz for Table 2). At 50 Hz the hold's half-sample lag costs that
+/// harmonic 36° of phase and the Table 2 robot wanders away instead of closing in.
 fn burger_sampled(mut s: Scenario) -> Scenario {
     s.robot.v_max = BURGER_V_MAX;
     s.robot.omega_max = BURGER_OMEGA_MAX;
     s.control.mode = ControlMode::Sampled;
-    s.control.rate_hz = 50.0;
+    s.control.rate_hz = 100.0;
     s
 }
 
@@ -88,8 +91,9 @@ fn table3() -> Scenario {
 }
 
 /// The light field is a model of ours (the paper measures it): a lamp at the paper's peak
-/// (0.8035, −2.202), ambient reading 3000 falling by 2000 at the lamp, flat-top profile of
-/// width 1 m so that the start (1.3, −1.7), 0.71 m away, lies inside the quartic region.
+/// (0.8035, −2.202), a 12-bit reading of 3000 in ambient light falling by 2000 at the lamp,
+/// flat-top profile (quartic near the lamp, as the third-order law needs) of width 0.5 m.
+/// From (1.3, −1.7), 0.71 m away, the robot reaches the lamp and circles it at ~0.13 m.
 fn table4_light() -> Scenario {
     let mut s = Scenario::default();
     s.law.a = 0.006665;
@@ -102,7 +106,7 @@ fn table4_light() -> Scenario {
     s.objective.yd = -2.202;
     s.objective.ambient = 3000.0;
     s.objective.peak = 2000.0;
-    s.objective.width = 1.0;
+    s.objective.width = 0.5;
     s.objective.profile = LightProfile::FlatTop;
     s.robot.x0 = 1.3;
     s.robot.y0 = -1.7;
