@@ -9,12 +9,24 @@
 //!   the `gaussian` profile (quadratic near the peak: the third-order law circles at about
 //!   √3·width, the first-order law converges).
 
-/// A scalar field over the plane with the derivatives the averaged models need.
+/// A scalar field over the plane, centred on its minimiser, with the derivatives the averaged
+/// models need. `J(x, y) = shape(x − xd, y − yd) + offset`.
 pub trait Field {
-    fn value(&self, x: f64, y: f64) -> f64;
+    /// J − offset at a displacement (dx, dy) from the minimiser. The integrator keeps its state
+    /// relative to the minimiser and calls this, one subtraction less per stage.
+    fn shape(&self, dx: f64, dy: f64) -> f64;
 
     /// The minimiser (xd, yd).
     fn target(&self) -> (f64, f64);
+
+    /// The constant added to J.
+    fn offset(&self) -> f64;
+
+    #[inline(always)]
+    fn value(&self, x: f64, y: f64) -> f64 {
+        let (xd, yd) = self.target();
+        self.shape(x - xd, y - yd) + self.offset()
+    }
 
     /// ∇J, by central differences unless a field knows better.
     fn gradient(&self, x: f64, y: f64) -> (f64, f64) {
@@ -49,21 +61,24 @@ pub type Quadratic = EvenPower<2>;
 
 impl<const M: i32> Field for EvenPower<M> {
     #[inline(always)]
-    fn value(&self, x: f64, y: f64) -> f64 {
-        let dx = x - self.xd;
-        let dy = y - self.yd;
+    fn shape(&self, dx: f64, dy: f64) -> f64 {
         match M {
-            2 => self.c1 * dx * dx + self.c2 * dy * dy + self.offset,
+            2 => self.c1 * dx * dx + self.c2 * dy * dy,
             4 => {
                 let (dx2, dy2) = (dx * dx, dy * dy);
-                self.c1 * dx2 * dx2 + self.c2 * dy2 * dy2 + self.offset
+                // c·dx² first: it runs beside dx² so the chain is dx, dx², product, sum.
+                (self.c1 * dx2) * dx2 + (self.c2 * dy2) * dy2
             }
-            _ => self.c1 * dx.powi(M) + self.c2 * dy.powi(M) + self.offset,
+            _ => self.c1 * dx.powi(M) + self.c2 * dy.powi(M),
         }
     }
 
     fn target(&self) -> (f64, f64) {
         (self.xd, self.yd)
+    }
+
+    fn offset(&self) -> f64 {
+        self.offset
     }
 
     fn gradient(&self, x: f64, y: f64) -> (f64, f64) {
@@ -106,19 +121,21 @@ pub struct Light {
 
 impl Field for Light {
     #[inline(always)]
-    fn value(&self, x: f64, y: f64) -> f64 {
-        let dx = x - self.xd;
-        let dy = y - self.yd;
+    fn shape(&self, dx: f64, dy: f64) -> f64 {
         let q = (dx * dx + dy * dy) / (2.0 * self.width * self.width);
-        let shape = match self.profile {
+        let exponent = match self.profile {
             LightProfile::FlatTop => q * q,
             LightProfile::Gaussian => q,
         };
-        self.offset + self.ambient - self.peak * (-shape).exp()
+        self.ambient - self.peak * (-exponent).exp()
     }
 
     fn target(&self) -> (f64, f64) {
         (self.xd, self.yd)
+    }
+
+    fn offset(&self) -> f64 {
+        self.offset
     }
 }
 
@@ -148,11 +165,17 @@ macro_rules! with_field {
 }
 
 impl Field for Objective {
+    fn shape(&self, dx: f64, dy: f64) -> f64 {
+        with_field!(self, f => f.shape(dx, dy))
+    }
     fn value(&self, x: f64, y: f64) -> f64 {
         with_field!(self, f => f.value(x, y))
     }
     fn target(&self) -> (f64, f64) {
         with_field!(self, f => f.target())
+    }
+    fn offset(&self) -> f64 {
+        with_field!(self, f => f.offset())
     }
     fn gradient(&self, x: f64, y: f64) -> (f64, f64) {
         with_field!(self, f => f.gradient(x, y))
@@ -184,11 +207,14 @@ mod tests {
     fn analytic_derivatives_agree_with_finite_differences() {
         struct Numeric(Quartic);
         impl Field for Numeric {
-            fn value(&self, x: f64, y: f64) -> f64 {
-                self.0.value(x, y)
+            fn shape(&self, dx: f64, dy: f64) -> f64 {
+                self.0.shape(dx, dy)
             }
             fn target(&self) -> (f64, f64) {
                 self.0.target()
+            }
+            fn offset(&self) -> f64 {
+                self.0.offset
             }
         }
         let (x, y, th) = (1.7, -1.1, 0.4f64);

@@ -5,7 +5,7 @@
 
 use crate::controller::Controller;
 use crate::filter::HighPass;
-use crate::integrate::{rk4_step, Phasor, StagePoint, StepPlan};
+use crate::integrate::{Phasor, StepPlan};
 use crate::law::{DitherPhase, VelocityLaw};
 use crate::measurement::{HeldNoise, MeasurementChain, TransportDelay};
 use crate::objective::{Field, Objective};
@@ -98,6 +98,8 @@ impl Guard {
 
 /// The measurement path inside the integrator: ideal (J itself) or a [`MeasurementChain`].
 trait Measure: Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static {
+    /// J passes unchanged: the integrator may then fold J's constant offset out of the chain.
+    const IDEAL: bool;
     fn measure(&mut self, t: f64, j: f64) -> f64;
     fn record(&mut self, t: f64, j: f64);
 }
@@ -106,6 +108,7 @@ trait Measure: Clone + Send + serde::Serialize + serde::de::DeserializeOwned + '
 struct Ideal;
 
 impl Measure for Ideal {
+    const IDEAL: bool = true;
     #[inline(always)]
     fn measure(&mut self, _t: f64, j: f64) -> f64 {
         j
@@ -115,6 +118,7 @@ impl Measure for Ideal {
 }
 
 impl Measure for MeasurementChain {
+    const IDEAL: bool = false;
     #[inline(always)]
     fn measure(&mut self, t: f64, j: f64) -> f64 {
         MeasurementChain::measure(self, t, j)
@@ -145,9 +149,9 @@ const ANCHOR_EVERY: u64 = 256;
 /// on how often it is sampled.
 const GRID_SNAP: f64 = 1e-6;
 
-/// The continuous loop: state (x, y, h) under RK4, the heading θ0 + Ω t and the dither
-/// advanced by rotations. Monomorphised per field, measurement path, filter and limits, so
-/// the step has no dispatch and no branch on configuration.
+/// The continuous loop: state (x − xd, y − yd, h) under RK4, the heading θ0 + Ω t and the
+/// dither advanced by rotations. Monomorphised per field, measurement path, filter and limits,
+/// so the step has no dispatch and no branch on configuration.
 #[derive(Clone)]
 struct Continuous<F: Field, M: Measure, const FILTER: bool, const LIMITED: bool> {
     field: F,
@@ -179,6 +183,7 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
     Continuous<F, M, FILTER, LIMITED>
 {
     fn new(s: &Scenario, field: F, measure: M, guard: Guard) -> Self {
+        let guard = Guard { xd: 0.0, yd: 0.0, ..guard };
         let h = s.step();
         let law = s.velocity_law();
         let limits = s.limits();
@@ -193,7 +198,11 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
             h,
             t: 0.0,
             grid_index: 0,
-            state: Vector3::new(s.robot.x0, s.robot.y0, if FILTER { s.filter.h0 } else { 0.0 }),
+            state: Vector3::new(
+                s.robot.x0 - s.objective.xd,
+                s.robot.y0 - s.objective.yd,
+                if FILTER { s.filter.h0 } else { 0.0 },
+            ),
             dither: Phasor::new(law.dither_frequency, 0.0, 0.5 * h),
             heading: Phasor::new(turn_rate, s.robot.theta0, 0.5 * h),
             steps: 0,
@@ -203,8 +212,7 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
     }
 
     #[inline(always)]
-    fn speed(law: &VelocityLaw, limits: &Limits, j_tilde: f64, dither: &DitherPhase) -> f64 {
-        let v = law.velocity(j_tilde, dither);
+    fn speed(limits: &Limits, v: f64) -> f64 {
         if LIMITED {
             Limits::limit(v, limits.v_max, limits.v_quantum)
         } else {
@@ -212,44 +220,58 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
         }
     }
 
+    /// One stage: speed and ḣ at the centred position (x, y) and filter state h, for
+    /// `v = feedback · J̃ + dither`.
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn j_tilde(e: f64, j_measured: f64, h: f64) -> f64 {
-        if FILTER {
-            HighPass::output(e, h, j_measured)
-        } else {
-            j_measured
-        }
+    fn stage(&mut self, t: f64, x: f64, y: f64, h: f64, (feedback, dither): (f64, f64)) -> (f64, f64) {
+        let shape = self.field.shape(x, y);
+        let offset = self.field.offset();
+        let measured = if M::IDEAL { shape } else { self.measure.measure(t, shape + offset) };
+        let j_tilde = if FILTER { HighPass::output(self.e, h, measured) } else { measured };
+        let v = Self::speed(&self.limits, feedback * j_tilde + dither);
+        (v, if M::IDEAL { j_tilde + offset } else { j_tilde })
     }
 
     /// One RK4 step of length `dt` from `self.t`, given sin/cos at its start, middle and end.
+    /// Written out for this system so that each stage's chain is position → J → v → position,
+    /// every product of time-only factors computed beside it.
     #[inline(always)]
     fn step(&mut self, dt: f64, trig: [StageTrig; 3]) -> bool {
         let t = self.t;
-        let (field, law, limits, e) = (&self.field, &self.law, &self.limits, self.e);
-        let measure = &mut self.measure;
-        let mut v_start = 0.0;
-        let state = rk4_step(&self.state, dt, |point, s| {
-            let k = match point {
-                StagePoint::Start => 0,
-                StagePoint::Middle => 1,
-                StagePoint::End => 2,
-            };
-            let j = field.value(s[0], s[1]);
-            let jt = Self::j_tilde(e, measure.measure(t + point.offset(dt), j), s[2]);
-            let v = Self::speed(law, limits, jt, &trig[k].dither);
-            if k == 0 {
-                v_start = v;
-            }
-            Vector3::new(v * trig[k].cos_theta, v * trig[k].sin_theta, jt)
+        let offset = self.field.offset();
+        let law = self.law;
+        let coefficients = trig.map(|p| {
+            let feedback = law.feedback_coefficient(&p.dither);
+            let dither = law.dither_term(&p.dither);
+            // With the ideal path J's offset enters v as feedback·offset: fold it in here.
+            (feedback, if M::IDEAL { dither + feedback * offset } else { dither })
         });
-        self.max_abs_v = self.max_abs_v.max(v_start.abs());
+        let (half, third, sixth) = (0.5 * dt, dt / 3.0, dt / 6.0);
+        let [start, middle, end] = trig;
+        let (x0, y0, h0) = (self.state[0], self.state[1], self.state[2]);
+        let (v1, k1) = self.stage(t, x0, y0, h0, coefficients[0]);
+        let (x1, y1) = (x0 + v1 * (start.cos_theta * half), y0 + v1 * (start.sin_theta * half));
+        let (v2, k2) = self.stage(t + half, x1, y1, h0 + k1 * half, coefficients[1]);
+        let (x2, y2) = (x0 + v2 * (middle.cos_theta * half), y0 + v2 * (middle.sin_theta * half));
+        let (v3, k3) = self.stage(t + half, x2, y2, h0 + k2 * half, coefficients[1]);
+        let (x3, y3) = (x0 + v3 * (middle.cos_theta * dt), y0 + v3 * (middle.sin_theta * dt));
+        let (v4, k4) = self.stage(t + dt, x3, y3, h0 + k3 * dt, coefficients[2]);
+        let x = x0 + v1 * (start.cos_theta * sixth) + (v2 + v3) * (middle.cos_theta * third)
+            + v4 * (end.cos_theta * sixth);
+        let y = y0 + v1 * (start.sin_theta * sixth) + (v2 + v3) * (middle.sin_theta * third)
+            + v4 * (end.sin_theta * sixth);
+        let h = if FILTER { h0 + (k1 + 2.0 * (k2 + k3) + k4) * sixth } else { h0 };
+        self.max_abs_v = self.max_abs_v.max(v1.abs());
         let t_next = t + dt;
-        if let Some(reason) = self.guard.check(state[0], state[1], state[2]) {
+        if let Some(reason) = self.guard.check(x, y, h) {
             self.divergence = Some(Divergence { time: t_next, reason });
             return false;
         }
-        self.state = state;
-        self.measure.record(t_next, self.field.value(state[0], state[1]));
+        self.state = Vector3::new(x, y, h);
+        if !M::IDEAL {
+            self.measure.record(t_next, self.field.shape(x, y) + offset);
+        }
         self.steps += 1;
         true
     }
@@ -351,22 +373,19 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
 
     fn sample(&mut self) -> Sample {
         let s = self.state;
-        let j = self.field.value(s[0], s[1]);
+        let (xd, yd) = self.field.target();
+        let j = self.field.shape(s[0], s[1]) + self.field.offset();
         let j_measured = self.measure.measure(self.t, j);
-        let trig = self.trig_at(self.t);
+        let j_tilde = if FILTER { HighPass::output(self.e, s[2], j_measured) } else { j_measured };
+        let dither = self.trig_at(self.t).dither;
         Sample {
             time: self.t,
-            x: s[0],
-            y: s[1],
+            x: s[0] + xd,
+            y: s[1] + yd,
             theta: self.heading.phase0 + self.heading.frequency * self.t,
             j,
             j_measured,
-            v: Self::speed(
-                &self.law,
-                &self.limits,
-                Self::j_tilde(self.e, j_measured, s[2]),
-                &trig.dither,
-            ),
+            v: Self::speed(&self.limits, self.law.velocity(j_tilde, &dither)),
             h: s[2],
         }
     }
