@@ -183,7 +183,11 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
     Continuous<F, M, FILTER, LIMITED>
 {
     fn new(s: &Scenario, field: F, measure: M, guard: Guard) -> Self {
-        let guard = Guard { xd: 0.0, yd: 0.0, ..guard };
+        let guard = Guard {
+            xd: 0.0,
+            yd: 0.0,
+            ..guard
+        };
         let h = s.step();
         let law = s.velocity_law();
         let limits = s.limits();
@@ -227,8 +231,16 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
     fn stage(&mut self, t: f64, x: f64, y: f64, h: f64, (feedback, dither): (f64, f64)) -> (f64, f64) {
         let shape = self.field.shape(x, y);
         let offset = self.field.offset();
-        let measured = if M::IDEAL { shape } else { self.measure.measure(t, shape + offset) };
-        let j_tilde = if FILTER { HighPass::output(self.e, h, measured) } else { measured };
+        let measured = if M::IDEAL {
+            shape
+        } else {
+            self.measure.measure(t, shape + offset)
+        };
+        let j_tilde = if FILTER {
+            HighPass::output(self.e, h, measured)
+        } else {
+            measured
+        };
         let v = Self::speed(&self.limits, feedback * j_tilde + dither);
         (v, if M::IDEAL { j_tilde + offset } else { j_tilde })
     }
@@ -245,23 +257,47 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
             let feedback = law.feedback_coefficient(&p.dither);
             let dither = law.dither_term(&p.dither);
             // With the ideal path J's offset enters v as feedback·offset: fold it in here.
-            (feedback, if M::IDEAL { dither + feedback * offset } else { dither })
+            (
+                feedback,
+                if M::IDEAL {
+                    dither + feedback * offset
+                } else {
+                    dither
+                },
+            )
         });
         let (half, third, sixth) = (0.5 * dt, dt / 3.0, dt / 6.0);
         let [start, middle, end] = trig;
         let (x0, y0, h0) = (self.state[0], self.state[1], self.state[2]);
         let (v1, k1) = self.stage(t, x0, y0, h0, coefficients[0]);
-        let (x1, y1) = (x0 + v1 * (start.cos_theta * half), y0 + v1 * (start.sin_theta * half));
+        let (x1, y1) = (
+            x0 + v1 * (start.cos_theta * half),
+            y0 + v1 * (start.sin_theta * half),
+        );
         let (v2, k2) = self.stage(t + half, x1, y1, h0 + k1 * half, coefficients[1]);
-        let (x2, y2) = (x0 + v2 * (middle.cos_theta * half), y0 + v2 * (middle.sin_theta * half));
+        let (x2, y2) = (
+            x0 + v2 * (middle.cos_theta * half),
+            y0 + v2 * (middle.sin_theta * half),
+        );
         let (v3, k3) = self.stage(t + half, x2, y2, h0 + k2 * half, coefficients[1]);
-        let (x3, y3) = (x0 + v3 * (middle.cos_theta * dt), y0 + v3 * (middle.sin_theta * dt));
+        let (x3, y3) = (
+            x0 + v3 * (middle.cos_theta * dt),
+            y0 + v3 * (middle.sin_theta * dt),
+        );
         let (v4, k4) = self.stage(t + dt, x3, y3, h0 + k3 * dt, coefficients[2]);
-        let x = x0 + v1 * (start.cos_theta * sixth) + (v2 + v3) * (middle.cos_theta * third)
+        let x = x0
+            + v1 * (start.cos_theta * sixth)
+            + (v2 + v3) * (middle.cos_theta * third)
             + v4 * (end.cos_theta * sixth);
-        let y = y0 + v1 * (start.sin_theta * sixth) + (v2 + v3) * (middle.sin_theta * third)
+        let y = y0
+            + v1 * (start.sin_theta * sixth)
+            + (v2 + v3) * (middle.sin_theta * third)
             + v4 * (end.sin_theta * sixth);
-        let h = if FILTER { h0 + (k1 + 2.0 * (k2 + k3) + k4) * sixth } else { h0 };
+        let h = if FILTER {
+            h0 + (k1 + 2.0 * (k2 + k3) + k4) * sixth
+        } else {
+            h0
+        };
         self.max_abs_v = self.max_abs_v.max(v1.abs());
         let t_next = t + dt;
         if let Some(reason) = self.guard.check(x, y, h) {
@@ -376,7 +412,11 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
         let (xd, yd) = self.field.target();
         let j = self.field.shape(s[0], s[1]) + self.field.offset();
         let j_measured = self.measure.measure(self.t, j);
-        let j_tilde = if FILTER { HighPass::output(self.e, s[2], j_measured) } else { j_measured };
+        let j_tilde = if FILTER {
+            HighPass::output(self.e, s[2], j_measured)
+        } else {
+            j_measured
+        };
         let dither = self.trig_at(self.t).dither;
         Sample {
             time: self.t,
