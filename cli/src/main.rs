@@ -1,7 +1,7 @@
 //! `esc`: run the paper's extremum-seeking scenarios and write their trajectories.
 
 use clap::{Parser, Subcommand};
-use std::io;
+use std::io::{self, Write};
 use std::process::ExitCode;
 
 mod output;
@@ -45,7 +45,8 @@ fn main() -> ExitCode {
         // `esc scenario table1 | head` is not a failure.
         Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("esc: error: {e:#}");
+            // Nothing is left to tell if stderr itself is closed.
+            let _ = writeln!(io::stderr(), "esc: error: {e:#}");
             ExitCode::FAILURE
         }
     }

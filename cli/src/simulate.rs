@@ -11,6 +11,7 @@ use esc_core::law::Order;
 use esc_core::scenario::ControlMode;
 use esc_core::simulate::{output_times, DivergenceReason, SummaryBuilder, CONVERGENCE_TOLERANCE};
 use esc_core::{preset, Scenario, Simulation, Summary};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -75,9 +76,10 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         create_dir(&dir)?;
         let outcome = simulate(&scenario, &dir, &bars, &origin.name)?;
         write_run_files(&dir, &origin, &scenario, &outcome)?;
-        print_report(&origin.name, &scenario, &outcome);
-        println!("  wrote {}: {}", dir.display(), file_list());
-        Ok(())
+        let mut report = Report::default();
+        report_run(&mut report, &origin.name, &scenario, &outcome);
+        report.line(format_args!("  wrote {}: {}", dir.display(), file_list()));
+        report.print()
     }
 }
 
@@ -161,21 +163,22 @@ fn compare(origin: &Origin, scenario: &Scenario, dir: &Path, bars: &Bars) -> Res
     };
     plot::write_svg(&dir.join(TRAJECTORY_SVG), &figure)?;
 
+    let mut report = Report::default();
     for ((_, run_scenario, run_dir), outcome) in runs.iter().zip(&outcomes) {
-        print_report(&origin.name, run_scenario, outcome);
-        println!("  wrote {}: {}", run_dir.display(), file_list());
+        report_run(&mut report, &origin.name, run_scenario, outcome);
+        report.line(format_args!("  wrote {}: {}", run_dir.display(), file_list()));
     }
-    println!(
+    report.line(format_args!(
         "final distance: third order {} m, first order {} m",
         metres(outcomes[0].summary.final_distance),
         metres(outcomes[1].summary.final_distance)
-    );
-    println!(
+    ));
+    report.line(format_args!(
         "wrote {}: {TRAJECTORY_CSV} and {SUMMARY_JSON} of law.order = {}, {TRAJECTORY_SVG} of both, {SCENARIO_TOML}",
         dir.display(),
         order_name(scenario.law.order)
-    );
-    Ok(())
+    ));
+    report.print()
 }
 
 /// A finished run: the core's summary, the loop's wall time and the points to plot.
@@ -264,18 +267,18 @@ fn trace(order: Order, outcome: &Outcome) -> Trace {
     }
 }
 
-fn print_report(name: &str, scenario: &Scenario, outcome: &Outcome) {
+fn report_run(report: &mut Report, name: &str, scenario: &Scenario, outcome: &Outcome) {
     let s = &outcome.summary;
     let mode = match scenario.control.mode {
         ControlMode::Continuous => "continuous control".to_string(),
         ControlMode::Sampled => format!("sampled at {} Hz", scenario.control.rate_hz),
     };
     let (xd, yd) = outcome.target;
-    println!(
+    report.line(format_args!(
         "{name}: {}, {mode}, t_end = {} s",
         law_name(scenario.law.order),
         scenario.sim.t_end
-    );
+    ));
     match (&s.divergence, s.time_to_tolerance) {
         (Some(d), _) => {
             let reason = match d.reason {
@@ -285,22 +288,43 @@ fn print_report(name: &str, scenario: &Scenario, outcome: &Outcome) {
                     scenario.sim.divergence_distance
                 ),
             };
-            println!("  diverged at t = {} s ({reason})", d.time);
+            report.line(format_args!("  diverged at t = {} s ({reason})", d.time));
         }
-        (None, Some(t)) => println!(
+        (None, Some(t)) => report.line(format_args!(
             "  converged: within {CONVERGENCE_TOLERANCE} m of the target ({xd}, {yd}) from t = {t} s"
-        ),
-        (None, None) => println!(
+        )),
+        (None, None) => report.line(format_args!(
             "  not converged: not within {CONVERGENCE_TOLERANCE} m of the target ({xd}, {yd}) at t_end"
-        ),
+        )),
     }
-    println!(
+    report.line(format_args!(
         "  final distance {} m at t = {} s; max |v| = {:.4} m/s",
         metres(s.final_distance),
         s.final_time,
         s.max_abs_v
-    );
-    println!("  {} steps in {:.3} s", s.steps, outcome.wall_seconds);
+    ));
+    report.line(format_args!(
+        "  {} steps in {:.3} s",
+        s.steps, outcome.wall_seconds
+    ));
+}
+
+/// The human summary, written to stdout at once: a closed pipe is then an error, not a panic.
+#[derive(Default)]
+struct Report(String);
+
+impl Report {
+    fn line(&mut self, line: std::fmt::Arguments) {
+        self.0.push_str(&line.to_string());
+        self.0.push('\n');
+    }
+
+    fn print(&self) -> Result<()> {
+        let mut out = std::io::stdout().lock();
+        out.write_all(self.0.as_bytes())?;
+        out.flush()?;
+        Ok(())
+    }
 }
 
 fn create_dir(dir: &Path) -> Result<()> {
