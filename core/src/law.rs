@@ -5,6 +5,11 @@
 //!
 //! * third order (C3): `v = 2 ω^(3/4) (3 c J̃ sin(3ωt) + a cos(ωt))`
 //! * first order (C1): `v = sqrt(2ω) (c J̃ cos(ωt) + a sin(ωt))`, i.e. `2 sqrt(κπ/ε) (…)`.
+//!
+//! A measurement that arrives τ late carries the response to the dither of τ ago, shifted by
+//! `2πτ/ε` of phase (half a period reverses the drift). Delay compensation τc evaluates the
+//! feedback harmonic at `t − τc` (`sin 3ω(t − τc)`, `cos ω(t − τc)`), which restores the
+//! phase for τc = τ whatever τ/ε is.
 
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -34,6 +39,7 @@ impl Order {
 pub struct DitherPhase {
     pub cos1: f64,
     pub sin1: f64,
+    pub cos3: f64,
     pub sin3: f64,
 }
 
@@ -44,12 +50,14 @@ impl DitherPhase {
         Self::from_unit(cos1, sin1)
     }
 
-    /// The phase from `cos ωt` and `sin ωt`; `sin 3ωt = 3 sin ωt − 4 sin³ ωt`.
+    /// The phase from `cos ωt` and `sin ωt`: `sin 3ωt = 3 sin ωt − 4 sin³ ωt`,
+    /// `cos 3ωt = 4 cos³ ωt − 3 cos ωt`.
     #[inline(always)]
     pub fn from_unit(cos1: f64, sin1: f64) -> Self {
         Self {
             cos1,
             sin1,
+            cos3: cos1 * (4.0 * cos1 * cos1 - 3.0),
             sin3: sin1 * (3.0 - 4.0 * sin1 * sin1),
         }
     }
@@ -68,6 +76,11 @@ pub struct VelocityLaw {
     pub c: f64,
     /// Gain `a` of `g2 = a`.
     pub a: f64,
+    /// Delay compensation τc, s: the feedback harmonic is evaluated at `t − τc`.
+    pub delay_compensation: f64,
+    /// cos and sin of the feedback harmonic's phase shift `k ω τc` (k = 3 or 1).
+    compensation_cos: f64,
+    compensation_sin: f64,
 }
 
 impl VelocityLaw {
@@ -84,15 +97,29 @@ impl VelocityLaw {
             amplitude,
             c,
             a,
+            delay_compensation: 0.0,
+            compensation_cos: 1.0,
+            compensation_sin: 0.0,
         }
+    }
+
+    /// The law with its feedback harmonic evaluated τc earlier (see the module notes).
+    pub fn with_delay_compensation(mut self, tau_c: f64) -> Self {
+        let shift = f64::from(self.order.highest_harmonic()) * self.dither_frequency * tau_c;
+        self.delay_compensation = tau_c;
+        (self.compensation_sin, self.compensation_cos) =
+            if tau_c == 0.0 { (0.0, 1.0) } else { shift.sin_cos() };
+        self
     }
 
     /// The coefficient of J̃ at this phase.
     #[inline(always)]
     pub fn feedback_coefficient(&self, phase: &DitherPhase) -> f64 {
+        let (cs, sn) = (self.compensation_cos, self.compensation_sin);
         match self.order {
-            Order::Third => 3.0 * self.c * self.amplitude * phase.sin3,
-            Order::First => self.c * self.amplitude * phase.cos1,
+            // sin 3ω(t − τc) and cos ω(t − τc).
+            Order::Third => 3.0 * self.c * self.amplitude * (phase.sin3 * cs - phase.cos3 * sn),
+            Order::First => self.c * self.amplitude * (phase.cos1 * cs + phase.sin1 * sn),
         }
     }
 
@@ -157,6 +184,23 @@ mod tests {
             let t = 0.013 * f64::from(k);
             let p = DitherPhase::at(7.0, t);
             assert!((p.sin3 - (21.0 * t).sin()).abs() < 1e-12);
+            assert!((p.cos3 - (21.0 * t).cos()).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn compensation_shifts_only_the_feedback_harmonic() {
+        let (eps, tau, t, j) = (0.001, 0.00037, 0.0123, 0.7);
+        let w = 2.0 * PI / eps;
+        for order in [Order::Third, Order::First] {
+            let law = VelocityLaw::new(order, 0.5, 0.5, eps, 1).with_delay_compensation(tau);
+            let expected = match order {
+                Order::Third => {
+                    law.amplitude * (3.0 * 0.5 * j * (3.0 * w * (t - tau)).sin() + 0.5 * (w * t).cos())
+                }
+                Order::First => law.amplitude * (0.5 * j * (w * (t - tau)).cos() + 0.5 * (w * t).sin()),
+            };
+            assert!((law.velocity_at(t, j) - expected).abs() < 1e-9);
         }
     }
 

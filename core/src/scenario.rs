@@ -52,6 +52,8 @@ pub struct LawSection {
     pub omega: f64,
     /// Integer frequency multiplier κ.
     pub kappa: u32,
+    /// Delay compensation τc, s: the feedback harmonic is evaluated at t − τc (0: none).
+    pub delay_compensation: f64,
 }
 
 impl Default for LawSection {
@@ -63,6 +65,7 @@ impl Default for LawSection {
             epsilon: 0.001,
             omega: 1.4,
             kappa: 1,
+            delay_compensation: 0.0,
         }
     }
 }
@@ -133,7 +136,7 @@ impl Default for ObjectiveSection {
             offset: 0.0,
             ambient: 3000.0,
             peak: 2000.0,
-            width: 1.0,
+            width: 0.5,
             profile: LightProfile::FlatTop,
         }
     }
@@ -392,6 +395,7 @@ impl Scenario {
         positive("law.c", l.c)?;
         positive("law.epsilon", l.epsilon)?;
         finite("law.omega", l.omega)?;
+        non_negative("law.delay_compensation", l.delay_compensation)?;
         if l.kappa == 0 {
             return Err(invalid("law.kappa", 0, "must be an integer ≥ 1"));
         }
@@ -466,7 +470,7 @@ impl Scenario {
 
     pub fn velocity_law(&self) -> VelocityLaw {
         let l = &self.law;
-        VelocityLaw::new(l.order, l.a, l.c, l.epsilon, l.kappa)
+        VelocityLaw::new(l.order, l.a, l.c, l.epsilon, l.kappa).with_delay_compensation(l.delay_compensation)
     }
 
     pub fn objective(&self) -> Objective {
