@@ -1,0 +1,49 @@
+//! Builds the four `.fmu` files: `cargo run --release -p esc-fmu --bin esc-fmu-build`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+const USAGE: &str = "usage: esc-fmu-build [--out DIR] [--library PATH] [--descriptions DIR]
+
+Packages EscUnicycle.fmu, EscController.fmu, Unicycle.fmu and Objective.fmu.
+  --out DIR           where the .fmu files go (default: target/fmu)
+  --library PATH      the FMU library (default: libesc_fmu.so beside this program)
+  --descriptions DIR  also write <Model>.xml there (the repository's modelDescription/)";
+
+fn main() -> ExitCode {
+    let program = std::env::current_exe().unwrap_or_else(|_| PathBuf::from("esc-fmu-build"));
+    let (mut library, mut out) = esc_fmu::package::default_paths(&program);
+    let mut descriptions = None;
+    let mut args = std::env::args().skip(1);
+    while let Some(flag) = args.next() {
+        let mut value = || args.next().map(PathBuf::from);
+        match (flag.as_str(), value()) {
+            ("--out", Some(v)) => out = v,
+            ("--library", Some(v)) => library = v,
+            ("--descriptions", Some(v)) => descriptions = Some(v),
+            _ => {
+                eprintln!("{USAGE}");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    if let Some(dir) = descriptions {
+        match esc_fmu::package::write_descriptions(&dir) {
+            Ok(paths) => paths.iter().for_each(|p| println!("wrote {}", p.display())),
+            Err(e) => {
+                eprintln!("esc-fmu-build: {e}");
+                return ExitCode::FAILURE;
+            }
+        }
+    }
+    match esc_fmu::package::package_all(&library, &out) {
+        Ok(paths) => {
+            paths.iter().for_each(|p| println!("wrote {}", p.display()));
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("esc-fmu-build: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

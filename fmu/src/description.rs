@@ -1,0 +1,325 @@
+//! modelDescription.xml and documentation/index.html, generated from a model's variable table.
+
+use crate::model::{Causality, Initial, Kind, ModelInfo, Value, Variability, Variable};
+use std::fmt::Write;
+
+/// The log categories every model offers, with what they carry.
+pub const LOG_CATEGORIES: [(&str, &str); 4] = [
+    ("logEvents", "Calls that change the instance's state"),
+    (
+        "logStatusWarning",
+        "Calls that returned fmi2Warning or fmi2Discard",
+    ),
+    ("logStatusError", "Calls that returned fmi2Error, with the reason"),
+    ("logAll", "Every message"),
+];
+
+/// `(name, base units as (SI exponent name, exponent))`.
+const UNITS: &[(&str, &[(&str, i32)])] = &[
+    ("m", &[("m", 1)]),
+    ("s", &[("s", 1)]),
+    ("rad", &[("rad", 1)]),
+    ("m/s", &[("m", 1), ("s", -1)]),
+    ("rad/s", &[("s", -1), ("rad", 1)]),
+    ("Hz", &[("s", -1)]),
+];
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Shortest text that reads back as the same f64 (never INF or NaN: tables hold finite numbers).
+fn number(x: f64) -> String {
+    assert!(x.is_finite(), "modelDescription.xml cannot hold {x}");
+    format!("{x:?}")
+}
+
+fn start_text(value: Value) -> String {
+    match value {
+        Value::Real(x) => number(x),
+        Value::Integer(i) => i.to_string(),
+        Value::Boolean(b) => b.to_string(),
+    }
+}
+
+fn causality(v: &Variable) -> &'static str {
+    match v.causality {
+        Causality::Parameter => "parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Independent => "independent",
+    }
+}
+
+fn variability(v: &Variable) -> &'static str {
+    match v.variability {
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn type_name(kind: Kind) -> &'static str {
+    match kind {
+        Kind::Real { .. } => "Real",
+        Kind::Integer => "Integer",
+        Kind::Boolean => "Boolean",
+        Kind::Enumeration(_) => "Enumeration",
+    }
+}
+
+fn used_units(info: &ModelInfo) -> Vec<&'static (&'static str, &'static [(&'static str, i32)])> {
+    UNITS
+        .iter()
+        .filter(|(name, _)| info.variables.iter().any(|v| v.unit() == Some(name)))
+        .collect()
+}
+
+fn index_of(info: &ModelInfo, name: &str) -> usize {
+    1 + info
+        .variables
+        .iter()
+        .position(|v| v.name == name)
+        .unwrap_or_else(|| panic!("{}: no variable `{name}`", info.identifier))
+}
+
+/// The model's modelDescription.xml.
+pub fn model_description(info: &ModelInfo) -> String {
+    let mut x = String::new();
+    let w = &mut x;
+    writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#).unwrap();
+    writeln!(
+        w,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{d}" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        id = info.identifier,
+        guid = info.guid(),
+        d = escape(info.description),
+    )
+    .unwrap();
+    writeln!(
+        w,
+        r#"  <CoSimulation modelIdentifier="{}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>"#,
+        info.identifier
+    )
+    .unwrap();
+    let units = used_units(info);
+    if !units.is_empty() {
+        writeln!(w, "  <UnitDefinitions>").unwrap();
+        for (name, base) in units {
+            let exponents: String = base.iter().map(|(si, e)| format!(r#" {si}="{e}""#)).collect();
+            writeln!(
+                w,
+                r#"    <Unit name="{}"><BaseUnit{exponents}/></Unit>"#,
+                escape(name)
+            )
+            .unwrap();
+        }
+        writeln!(w, "  </UnitDefinitions>").unwrap();
+    }
+    let mut enums: Vec<_> = Vec::new();
+    for v in &info.variables {
+        if let Kind::Enumeration(e) = v.kind {
+            if !enums
+                .iter()
+                .any(|known: &&crate::model::EnumType| known.name == e.name)
+            {
+                enums.push(e);
+            }
+        }
+    }
+    if !enums.is_empty() {
+        writeln!(w, "  <TypeDefinitions>").unwrap();
+        for e in enums {
+            writeln!(w, r#"    <SimpleType name="{}">"#, e.name).unwrap();
+            writeln!(w, "      <Enumeration>").unwrap();
+            for (i, (item, description)) in e.items.iter().enumerate() {
+                writeln!(
+                    w,
+                    r#"        <Item name="{}" value="{}" description="{}"/>"#,
+                    escape(item),
+                    i + 1,
+                    escape(description)
+                )
+                .unwrap();
+            }
+            writeln!(w, "      </Enumeration>").unwrap();
+            writeln!(w, "    </SimpleType>").unwrap();
+        }
+        writeln!(w, "  </TypeDefinitions>").unwrap();
+    }
+    writeln!(w, "  <LogCategories>").unwrap();
+    for (name, description) in LOG_CATEGORIES {
+        writeln!(
+            w,
+            r#"    <Category name="{name}" description="{}"/>"#,
+            escape(description)
+        )
+        .unwrap();
+    }
+    writeln!(w, "  </LogCategories>").unwrap();
+    let e = info.experiment;
+    writeln!(
+        w,
+        r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
+        number(e.start),
+        number(e.stop),
+        number(e.step)
+    )
+    .unwrap();
+    writeln!(w, "  <ModelVariables>").unwrap();
+    for (i, v) in info.variables.iter().enumerate() {
+        writeln!(w, "    <!-- {} -->", i + 1).unwrap();
+        let initial = match v.initial {
+            Some(Initial::Exact) => r#" initial="exact""#,
+            Some(Initial::Calculated) => r#" initial="calculated""#,
+            None => "",
+        };
+        writeln!(
+            w,
+            r#"    <ScalarVariable name="{}" valueReference="{}" causality="{}" variability="{}"{initial} description="{}">"#,
+            escape(v.name),
+            v.value_reference,
+            causality(v),
+            variability(v),
+            escape(&v.description)
+        )
+        .unwrap();
+        let mut attributes = String::new();
+        if let Kind::Enumeration(e) = v.kind {
+            write!(attributes, r#" declaredType="{}""#, e.name).unwrap();
+        }
+        if let Some(unit) = v.unit() {
+            write!(attributes, r#" unit="{}""#, escape(unit)).unwrap();
+        }
+        if let Some(start) = v.start {
+            write!(attributes, r#" start="{}""#, start_text(start)).unwrap();
+        }
+        writeln!(w, "      <{}{attributes}/>", type_name(v.kind)).unwrap();
+        writeln!(w, "    </ScalarVariable>").unwrap();
+    }
+    writeln!(w, "  </ModelVariables>").unwrap();
+    writeln!(w, "  <ModelStructure>").unwrap();
+    let outputs: Vec<(usize, &Variable)> = info
+        .variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, v)| (i + 1, v))
+        .collect();
+    writeln!(w, "    <Outputs>").unwrap();
+    for (index, v) in &outputs {
+        let deps: Vec<String> = v
+            .depends_on
+            .iter()
+            .map(|n| index_of(info, n).to_string())
+            .collect();
+        writeln!(
+            w,
+            r#"      <Unknown index="{index}" dependencies="{}"/>"#,
+            deps.join(" ")
+        )
+        .unwrap();
+    }
+    writeln!(w, "    </Outputs>").unwrap();
+    writeln!(w, "    <InitialUnknowns>").unwrap();
+    for (index, v) in &outputs {
+        if v.initial == Some(Initial::Calculated) {
+            writeln!(w, r#"      <Unknown index="{index}"/>"#).unwrap();
+        }
+    }
+    writeln!(w, "    </InitialUnknowns>").unwrap();
+    writeln!(w, "  </ModelStructure>").unwrap();
+    writeln!(w, "</fmiModelDescription>").unwrap();
+    x
+}
+
+fn start_cell(v: &Variable) -> String {
+    match (v.kind, v.start) {
+        (Kind::Enumeration(e), Some(Value::Integer(i))) => e.item(i).unwrap_or("?").to_string(),
+        (_, Some(start)) => start_text(start),
+        (_, None) => String::new(),
+    }
+}
+
+/// The variable table as Markdown rows (for the README).
+pub fn markdown_table(info: &ModelInfo) -> String {
+    let mut out = String::from(
+        "| name | vr | type | causality | variability | unit | start | description |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for v in &info.variables {
+        writeln!(
+            out,
+            "| `{}` | {} | {} | {} | {} | {} | {} | {} |",
+            v.name,
+            v.value_reference,
+            type_name(v.kind),
+            causality(v),
+            variability(v),
+            v.unit().unwrap_or(""),
+            start_cell(v),
+            v.description.replace('|', "\\|")
+        )
+        .unwrap();
+    }
+    out
+}
+
+/// documentation/index.html: what the model is and every variable.
+pub fn documentation(info: &ModelInfo) -> String {
+    let mut rows = String::new();
+    for v in &info.variables {
+        writeln!(
+            rows,
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            escape(v.name),
+            v.value_reference,
+            type_name(v.kind),
+            causality(v),
+            variability(v),
+            escape(v.unit().unwrap_or("")),
+            escape(&start_cell(v)),
+            escape(&v.description)
+        )
+        .unwrap();
+    }
+    let mut enums = String::new();
+    for v in &info.variables {
+        if let Kind::Enumeration(e) = v.kind {
+            let items: Vec<String> = e
+                .items
+                .iter()
+                .enumerate()
+                .map(|(i, (n, d))| format!("{} = <code>{}</code> ({})", i + 1, escape(n), escape(d)))
+                .collect();
+            writeln!(
+                enums,
+                "<li><code>{}</code>: {}</li>",
+                escape(v.name),
+                items.join("; ")
+            )
+            .unwrap();
+        }
+    }
+    let e = info.experiment;
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\"><title>{id}</title>\n\
+<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}td,th{{border:1px solid #ccc;padding:2px 6px}}table{{border-collapse:collapse}}</style></head>\n\
+<body>\n<h1>{id}</h1>\n<p>{description}</p>\n{documentation}\n\
+<p>FMI 2.0 co-simulation, GUID <code>{guid}</code>. Default experiment: {start} s to {stop} s, communication step {step} s. \
+Variable communication steps, FMU state get/set and serialisation, and any number of instances per process are supported. \
+Log categories: logEvents, logStatusWarning, logStatusError, logAll.</p>\n\
+<h2>Variables</h2>\n<table>\n<tr><th>name</th><th>value reference</th><th>type</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n\
+<h2>Enumerations</h2>\n<ul>\n{enums}</ul>\n</body>\n</html>\n",
+        id = info.identifier,
+        description = escape(info.description),
+        documentation = info.documentation,
+        guid = info.guid(),
+        start = number(e.start),
+        stop = number(e.stop),
+        step = number(e.step),
+    )
+}

@@ -1,0 +1,14 @@
+//! # esc-fmu: FMI 2.0 co-simulation FMUs of the ESC source-seeking loop
+//!
+//! * [`fmi2`]: the C ABI, state machine, argument checks, logging and panic guard, shared by
+//!   every model. One library serves the four FMUs; `fmi2Instantiate` picks the model by GUID.
+//! * [`models`]: one adapter per FMU over `esc-core` (`EscUnicycle`, `EscController`,
+//!   `Unicycle`, `Objective`), each with its variable table.
+//! * [`description`]: modelDescription.xml and documentation/index.html from a table.
+//! * [`package`]: the `.fmu` archives.
+
+pub mod description;
+pub mod fmi2;
+pub mod model;
+pub mod models;
+pub mod package;

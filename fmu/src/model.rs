@@ -1,0 +1,326 @@
+//! What a model adapter provides: its variable table, its default experiment, and a running
+//! model built from the table's current values. The FMI layer ([`crate::fmi2`]) owns everything
+//! else (state machine, argument checks, logging).
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+    Independent,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Calculated,
+}
+
+/// An FMI enumeration type: its name and items `(name, description)`, numbered from 1.
+#[derive(Debug, PartialEq, Eq)]
+pub struct EnumType {
+    pub name: &'static str,
+    pub items: &'static [(&'static str, &'static str)],
+}
+
+impl EnumType {
+    pub fn value_of(&self, item: &str) -> Option<i32> {
+        self.items
+            .iter()
+            .position(|(n, _)| *n == item)
+            .map(|i| i as i32 + 1)
+    }
+
+    pub fn item(&self, value: i32) -> Option<&'static str> {
+        usize::try_from(value - 1)
+            .ok()
+            .and_then(|i| self.items.get(i))
+            .map(|(n, _)| *n)
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Real { unit: Option<&'static str> },
+    Integer,
+    Boolean,
+    Enumeration(&'static EnumType),
+}
+
+/// The base types whose value references must be unique (an enumeration is an integer).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum BaseType {
+    Real,
+    Integer,
+    Boolean,
+}
+
+impl Kind {
+    pub fn base(&self) -> BaseType {
+        match self {
+            Kind::Real { .. } => BaseType::Real,
+            Kind::Integer | Kind::Enumeration(_) => BaseType::Integer,
+            Kind::Boolean => BaseType::Boolean,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+impl Value {
+    fn zero(kind: Kind) -> Value {
+        match kind.base() {
+            BaseType::Real => Value::Real(0.0),
+            BaseType::Integer => Value::Integer(0),
+            BaseType::Boolean => Value::Boolean(false),
+        }
+    }
+}
+
+/// One row of a model's variable table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variable {
+    pub name: &'static str,
+    pub value_reference: u32,
+    pub kind: Kind,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub initial: Option<Initial>,
+    pub description: String,
+    pub start: Option<Value>,
+    /// For outputs: the inputs it depends on at the same instant (direct feedthrough).
+    pub depends_on: &'static [&'static str],
+}
+
+impl Variable {
+    pub fn independent_time() -> Variable {
+        Variable {
+            name: "time",
+            value_reference: 0,
+            kind: Kind::Real { unit: Some("s") },
+            causality: Causality::Independent,
+            variability: Variability::Continuous,
+            initial: None,
+            description: "Simulation time".into(),
+            start: None,
+            depends_on: &[],
+        }
+    }
+
+    pub fn parameter(name: &'static str, vr: u32, kind: Kind, start: Value, description: &str) -> Variable {
+        Variable {
+            name,
+            value_reference: vr,
+            kind,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Exact),
+            description: description.into(),
+            start: Some(start),
+            depends_on: &[],
+        }
+    }
+
+    pub fn tunable(mut self) -> Variable {
+        self.variability = Variability::Tunable;
+        self
+    }
+
+    pub fn input(
+        name: &'static str,
+        vr: u32,
+        unit: Option<&'static str>,
+        start: f64,
+        description: &str,
+    ) -> Variable {
+        Variable {
+            name,
+            value_reference: vr,
+            kind: Kind::Real { unit },
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            initial: None,
+            description: description.into(),
+            start: Some(Value::Real(start)),
+            depends_on: &[],
+        }
+    }
+
+    pub fn output(name: &'static str, vr: u32, unit: Option<&'static str>, description: &str) -> Variable {
+        Variable {
+            name,
+            value_reference: vr,
+            kind: Kind::Real { unit },
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            description: description.into(),
+            start: None,
+            depends_on: &[],
+        }
+    }
+
+    pub fn discrete(mut self) -> Variable {
+        self.variability = Variability::Discrete;
+        self
+    }
+
+    pub fn depending_on(mut self, inputs: &'static [&'static str]) -> Variable {
+        self.depends_on = inputs;
+        self
+    }
+
+    pub fn unit(&self) -> Option<&'static str> {
+        match self.kind {
+            Kind::Real { unit } => unit,
+            _ => None,
+        }
+    }
+
+    /// Parameters and inputs hold a value the importer sets; outputs a value the model computes.
+    pub fn settable(&self) -> bool {
+        matches!(self.causality, Causality::Parameter | Causality::Input)
+    }
+}
+
+/// The start values of a table, in table order.
+pub fn start_values(variables: &[Variable]) -> Vec<Value> {
+    variables
+        .iter()
+        .map(|v| v.start.unwrap_or(Value::zero(v.kind)))
+        .collect()
+}
+
+/// One instance's values (parameters, inputs and the last computed outputs), in table order.
+pub struct Values<'a> {
+    pub variables: &'a [Variable],
+    pub data: &'a mut [Value],
+}
+
+impl Values<'_> {
+    pub fn index(&self, name: &str) -> usize {
+        self.variables
+            .iter()
+            .position(|v| v.name == name)
+            .unwrap_or_else(|| panic!("the variable table has no `{name}`"))
+    }
+
+    pub fn real(&self, name: &str) -> f64 {
+        match self.data[self.index(name)] {
+            Value::Real(x) => x,
+            other => panic!("`{name}` is not a Real: {other:?}"),
+        }
+    }
+
+    pub fn integer(&self, name: &str) -> i32 {
+        match self.data[self.index(name)] {
+            Value::Integer(x) => x,
+            other => panic!("`{name}` is not an Integer: {other:?}"),
+        }
+    }
+
+    pub fn boolean(&self, name: &str) -> bool {
+        match self.data[self.index(name)] {
+            Value::Boolean(x) => x,
+            other => panic!("`{name}` is not a Boolean: {other:?}"),
+        }
+    }
+
+    pub fn set_real(&mut self, name: &str, x: f64) {
+        let i = self.index(name);
+        self.data[i] = Value::Real(x);
+    }
+}
+
+/// How a step ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepEnd {
+    Completed,
+    /// The model stopped at `time` (model time) and cannot go on: `reason` says why.
+    Stopped {
+        time: f64,
+        reason: String,
+    },
+}
+
+/// A model running from the values it was built with. Times are model times: seconds since
+/// the experiment's start time.
+pub trait Running: Send {
+    /// Advances from `from` to `to` with the inputs in `values` held over the interval.
+    fn step(&mut self, values: &Values, from: f64, to: f64) -> Result<StepEnd, String>;
+    /// Writes every output for time `now` into `values`.
+    fn outputs(&mut self, values: &mut Values, now: f64);
+    /// Takes over changed tunable parameters; an error leaves the model as it was.
+    fn tune(&mut self, values: &Values) -> Result<(), String>;
+    /// The dynamic state as bytes, for a model built from the same values.
+    fn save(&self) -> Vec<u8>;
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), String>;
+    fn boxed_clone(&self) -> Box<dyn Running>;
+}
+
+pub type Build = fn(&Values) -> Result<Box<dyn Running>, String>;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DefaultExperiment {
+    pub start: f64,
+    pub stop: f64,
+    pub step: f64,
+}
+
+/// One FMU: its identity, its variable table and how to build it.
+pub struct ModelInfo {
+    pub identifier: &'static str,
+    pub description: &'static str,
+    /// HTML paragraphs for documentation/index.html.
+    pub documentation: &'static str,
+    pub variables: Vec<Variable>,
+    pub experiment: DefaultExperiment,
+    pub build: Build,
+}
+
+impl ModelInfo {
+    /// Stable across builds: a hash of the identifier and of every field of the table.
+    pub fn guid(&self) -> String {
+        let mut text = format!("{}|{}|{:?}", self.identifier, self.description, self.experiment);
+        for v in &self.variables {
+            text.push_str(&format!("|{v:?}"));
+        }
+        let a = fnv1a(0xcbf2_9ce4_8422_2325, text.as_bytes());
+        let b = fnv1a(0x6c62_272e_07bb_0142, text.as_bytes());
+        format!(
+            "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+            a >> 32,
+            (a >> 16) & 0xffff,
+            a & 0xffff,
+            b >> 48,
+            b & 0xffff_ffff_ffff
+        )
+    }
+
+    pub fn variable(&self, base: BaseType, vr: u32) -> Option<usize> {
+        self.variables
+            .iter()
+            .position(|v| v.kind.base() == base && v.value_reference == vr)
+    }
+}
+
+fn fnv1a(seed: u64, bytes: &[u8]) -> u64 {
+    bytes
+        .iter()
+        .fold(seed, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3))
+}

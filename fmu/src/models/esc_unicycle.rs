@@ -1,0 +1,346 @@
+//! `EscUnicycle`: the whole closed loop of a scenario. With the scenario's own objective it is
+//! [`Simulation`], stepped to each communication point exactly as `esc simulate` steps to each
+//! output row. With `use_external_objective` the importer's `J_external`, held over the
+//! communication step, is the measurement: the controller samples it every control period
+//! (`1/control.rate_hz` sampled, the internal step continuous) and the robot moves by exact arcs.
+
+use super::scenario_parameters::{gains, parameter, scenario};
+use crate::model::{DefaultExperiment, Kind, ModelInfo, Running, StepEnd, Value, Values, Variable};
+use esc_core::objective::Field;
+use esc_core::scenario::ControlMode;
+use esc_core::unicycle::{Command, Limits, Pose};
+use esc_core::{Controller, Scenario, Simulation};
+
+const SCENARIO_KEYS: &[&str] = &[
+    "law.order",
+    "law.a",
+    "law.c",
+    "law.epsilon",
+    "law.omega",
+    "law.kappa",
+    "law.delay_compensation",
+    "filter.enabled",
+    "filter.e",
+    "filter.h0",
+    "objective.kind",
+    "objective.c1",
+    "objective.c2",
+    "objective.xd",
+    "objective.yd",
+    "objective.power",
+    "objective.offset",
+    "objective.ambient",
+    "objective.peak",
+    "objective.width",
+    "objective.profile",
+    "measurement.noise_variance",
+    "measurement.noise_sample_time",
+    "measurement.seed",
+    "measurement.delay",
+    "measurement.quantum",
+    "robot.x0",
+    "robot.y0",
+    "robot.theta0",
+    "robot.v_max",
+    "robot.omega_max",
+    "robot.v_quantum",
+    "robot.omega_quantum",
+    "control.mode",
+    "control.rate_hz",
+    "sim.step",
+    "sim.divergence_distance",
+];
+
+pub fn info() -> ModelInfo {
+    let table1 = Scenario::default();
+    let mut variables = vec![Variable::independent_time()];
+    variables.extend(
+        SCENARIO_KEYS
+            .iter()
+            .zip(1..)
+            .map(|(key, vr)| parameter(&table1, key, vr)),
+    );
+    let next = variables.len() as u32;
+    variables.extend([
+        Variable::parameter(
+            "use_external_objective",
+            next,
+            Kind::Boolean,
+            Value::Boolean(false),
+            "Take the measurement from the input J_external instead of the objective parameters",
+        ),
+        Variable::input(
+            "J_external",
+            next + 1,
+            None,
+            0.0,
+            "Measured objective supplied by the importer (used when use_external_objective)",
+        ),
+        Variable::output("x", next + 2, Some("m"), "Robot x"),
+        Variable::output("y", next + 3, Some("m"), "Robot y"),
+        Variable::output("theta", next + 4, Some("rad"), "Robot heading"),
+        Variable::output("v", next + 5, Some("m/s"), "Speed applied to the robot"),
+        Variable::output("omega", next + 6, Some("rad/s"), "Turn rate applied to the robot"),
+        Variable::output(
+            "J",
+            next + 7,
+            None,
+            "Objective at (x, y) (J_external with an external objective)",
+        ),
+        Variable::output(
+            "J_measured",
+            next + 8,
+            None,
+            "What the controller sees: delayed, noisy, quantised J",
+        ),
+        Variable::output("h", next + 9, None, "State of the high-pass filter"),
+        Variable::output(
+            "distance",
+            next + 10,
+            Some("m"),
+            "Distance to the target (objective.xd, objective.yd)",
+        ),
+    ]);
+    ModelInfo {
+        identifier: "EscUnicycle",
+        description: "Extremum-seeking source seeking by a unicycle: the closed loop of a scenario",
+        documentation: "<p>The whole closed loop of an <code>esc</code> scenario: objective, measurement, \
+            optional high-pass filter, velocity law, robot limits and control mode. Parameters carry the \
+            scenario's key names; the defaults are the paper's Table 1, and simulating it with a \
+            communication step of 0.01 s reproduces <code>esc simulate --preset table1</code> row by row.</p>\
+            <p>With <code>use_external_objective</code> the input <code>J_external</code> (held over the \
+            communication step) is the measurement; the controller samples it every control period.</p>\
+            <p>A run that leaves the finite numbers or <code>sim.divergence_distance</code> ends its step \
+            with fmi2Discard; <code>fmi2LastSuccessfulTime</code> tells where.</p>",
+        variables,
+        experiment: DefaultExperiment {
+            start: 0.0,
+            stop: table1.sim.t_end,
+            step: table1.sim.output_interval,
+        },
+        build,
+    }
+}
+
+fn build(values: &Values) -> Result<Box<dyn Running>, String> {
+    let s = scenario(&Scenario::default(), values)?;
+    let omega = Limits::limit(s.law.omega, s.robot.omega_max, s.robot.omega_quantum);
+    let target = s.objective().target();
+    if values.boolean("use_external_objective") {
+        Ok(Box::new(ExternalLoop::new(
+            &s,
+            values.real("J_external"),
+            target,
+        )?))
+    } else {
+        let simulation = Simulation::new(&s).map_err(|e| e.to_string())?;
+        Ok(Box::new(Internal {
+            simulation,
+            omega,
+            target,
+        }))
+    }
+}
+
+fn distance(x: f64, y: f64, target: (f64, f64)) -> f64 {
+    (x - target.0).hypot(y - target.1)
+}
+
+#[derive(Clone)]
+struct Internal {
+    simulation: Simulation,
+    omega: f64,
+    target: (f64, f64),
+}
+
+impl Running for Internal {
+    fn step(&mut self, _values: &Values, _from: f64, to: f64) -> Result<StepEnd, String> {
+        self.simulation.advance_to(to);
+        Ok(match self.simulation.divergence() {
+            None => StepEnd::Completed,
+            Some(d) => StepEnd::Stopped {
+                time: self.simulation.time(),
+                reason: format!("the loop diverged at t = {} ({:?})", d.time, d.reason),
+            },
+        })
+    }
+
+    fn outputs(&mut self, values: &mut Values, _now: f64) {
+        let s = self.simulation.sample();
+        for (name, x) in [
+            ("x", s.x),
+            ("y", s.y),
+            ("theta", s.theta),
+            ("v", s.v),
+            ("omega", self.omega),
+            ("J", s.j),
+            ("J_measured", s.j_measured),
+            ("h", s.h),
+            ("distance", distance(s.x, s.y, self.target)),
+        ] {
+            values.set_real(name, x);
+        }
+    }
+
+    fn tune(&mut self, values: &Values) -> Result<(), String> {
+        let (a, c) = gains(values)?;
+        self.simulation.set_gains(a, c);
+        Ok(())
+    }
+
+    fn save(&self) -> Vec<u8> {
+        self.simulation.save_state()
+    }
+
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
+        self.simulation.restore_state(bytes).map_err(|e| e.to_string())
+    }
+
+    fn boxed_clone(&self) -> Box<dyn Running> {
+        Box::new(self.clone())
+    }
+}
+
+/// The sampled-data loop around a measurement the importer supplies.
+#[derive(Clone)]
+struct ExternalLoop {
+    controller: Controller,
+    period: f64,
+    target: (f64, f64),
+    max_distance: f64,
+    dynamic: ExternalState,
+}
+
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
+struct ExternalState {
+    pose: Pose,
+    command: Command,
+    t: f64,
+    next_sample: u64,
+    last_measured: f64,
+}
+
+impl ExternalLoop {
+    fn new(s: &Scenario, j0: f64, target: (f64, f64)) -> Result<Self, String> {
+        let controller = Controller::from_scenario(s);
+        Ok(Self {
+            dynamic: ExternalState {
+                pose: Pose {
+                    x: s.robot.x0,
+                    y: s.robot.y0,
+                    theta: s.robot.theta0,
+                },
+                command: Command::STOP,
+                t: 0.0,
+                next_sample: 0,
+                last_measured: j0,
+            },
+            controller,
+            period: match s.control.mode {
+                ControlMode::Sampled => 1.0 / s.control.rate_hz,
+                ControlMode::Continuous => s.step(),
+            },
+            target,
+            max_distance: s.sim.divergence_distance,
+        })
+    }
+
+    fn move_to(&mut self, t: f64) -> Option<String> {
+        let d = &mut self.dynamic;
+        let pose = d.pose.advanced(d.command, t - d.t);
+        let far = distance(pose.x, pose.y, self.target);
+        if far.is_nan() || far > self.max_distance {
+            return Some(format!(
+                "the loop diverged at t = {t}: {far} m from the target (sim.divergence_distance = {})",
+                self.max_distance
+            ));
+        }
+        d.pose = pose;
+        d.t = t;
+        None
+    }
+}
+
+impl Running for ExternalLoop {
+    fn step(&mut self, values: &Values, _from: f64, to: f64) -> Result<StepEnd, String> {
+        let j = values.real("J_external");
+        let snap = 1e-9 * self.period;
+        loop {
+            let sample_time = self.dynamic.next_sample as f64 * self.period;
+            if sample_time > to + snap {
+                break;
+            }
+            if let Some(reason) = self.move_to(sample_time.max(self.dynamic.t)) {
+                return Ok(StepEnd::Stopped {
+                    time: self.dynamic.t,
+                    reason,
+                });
+            }
+            let d = &mut self.dynamic;
+            d.command = self.controller.update(sample_time, j).unwrap_or(Command::STOP);
+            d.last_measured = j;
+            d.next_sample += 1;
+        }
+        if let Some(reason) = self.move_to(to) {
+            return Ok(StepEnd::Stopped {
+                time: self.dynamic.t,
+                reason,
+            });
+        }
+        Ok(StepEnd::Completed)
+    }
+
+    fn outputs(&mut self, values: &mut Values, _now: f64) {
+        let d = &self.dynamic;
+        for (name, x) in [
+            ("x", d.pose.x),
+            ("y", d.pose.y),
+            ("theta", d.pose.theta),
+            ("v", d.command.v),
+            ("omega", d.command.omega),
+            ("J", d.last_measured),
+            ("J_measured", d.last_measured),
+            ("h", self.controller.filter_state()),
+            ("distance", distance(d.pose.x, d.pose.y, self.target)),
+        ] {
+            values.set_real(name, x);
+        }
+    }
+
+    fn tune(&mut self, values: &Values) -> Result<(), String> {
+        let (a, c) = gains(values)?;
+        self.controller.law.a = a;
+        self.controller.law.c = c;
+        Ok(())
+    }
+
+    fn save(&self) -> Vec<u8> {
+        let value = serde_json::json!({
+            "dynamic": self.dynamic, "controller": self.controller.state(),
+            "a": self.controller.law.a, "c": self.controller.law.c,
+        });
+        esc_core::snapshot::seal(&value)
+    }
+
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
+        #[derive(serde::Deserialize)]
+        struct Saved {
+            dynamic: ExternalState,
+            controller: esc_core::controller::ControllerState,
+            a: f64,
+            c: f64,
+        }
+        let value = esc_core::snapshot::open(bytes).map_err(|e| e.to_string())?;
+        let saved: Saved =
+            serde_json::from_value(value).map_err(|e| format!("not a state of this model: {e}"))?;
+        self.dynamic = saved.dynamic;
+        self.controller.set_state(saved.controller);
+        self.controller.law.a = saved.a;
+        self.controller.law.c = saved.c;
+        Ok(())
+    }
+
+    fn boxed_clone(&self) -> Box<dyn Running> {
+        Box::new(self.clone())
+    }
+}

@@ -1,0 +1,95 @@
+//! `Objective`: the field J(x, y) the robot minimises (the paper's quartic, a quadratic, an even
+//! power or a light sensor's reading), evaluated at the inputs of the same instant.
+
+use super::scenario_parameters::{parameter, scenario};
+use crate::model::{DefaultExperiment, ModelInfo, Running, StepEnd, Values, Variable};
+use esc_core::objective::{Field, Objective};
+use esc_core::Scenario;
+
+const SCENARIO_KEYS: &[&str] = &[
+    "objective.kind",
+    "objective.c1",
+    "objective.c2",
+    "objective.xd",
+    "objective.yd",
+    "objective.power",
+    "objective.offset",
+    "objective.ambient",
+    "objective.peak",
+    "objective.width",
+    "objective.profile",
+];
+
+pub fn info() -> ModelInfo {
+    let defaults = Scenario::default();
+    let mut variables = vec![Variable::independent_time()];
+    variables.extend(
+        SCENARIO_KEYS
+            .iter()
+            .zip(1..)
+            .map(|(key, vr)| parameter(&defaults, key, vr)),
+    );
+    let next = variables.len() as u32;
+    variables.extend([
+        Variable::input("x", next, Some("m"), defaults.robot.x0, "Position x"),
+        Variable::input("y", next + 1, Some("m"), defaults.robot.y0, "Position y"),
+        Variable::output("J", next + 2, None, "Objective J(x, y)").depending_on(&["x", "y"]),
+    ]);
+    ModelInfo {
+        identifier: "Objective",
+        description: "Objective field J(x, y) for source seeking: quartic, quadratic, even power or light",
+        documentation: "<p>The field the robot minimises, evaluated at the inputs <code>x</code>, \
+            <code>y</code> of the same instant (direct feedthrough). Defaults: the paper's quartic \
+            J = (x - 1)^4 + (y + 2)^4. The light field models a photoresistor whose reading falls toward \
+            the lamp; its <code>flat-top</code> profile suits the third-order law, the \
+            <code>gaussian</code> one the first-order law.</p>",
+        variables,
+        experiment: DefaultExperiment {
+            start: 0.0,
+            stop: 10.0,
+            step: 0.02,
+        },
+        build,
+    }
+}
+
+fn build(values: &Values) -> Result<Box<dyn Running>, String> {
+    let s = scenario(&Scenario::default(), values)?;
+    Ok(Box::new(ObjectiveField {
+        objective: s.objective(),
+    }))
+}
+
+#[derive(Clone)]
+struct ObjectiveField {
+    objective: Objective,
+}
+
+impl Running for ObjectiveField {
+    fn step(&mut self, _values: &Values, _from: f64, _to: f64) -> Result<StepEnd, String> {
+        Ok(StepEnd::Completed)
+    }
+
+    fn outputs(&mut self, values: &mut Values, _now: f64) {
+        let j = self.objective.value(values.real("x"), values.real("y"));
+        values.set_real("J", j);
+    }
+
+    fn tune(&mut self, _values: &Values) -> Result<(), String> {
+        Ok(())
+    }
+
+    fn save(&self) -> Vec<u8> {
+        esc_core::snapshot::seal(&serde_json::Value::Null)
+    }
+
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
+        esc_core::snapshot::open(bytes)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    }
+
+    fn boxed_clone(&self) -> Box<dyn Running> {
+        Box::new(self.clone())
+    }
+}

@@ -1,0 +1,195 @@
+//! FMU parameters named and typed as the scenario's keys (`law.epsilon`, ...), with start values
+//! taken from a scenario, and the way back: a scenario from an instance's values.
+//!
+//! FMI forbids INF in modelDescription.xml, so a limit of 0 stands for "no limit" (the scenario's
+//! `inf`), and `sim.step = 0` for the scenario's automatic step.
+
+use crate::model::{EnumType, Kind, Value, Values, Variable};
+use esc_core::Scenario;
+
+pub static LAW_ORDER: EnumType = EnumType {
+    name: "LawOrder",
+    items: &[
+        ("first", "first order, condition C1 (Dürr et al. 2013)"),
+        ("third", "third order, condition C3 (exponentially convergent)"),
+    ],
+};
+
+pub static OBJECTIVE_KIND: EnumType = EnumType {
+    name: "ObjectiveKind",
+    items: &[
+        ("quartic", "C1 (x-xd)^4 + C2 (y-yd)^4"),
+        ("quadratic", "C1 (x-xd)^2 + C2 (y-yd)^2"),
+        ("power", "C1 (x-xd)^m + C2 (y-yd)^m, m = objective.power"),
+        ("light", "ambient - peak exp(-shape(r^2/(2 width^2)))"),
+    ],
+};
+
+pub static LIGHT_PROFILE: EnumType = EnumType {
+    name: "LightProfile",
+    items: &[
+        ("flat-top", "quartic near the lamp: the third-order law converges"),
+        ("gaussian", "quadratic near the lamp: use the first-order law"),
+    ],
+};
+
+pub static CONTROL_MODE: EnumType = EnumType {
+    name: "ControlMode",
+    items: &[
+        ("continuous", "the law evaluated inside the integrator"),
+        ("sampled", "the law evaluated at control.rate_hz, commands held"),
+    ],
+};
+
+const REAL: Kind = Kind::Real { unit: None };
+
+const fn real(unit: &'static str) -> Kind {
+    Kind::Real { unit: Some(unit) }
+}
+
+/// Keys whose 0 means the scenario's `inf` (no limit).
+const LIMITS: &[&str] = &["robot.v_max", "robot.omega_max"];
+
+fn describe(key: &str) -> (Kind, &'static str) {
+    match key {
+        "law.order" => (
+            Kind::Enumeration(&LAW_ORDER),
+            "Velocity law: first or third order",
+        ),
+        "law.a" => (REAL, "Dither gain a (g2 = a)"),
+        "law.c" => (REAL, "Feedback gain c (g1 = c J~)"),
+        "law.epsilon" => (
+            real("s"),
+            "Dither period epsilon (dither frequency 2 pi kappa / epsilon)",
+        ),
+        "law.omega" => (real("rad/s"), "Constant turn rate Omega of the unicycle"),
+        "law.kappa" => (Kind::Integer, "Integer frequency multiplier kappa (>= 1)"),
+        "law.delay_compensation" => (
+            real("s"),
+            "Delay compensation: the feedback harmonic is evaluated at t - tau_c (0: none)",
+        ),
+        "filter.enabled" => (Kind::Boolean, "High-pass filter J~ = J - e h, dh/dt = J - e h"),
+        "filter.e" => (real("rad/s"), "High-pass filter constant e"),
+        "filter.h0" => (REAL, "Initial filter state h(0)"),
+        "objective.kind" => (Kind::Enumeration(&OBJECTIVE_KIND), "Objective field J(x, y)"),
+        "objective.c1" => (REAL, "Coefficient C1 of the x term"),
+        "objective.c2" => (REAL, "Coefficient C2 of the y term"),
+        "objective.xd" => (real("m"), "x of the minimiser (the lamp for light)"),
+        "objective.yd" => (real("m"), "y of the minimiser (the lamp for light)"),
+        "objective.power" => (Kind::Integer, "Even power m of kind = power (2, 4, 6 or 8)"),
+        "objective.offset" => (REAL, "Constant added to J (a sensor's constant reading)"),
+        "objective.ambient" => (REAL, "light: the reading far from the lamp"),
+        "objective.peak" => (REAL, "light: how far the reading falls at the lamp"),
+        "objective.width" => (real("m"), "light: radius scale sigma of the lit spot"),
+        "objective.profile" => (
+            Kind::Enumeration(&LIGHT_PROFILE),
+            "light: local shape of the peak",
+        ),
+        "measurement.noise_variance" => (REAL, "Variance of the zero-mean Gaussian noise on J"),
+        "measurement.noise_sample_time" => (real("s"), "Each noise draw is held this long"),
+        "measurement.seed" => (Kind::Integer, "Seed of the noise (>= 0)"),
+        "measurement.delay" => (real("s"), "Transport delay on J (J(0) is seen before it)"),
+        "measurement.quantum" => (REAL, "J is rounded to a multiple of this (0: off)"),
+        "robot.x0" => (real("m"), "Initial x"),
+        "robot.y0" => (real("m"), "Initial y"),
+        "robot.theta0" => (real("rad"), "Initial heading"),
+        "robot.v_max" => (real("m/s"), "Speed limit (0: none)"),
+        "robot.omega_max" => (real("rad/s"), "Turn-rate limit (0: none)"),
+        "robot.v_quantum" => (
+            real("m/s"),
+            "Speed commands truncated to multiples of this (0: off)",
+        ),
+        "robot.omega_quantum" => (
+            real("rad/s"),
+            "Turn-rate commands truncated to multiples of this (0: off)",
+        ),
+        "control.mode" => (Kind::Enumeration(&CONTROL_MODE), "How the law reaches the robot"),
+        "control.rate_hz" => (real("Hz"), "Control rate of the sampled mode"),
+        "sim.step" => (
+            real("s"),
+            "Internal step (0: epsilon/100 continuous, a tenth of the control period sampled)",
+        ),
+        "sim.divergence_distance" => (
+            real("m"),
+            "A run farther than this from the target stops as diverged",
+        ),
+        other => panic!("no FMU parameter for scenario key `{other}`"),
+    }
+}
+
+fn scenario_value(s: &Scenario, key: &str) -> Option<toml::Value> {
+    let doc = toml::Table::try_from(s).expect("a scenario always serialises");
+    let (section, field) = key.split_once('.')?;
+    doc.get(section)?.as_table()?.get(field).cloned()
+}
+
+/// The parameter for scenario key `key`, starting at the scenario's value.
+pub fn parameter(s: &Scenario, key: &'static str, vr: u32) -> Variable {
+    let (kind, description) = describe(key);
+    let value = scenario_value(s, key);
+    let start = match (kind, value) {
+        (Kind::Real { .. }, None) => Value::Real(0.0),
+        (Kind::Real { .. }, Some(v)) => {
+            let x = v
+                .as_float()
+                .or(v.as_integer().map(|i| i as f64))
+                .expect("a number");
+            Value::Real(if x.is_infinite() && LIMITS.contains(&key) {
+                0.0
+            } else {
+                x
+            })
+        }
+        (Kind::Integer, Some(v)) => Value::Integer(v.as_integer().expect("an integer") as i32),
+        (Kind::Boolean, Some(v)) => Value::Boolean(v.as_bool().expect("a boolean")),
+        (Kind::Enumeration(e), Some(v)) => {
+            Value::Integer(e.value_of(v.as_str().expect("a string")).expect("a listed item"))
+        }
+        (_, None) => panic!("scenario key `{key}` has no value"),
+    };
+    let p = Variable::parameter(key, vr, kind, start, description);
+    if matches!(key, "law.a" | "law.c") {
+        p.tunable()
+    } else {
+        p
+    }
+}
+
+/// `base` with every scenario-key parameter of `values` over it, validated; the error names the
+/// key and the value.
+pub fn scenario(base: &Scenario, values: &Values) -> Result<Scenario, String> {
+    let known = Scenario::known_keys();
+    let mut overrides = Vec::new();
+    for (variable, value) in values.variables.iter().zip(values.data.iter()) {
+        if !known.iter().any(|k| k == variable.name) {
+            continue;
+        }
+        let toml_value = match (variable.kind, *value) {
+            (Kind::Real { .. }, Value::Real(x)) if x == 0.0 && LIMITS.contains(&variable.name) => {
+                toml::Value::Float(f64::INFINITY)
+            }
+            (Kind::Real { .. }, Value::Real(x)) if x == 0.0 && variable.name == "sim.step" => continue,
+            (Kind::Real { .. }, Value::Real(x)) => toml::Value::Float(x),
+            (Kind::Enumeration(e), Value::Integer(i)) => match e.item(i) {
+                Some(item) => toml::Value::String(item.to_string()),
+                None => return Err(format!("`{}` = {i}: not an item of {}", variable.name, e.name)),
+            },
+            (_, Value::Integer(i)) => toml::Value::Integer(i64::from(i)),
+            (_, Value::Boolean(b)) => toml::Value::Boolean(b),
+            (_, Value::Real(x)) => toml::Value::Float(x),
+        };
+        overrides.push((variable.name.to_string(), toml_value));
+    }
+    base.with_overrides(overrides).map_err(|e| e.to_string())
+}
+
+/// The tunable gains `law.a`, `law.c` of `values`, checked as the scenario checks them.
+pub fn gains(values: &Values) -> Result<(f64, f64), String> {
+    let (a, c) = (values.real("law.a"), values.real("law.c"));
+    for (key, x) in [("law.a", a), ("law.c", c)] {
+        if !(x.is_finite() && x > 0.0) {
+            return Err(format!("`{key}` = {x}: must be a finite number > 0"));
+        }
+    }
+    Ok((a, c))
+}

@@ -1,0 +1,129 @@
+//! `Unicycle`: the robot's kinematics `ẋ = v cos θ`, `ẏ = v sin θ`, `θ̇ = ω`. The commands `v`,
+//! `omega` are held over the communication step, saturated and truncated by the robot's limits,
+//! and the pose moves along the exact arc.
+
+use super::scenario_parameters::{parameter, scenario};
+use crate::model::{DefaultExperiment, ModelInfo, Running, StepEnd, Values, Variable};
+use esc_core::unicycle::{Command, Limits, Pose};
+use esc_core::Scenario;
+
+const SCENARIO_KEYS: &[&str] = &[
+    "robot.x0",
+    "robot.y0",
+    "robot.theta0",
+    "robot.v_max",
+    "robot.omega_max",
+    "robot.v_quantum",
+    "robot.omega_quantum",
+];
+
+pub fn info() -> ModelInfo {
+    let defaults = Scenario::default();
+    let mut variables = vec![Variable::independent_time()];
+    variables.extend(
+        SCENARIO_KEYS
+            .iter()
+            .zip(1..)
+            .map(|(key, vr)| parameter(&defaults, key, vr)),
+    );
+    let next = variables.len() as u32;
+    variables.extend([
+        Variable::input(
+            "v",
+            next,
+            Some("m/s"),
+            0.0,
+            "Speed command, held over the communication step",
+        ),
+        Variable::input(
+            "omega",
+            next + 1,
+            Some("rad/s"),
+            0.0,
+            "Turn-rate command, held over the step",
+        ),
+        Variable::output("x", next + 2, Some("m"), "Robot x"),
+        Variable::output("y", next + 3, Some("m"), "Robot y"),
+        Variable::output("theta", next + 4, Some("rad"), "Robot heading"),
+    ]);
+    ModelInfo {
+        identifier: "Unicycle",
+        description: "Unicycle kinematics with speed limits and command quantisation, exact arcs",
+        documentation: "<p>A unicycle robot: the inputs <code>v</code> and <code>omega</code> are held over \
+            the communication step, limited and truncated as the robot's limits say (0: none), and the \
+            pose follows the exact arc. The outputs do not depend on the inputs at the same instant.</p>",
+        variables,
+        experiment: DefaultExperiment {
+            start: 0.0,
+            stop: 10.0,
+            step: 0.02,
+        },
+        build,
+    }
+}
+
+fn build(values: &Values) -> Result<Box<dyn Running>, String> {
+    let s = scenario(&Scenario::default(), values)?;
+    Ok(Box::new(Unicycle {
+        limits: s.limits(),
+        pose: Pose {
+            x: s.robot.x0,
+            y: s.robot.y0,
+            theta: s.robot.theta0,
+        },
+    }))
+}
+
+#[derive(Clone)]
+struct Unicycle {
+    limits: Limits,
+    pose: Pose,
+}
+
+impl Running for Unicycle {
+    fn step(&mut self, values: &Values, from: f64, to: f64) -> Result<StepEnd, String> {
+        let command = self.limits.apply(Command {
+            v: values.real("v"),
+            omega: values.real("omega"),
+        });
+        let pose = self.pose.advanced(command, to - from);
+        if !(pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite()) {
+            return Ok(StepEnd::Stopped {
+                time: from,
+                reason: format!("the pose left the finite numbers at t = {to}"),
+            });
+        }
+        self.pose = pose;
+        Ok(StepEnd::Completed)
+    }
+
+    fn outputs(&mut self, values: &mut Values, _now: f64) {
+        values.set_real("x", self.pose.x);
+        values.set_real("y", self.pose.y);
+        values.set_real("theta", self.pose.theta);
+    }
+
+    fn tune(&mut self, _values: &Values) -> Result<(), String> {
+        Ok(())
+    }
+
+    fn save(&self) -> Vec<u8> {
+        esc_core::snapshot::seal(&serde_json::json!({ "pose": self.pose }))
+    }
+
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
+        #[derive(serde::Deserialize)]
+        struct Saved {
+            pose: Pose,
+        }
+        let value = esc_core::snapshot::open(bytes).map_err(|e| e.to_string())?;
+        let saved: Saved =
+            serde_json::from_value(value).map_err(|e| format!("not a state of this model: {e}"))?;
+        self.pose = saved.pose;
+        Ok(())
+    }
+
+    fn boxed_clone(&self) -> Box<dyn Running> {
+        Box::new(self.clone())
+    }
+}

@@ -1,0 +1,114 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="EscController" guid="{9be3ba5e-c79c-6da2-e738-e9aa50cf08af}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="EscController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="LawOrder">
+      <Enumeration>
+        <Item name="first" value="1" description="first order, condition C1 (Dürr et al. 2013)"/>
+        <Item name="third" value="2" description="third order, condition C3 (exponentially convergent)"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Calls that change the instance's state"/>
+    <Category name="logStatusWarning" description="Calls that returned fmi2Warning or fmi2Discard"/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error, with the reason"/>
+    <Category name="logAll" description="Every message"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="1200.0" stepSize="0.01"/>
+  <ModelVariables>
+    <!-- 1 -->
+    <ScalarVariable name="time" valueReference="0" causality="independent" variability="continuous" description="Simulation time">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <!-- 2 -->
+    <ScalarVariable name="law.order" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Velocity law: first or third order">
+      <Enumeration declaredType="LawOrder" start="2"/>
+    </ScalarVariable>
+    <!-- 3 -->
+    <ScalarVariable name="law.a" valueReference="2" causality="parameter" variability="tunable" initial="exact" description="Dither gain a (g2 = a)">
+      <Real start="0.01121"/>
+    </ScalarVariable>
+    <!-- 4 -->
+    <ScalarVariable name="law.c" valueReference="3" causality="parameter" variability="tunable" initial="exact" description="Feedback gain c (g1 = c J~)">
+      <Real start="10.0"/>
+    </ScalarVariable>
+    <!-- 5 -->
+    <ScalarVariable name="law.epsilon" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="Dither period epsilon (dither frequency 2 pi kappa / epsilon)">
+      <Real unit="s" start="0.2992"/>
+    </ScalarVariable>
+    <!-- 6 -->
+    <ScalarVariable name="law.omega" valueReference="5" causality="parameter" variability="fixed" initial="exact" description="Constant turn rate Omega of the unicycle">
+      <Real unit="rad/s" start="1.4"/>
+    </ScalarVariable>
+    <!-- 7 -->
+    <ScalarVariable name="law.kappa" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="Integer frequency multiplier kappa (&gt;= 1)">
+      <Integer start="1"/>
+    </ScalarVariable>
+    <!-- 8 -->
+    <ScalarVariable name="law.delay_compensation" valueReference="7" causality="parameter" variability="fixed" initial="exact" description="Delay compensation: the feedback harmonic is evaluated at t - tau_c (0: none)">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 9 -->
+    <ScalarVariable name="filter.enabled" valueReference="8" causality="parameter" variability="fixed" initial="exact" description="High-pass filter J~ = J - e h, dh/dt = J - e h">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- 10 -->
+    <ScalarVariable name="filter.e" valueReference="9" causality="parameter" variability="fixed" initial="exact" description="High-pass filter constant e">
+      <Real unit="rad/s" start="1.0"/>
+    </ScalarVariable>
+    <!-- 11 -->
+    <ScalarVariable name="filter.h0" valueReference="10" causality="parameter" variability="fixed" initial="exact" description="Initial filter state h(0)">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <!-- 12 -->
+    <ScalarVariable name="robot.v_max" valueReference="11" causality="parameter" variability="fixed" initial="exact" description="Speed limit (0: none)">
+      <Real unit="m/s" start="0.22"/>
+    </ScalarVariable>
+    <!-- 13 -->
+    <ScalarVariable name="robot.omega_max" valueReference="12" causality="parameter" variability="fixed" initial="exact" description="Turn-rate limit (0: none)">
+      <Real unit="rad/s" start="2.84"/>
+    </ScalarVariable>
+    <!-- 14 -->
+    <ScalarVariable name="robot.v_quantum" valueReference="13" causality="parameter" variability="fixed" initial="exact" description="Speed commands truncated to multiples of this (0: off)">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 15 -->
+    <ScalarVariable name="robot.omega_quantum" valueReference="14" causality="parameter" variability="fixed" initial="exact" description="Turn-rate commands truncated to multiples of this (0: off)">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 16 -->
+    <ScalarVariable name="J" valueReference="15" causality="input" variability="continuous" description="Measured objective, sampled at each communication point">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <!-- 17 -->
+    <ScalarVariable name="v" valueReference="16" causality="output" variability="discrete" initial="calculated" description="Speed command for J at this communication point">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 18 -->
+    <ScalarVariable name="omega" valueReference="17" causality="output" variability="discrete" initial="calculated" description="Turn-rate command">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- 19 -->
+    <ScalarVariable name="h" valueReference="18" causality="output" variability="discrete" initial="calculated" description="State of the high-pass filter at this communication point">
+      <Real/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="17" dependencies="16"/>
+      <Unknown index="18" dependencies="16"/>
+      <Unknown index="19" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

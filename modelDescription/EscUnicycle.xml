@@ -1,0 +1,269 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{bffecc01-ccf4-43f0-9cc4-dd61a99c537d}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="EscUnicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="rad"><BaseUnit rad="1"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
+    <Unit name="Hz"><BaseUnit s="-1"/></Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="LawOrder">
+      <Enumeration>
+        <Item name="first" value="1" description="first order, condition C1 (Dürr et al. 2013)"/>
+        <Item name="third" value="2" description="third order, condition C3 (exponentially convergent)"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="ObjectiveKind">
+      <Enumeration>
+        <Item name="quartic" value="1" description="C1 (x-xd)^4 + C2 (y-yd)^4"/>
+        <Item name="quadratic" value="2" description="C1 (x-xd)^2 + C2 (y-yd)^2"/>
+        <Item name="power" value="3" description="C1 (x-xd)^m + C2 (y-yd)^m, m = objective.power"/>
+        <Item name="light" value="4" description="ambient - peak exp(-shape(r^2/(2 width^2)))"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="LightProfile">
+      <Enumeration>
+        <Item name="flat-top" value="1" description="quartic near the lamp: the third-order law converges"/>
+        <Item name="gaussian" value="2" description="quadratic near the lamp: use the first-order law"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="ControlMode">
+      <Enumeration>
+        <Item name="continuous" value="1" description="the law evaluated inside the integrator"/>
+        <Item name="sampled" value="2" description="the law evaluated at control.rate_hz, commands held"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Calls that change the instance's state"/>
+    <Category name="logStatusWarning" description="Calls that returned fmi2Warning or fmi2Discard"/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error, with the reason"/>
+    <Category name="logAll" description="Every message"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="100.0" stepSize="0.01"/>
+  <ModelVariables>
+    <!-- 1 -->
+    <ScalarVariable name="time" valueReference="0" causality="independent" variability="continuous" description="Simulation time">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <!-- 2 -->
+    <ScalarVariable name="law.order" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Velocity law: first or third order">
+      <Enumeration declaredType="LawOrder" start="2"/>
+    </ScalarVariable>
+    <!-- 3 -->
+    <ScalarVariable name="law.a" valueReference="2" causality="parameter" variability="tunable" initial="exact" description="Dither gain a (g2 = a)">
+      <Real start="0.5"/>
+    </ScalarVariable>
+    <!-- 4 -->
+    <ScalarVariable name="law.c" valueReference="3" causality="parameter" variability="tunable" initial="exact" description="Feedback gain c (g1 = c J~)">
+      <Real start="0.5"/>
+    </ScalarVariable>
+    <!-- 5 -->
+    <ScalarVariable name="law.epsilon" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="Dither period epsilon (dither frequency 2 pi kappa / epsilon)">
+      <Real unit="s" start="0.001"/>
+    </ScalarVariable>
+    <!-- 6 -->
+    <ScalarVariable name="law.omega" valueReference="5" causality="parameter" variability="fixed" initial="exact" description="Constant turn rate Omega of the unicycle">
+      <Real unit="rad/s" start="1.4"/>
+    </ScalarVariable>
+    <!-- 7 -->
+    <ScalarVariable name="law.kappa" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="Integer frequency multiplier kappa (&gt;= 1)">
+      <Integer start="1"/>
+    </ScalarVariable>
+    <!-- 8 -->
+    <ScalarVariable name="law.delay_compensation" valueReference="7" causality="parameter" variability="fixed" initial="exact" description="Delay compensation: the feedback harmonic is evaluated at t - tau_c (0: none)">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 9 -->
+    <ScalarVariable name="filter.enabled" valueReference="8" causality="parameter" variability="fixed" initial="exact" description="High-pass filter J~ = J - e h, dh/dt = J - e h">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- 10 -->
+    <ScalarVariable name="filter.e" valueReference="9" causality="parameter" variability="fixed" initial="exact" description="High-pass filter constant e">
+      <Real unit="rad/s" start="1.0"/>
+    </ScalarVariable>
+    <!-- 11 -->
+    <ScalarVariable name="filter.h0" valueReference="10" causality="parameter" variability="fixed" initial="exact" description="Initial filter state h(0)">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <!-- 12 -->
+    <ScalarVariable name="objective.kind" valueReference="11" causality="parameter" variability="fixed" initial="exact" description="Objective field J(x, y)">
+      <Enumeration declaredType="ObjectiveKind" start="1"/>
+    </ScalarVariable>
+    <!-- 13 -->
+    <ScalarVariable name="objective.c1" valueReference="12" causality="parameter" variability="fixed" initial="exact" description="Coefficient C1 of the x term">
+      <Real start="1.0"/>
+    </ScalarVariable>
+    <!-- 14 -->
+    <ScalarVariable name="objective.c2" valueReference="13" causality="parameter" variability="fixed" initial="exact" description="Coefficient C2 of the y term">
+      <Real start="1.0"/>
+    </ScalarVariable>
+    <!-- 15 -->
+    <ScalarVariable name="objective.xd" valueReference="14" causality="parameter" variability="fixed" initial="exact" description="x of the minimiser (the lamp for light)">
+      <Real unit="m" start="1.0"/>
+    </ScalarVariable>
+    <!-- 16 -->
+    <ScalarVariable name="objective.yd" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="y of the minimiser (the lamp for light)">
+      <Real unit="m" start="-2.0"/>
+    </ScalarVariable>
+    <!-- 17 -->
+    <ScalarVariable name="objective.power" valueReference="16" causality="parameter" variability="fixed" initial="exact" description="Even power m of kind = power (2, 4, 6 or 8)">
+      <Integer start="4"/>
+    </ScalarVariable>
+    <!-- 18 -->
+    <ScalarVariable name="objective.offset" valueReference="17" causality="parameter" variability="fixed" initial="exact" description="Constant added to J (a sensor's constant reading)">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <!-- 19 -->
+    <ScalarVariable name="objective.ambient" valueReference="18" causality="parameter" variability="fixed" initial="exact" description="light: the reading far from the lamp">
+      <Real start="3000.0"/>
+    </ScalarVariable>
+    <!-- 20 -->
+    <ScalarVariable name="objective.peak" valueReference="19" causality="parameter" variability="fixed" initial="exact" description="light: how far the reading falls at the lamp">
+      <Real start="2000.0"/>
+    </ScalarVariable>
+    <!-- 21 -->
+    <ScalarVariable name="objective.width" valueReference="20" causality="parameter" variability="fixed" initial="exact" description="light: radius scale sigma of the lit spot">
+      <Real unit="m" start="0.5"/>
+    </ScalarVariable>
+    <!-- 22 -->
+    <ScalarVariable name="objective.profile" valueReference="21" causality="parameter" variability="fixed" initial="exact" description="light: local shape of the peak">
+      <Enumeration declaredType="LightProfile" start="1"/>
+    </ScalarVariable>
+    <!-- 23 -->
+    <ScalarVariable name="measurement.noise_variance" valueReference="22" causality="parameter" variability="fixed" initial="exact" description="Variance of the zero-mean Gaussian noise on J">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <!-- 24 -->
+    <ScalarVariable name="measurement.noise_sample_time" valueReference="23" causality="parameter" variability="fixed" initial="exact" description="Each noise draw is held this long">
+      <Real unit="s" start="0.01"/>
+    </ScalarVariable>
+    <!-- 25 -->
+    <ScalarVariable name="measurement.seed" valueReference="24" causality="parameter" variability="fixed" initial="exact" description="Seed of the noise (&gt;= 0)">
+      <Integer start="1"/>
+    </ScalarVariable>
+    <!-- 26 -->
+    <ScalarVariable name="measurement.delay" valueReference="25" causality="parameter" variability="fixed" initial="exact" description="Transport delay on J (J(0) is seen before it)">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 27 -->
+    <ScalarVariable name="measurement.quantum" valueReference="26" causality="parameter" variability="fixed" initial="exact" description="J is rounded to a multiple of this (0: off)">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <!-- 28 -->
+    <ScalarVariable name="robot.x0" valueReference="27" causality="parameter" variability="fixed" initial="exact" description="Initial x">
+      <Real unit="m" start="1.6"/>
+    </ScalarVariable>
+    <!-- 29 -->
+    <ScalarVariable name="robot.y0" valueReference="28" causality="parameter" variability="fixed" initial="exact" description="Initial y">
+      <Real unit="m" start="-1.4"/>
+    </ScalarVariable>
+    <!-- 30 -->
+    <ScalarVariable name="robot.theta0" valueReference="29" causality="parameter" variability="fixed" initial="exact" description="Initial heading">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- 31 -->
+    <ScalarVariable name="robot.v_max" valueReference="30" causality="parameter" variability="fixed" initial="exact" description="Speed limit (0: none)">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 32 -->
+    <ScalarVariable name="robot.omega_max" valueReference="31" causality="parameter" variability="fixed" initial="exact" description="Turn-rate limit (0: none)">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 33 -->
+    <ScalarVariable name="robot.v_quantum" valueReference="32" causality="parameter" variability="fixed" initial="exact" description="Speed commands truncated to multiples of this (0: off)">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 34 -->
+    <ScalarVariable name="robot.omega_quantum" valueReference="33" causality="parameter" variability="fixed" initial="exact" description="Turn-rate commands truncated to multiples of this (0: off)">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 35 -->
+    <ScalarVariable name="control.mode" valueReference="34" causality="parameter" variability="fixed" initial="exact" description="How the law reaches the robot">
+      <Enumeration declaredType="ControlMode" start="1"/>
+    </ScalarVariable>
+    <!-- 36 -->
+    <ScalarVariable name="control.rate_hz" valueReference="35" causality="parameter" variability="fixed" initial="exact" description="Control rate of the sampled mode">
+      <Real unit="Hz" start="50.0"/>
+    </ScalarVariable>
+    <!-- 37 -->
+    <ScalarVariable name="sim.step" valueReference="36" causality="parameter" variability="fixed" initial="exact" description="Internal step (0: epsilon/100 continuous, a tenth of the control period sampled)">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 38 -->
+    <ScalarVariable name="sim.divergence_distance" valueReference="37" causality="parameter" variability="fixed" initial="exact" description="A run farther than this from the target stops as diverged">
+      <Real unit="m" start="100.0"/>
+    </ScalarVariable>
+    <!-- 39 -->
+    <ScalarVariable name="use_external_objective" valueReference="38" causality="parameter" variability="fixed" initial="exact" description="Take the measurement from the input J_external instead of the objective parameters">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- 40 -->
+    <ScalarVariable name="J_external" valueReference="39" causality="input" variability="continuous" description="Measured objective supplied by the importer (used when use_external_objective)">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <!-- 41 -->
+    <ScalarVariable name="x" valueReference="40" causality="output" variability="continuous" initial="calculated" description="Robot x">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 42 -->
+    <ScalarVariable name="y" valueReference="41" causality="output" variability="continuous" initial="calculated" description="Robot y">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 43 -->
+    <ScalarVariable name="theta" valueReference="42" causality="output" variability="continuous" initial="calculated" description="Robot heading">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- 44 -->
+    <ScalarVariable name="v" valueReference="43" causality="output" variability="continuous" initial="calculated" description="Speed applied to the robot">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- 45 -->
+    <ScalarVariable name="omega" valueReference="44" causality="output" variability="continuous" initial="calculated" description="Turn rate applied to the robot">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- 46 -->
+    <ScalarVariable name="J" valueReference="45" causality="output" variability="continuous" initial="calculated" description="Objective at (x, y) (J_external with an external objective)">
+      <Real/>
+    </ScalarVariable>
+    <!-- 47 -->
+    <ScalarVariable name="J_measured" valueReference="46" causality="output" variability="continuous" initial="calculated" description="What the controller sees: delayed, noisy, quantised J">
+      <Real/>
+    </ScalarVariable>
+    <!-- 48 -->
+    <ScalarVariable name="h" valueReference="47" causality="output" variability="continuous" initial="calculated" description="State of the high-pass filter">
+      <Real/>
+    </ScalarVariable>
+    <!-- 49 -->
+    <ScalarVariable name="distance" valueReference="48" causality="output" variability="continuous" initial="calculated" description="Distance to the target (objective.xd, objective.yd)">
+      <Real unit="m"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="41" dependencies=""/>
+      <Unknown index="42" dependencies=""/>
+      <Unknown index="43" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
+      <Unknown index="46" dependencies=""/>
+      <Unknown index="47" dependencies=""/>
+      <Unknown index="48" dependencies=""/>
+      <Unknown index="49" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
