@@ -1,6 +1,7 @@
 //! A progress bar per run, on a terminal and for long runs only.
 
-use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
+use std::fmt;
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 
@@ -23,13 +24,16 @@ impl Bars {
         Self { multi }
     }
 
-    pub fn row_progress(&self, label: &str, rows: u64) -> RowProgress {
+    /// Progress over `rows` output rows, the k-th (from 0) at `k·interval` up to `t_end`.
+    pub fn row_progress(&self, label: &str, rows: u64, interval: f64, t_end: f64) -> RowProgress {
         let now = Instant::now();
         RowProgress {
             multi: self.multi.clone(),
             bar: None,
             label: label.to_string(),
             rows,
+            interval,
+            t_end,
             started: now,
             last_redraw: now,
         }
@@ -42,12 +46,14 @@ pub struct RowProgress {
     bar: Option<ProgressBar>,
     label: String,
     rows: u64,
+    interval: f64,
+    t_end: f64,
     started: Instant,
     last_redraw: Instant,
 }
 
 impl RowProgress {
-    pub fn rows_done(&mut self, done: u64, time: f64) {
+    pub fn rows_done(&mut self, done: u64) {
         let Some(multi) = &self.multi else {
             return;
         };
@@ -58,19 +64,34 @@ impl RowProgress {
             return;
         }
         self.last_redraw = now;
-        let bar = self.bar.get_or_insert_with(|| {
-            let style = ProgressStyle::with_template(
-                "{prefix:>20} [{bar:40}] t = {msg} s, {percent:>3}%, {elapsed} (eta {eta})",
-            )
-            .expect("the template is valid")
-            .progress_chars("=> ");
-            let bar = ProgressBar::new(self.rows)
-                .with_style(style)
-                .with_prefix(self.label.clone());
-            multi.add(bar)
-        });
-        bar.set_message(format!("{time:.1}"));
-        bar.set_position(done);
+        match &self.bar {
+            Some(bar) => bar.set_position(done),
+            None => {
+                let bar = ProgressBar::new(self.rows)
+                    .with_style(self.style())
+                    .with_prefix(self.label.clone())
+                    .with_position(done)
+                    .with_elapsed(now.duration_since(self.started));
+                self.bar = Some(multi.add(bar));
+            }
+        }
+    }
+
+    /// The simulated time is derived from the position, so that an update is a single redraw.
+    fn style(&self) -> ProgressStyle {
+        let (interval, t_end) = (self.interval, self.t_end);
+        ProgressStyle::with_template(
+            "{prefix:>20} [{bar:40}] t = {sim_time} s, {percent:>3}%, {elapsed} (eta {eta})",
+        )
+        .expect("the template is valid")
+        .with_key(
+            "sim_time",
+            move |state: &ProgressState, w: &mut dyn fmt::Write| {
+                let time = (state.pos().saturating_sub(1) as f64 * interval).min(t_end);
+                let _ = write!(w, "{time:.1}");
+            },
+        )
+        .progress_chars("=> ")
     }
 
     pub fn finish(self) {

@@ -196,7 +196,12 @@ fn simulate(scenario: &Scenario, dir: &Path, bars: &Bars, label: &str) -> Result
     let mut summary = SummaryBuilder::new(sim.target());
     let times = output_times(scenario.sim.t_end, scenario.sim.output_interval);
     let rows = times.size_hint().0;
-    let mut progress = bars.row_progress(label, rows as u64);
+    let mut progress = bars.row_progress(
+        label,
+        rows as u64,
+        scenario.sim.output_interval,
+        scenario.sim.t_end,
+    );
     let stride = rows.div_ceil(PLOT_POINTS).max(1);
     let mut plot_points = Vec::with_capacity(rows / stride + 2);
     let mut last = None;
@@ -211,7 +216,7 @@ fn simulate(scenario: &Scenario, dir: &Path, bars: &Bars, label: &str) -> Result
             plot_points.push(point);
         }
         last = Some((index, point));
-        progress.rows_done(index as u64 + 1, row.time);
+        progress.rows_done(index as u64 + 1);
         if sim.divergence().is_some() {
             break;
         }
