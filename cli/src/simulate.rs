@@ -109,23 +109,36 @@ fn resolve(args: &SimulateArgs) -> Result<(Origin<'_>, Scenario)> {
     Ok((origin, scenario))
 }
 
+/// One law's run of `--compare`, in its own subdirectory.
+struct LawRun {
+    order: Order,
+    scenario: Scenario,
+    dir: PathBuf,
+}
+
 fn compare(origin: &Origin, scenario: &Scenario, dir: &Path, bars: &Bars) -> Result<()> {
-    let with_order = |order| {
-        let mut s = scenario.clone();
-        s.law.order = order;
-        s
-    };
-    let runs =
-        [Order::Third, Order::First].map(|order| (order, with_order(order), dir.join(order_name(order))));
-    for (_, _, run_dir) in &runs {
-        create_dir(run_dir)?;
+    let runs = [Order::Third, Order::First].map(|order| {
+        let mut law_scenario = scenario.clone();
+        law_scenario.law.order = order;
+        LawRun {
+            order,
+            scenario: law_scenario,
+            dir: dir.join(order_name(order)),
+        }
+    });
+    for run in &runs {
+        create_dir(&run.dir)?;
     }
+    let law_simulation = |run: &LawRun| {
+        let label = format!("{} ({})", origin.name, order_name(run.order));
+        simulate(&run.scenario, &run.dir, bars, &label)
+    };
     let [third, first] = &runs;
-    let label = |order| format!("{} ({})", origin.name, order_name(order));
+    // The laws are independent: one on another thread halves the wall time.
     let (third_outcome, first_outcome) = std::thread::scope(|scope| {
-        let third_run = scope.spawn(|| simulate(&third.1, &third.2, bars, &label(third.0)));
-        let first_outcome = simulate(&first.1, &first.2, bars, &label(first.0));
-        let third_outcome = third_run
+        let third_thread = scope.spawn(|| law_simulation(third));
+        let first_outcome = law_simulation(first);
+        let third_outcome = third_thread
             .join()
             .map_err(|_| anyhow!("the third-order run stopped unexpectedly"))
             .and_then(|outcome| outcome);
@@ -133,23 +146,21 @@ fn compare(origin: &Origin, scenario: &Scenario, dir: &Path, bars: &Bars) -> Res
     });
     let outcomes = [third_outcome?, first_outcome?];
 
-    for ((_, run_scenario, run_dir), outcome) in runs.iter().zip(&outcomes) {
-        write_run_files(run_dir, origin, run_scenario, outcome)?;
-    }
-    let own = runs
-        .iter()
-        .position(|(order, _, _)| *order == scenario.law.order)
-        .expect("both orders ran");
-    for file in [TRAJECTORY_CSV, SUMMARY_JSON] {
-        let (from, to) = (runs[own].2.join(file), dir.join(file));
-        std::fs::copy(&from, &to)
-            .with_context(|| format!("copying {} to {}", from.display(), to.display()))?;
+    for (run, outcome) in runs.iter().zip(&outcomes) {
+        write_run_files(&run.dir, origin, &run.scenario, outcome)?;
+        if run.order == scenario.law.order {
+            for file in [TRAJECTORY_CSV, SUMMARY_JSON] {
+                let (from, to) = (run.dir.join(file), dir.join(file));
+                std::fs::copy(&from, &to)
+                    .with_context(|| format!("copying {} to {}", from.display(), to.display()))?;
+            }
+        }
     }
     write_scenario(&dir.join(SCENARIO_TOML), scenario)?;
     let traces: Vec<Trace> = runs
         .iter()
         .zip(&outcomes)
-        .map(|((order, _, _), outcome)| trace(*order, outcome))
+        .map(|(run, outcome)| trace(run.order, outcome))
         .collect();
     let figure = Figure {
         title: format!(
@@ -164,9 +175,9 @@ fn compare(origin: &Origin, scenario: &Scenario, dir: &Path, bars: &Bars) -> Res
     plot::write_svg(&dir.join(TRAJECTORY_SVG), &figure)?;
 
     let mut report = Report::default();
-    for ((_, run_scenario, run_dir), outcome) in runs.iter().zip(&outcomes) {
-        report_run(&mut report, &origin.name, run_scenario, outcome);
-        report.line(format_args!("  wrote {}: {}", run_dir.display(), file_list()));
+    for (run, outcome) in runs.iter().zip(&outcomes) {
+        report_run(&mut report, &origin.name, &run.scenario, outcome);
+        report.line(format_args!("  wrote {}: {}", run.dir.display(), file_list()));
     }
     report.line(format_args!(
         "final distance: third order {} m, first order {} m",
@@ -359,7 +370,7 @@ fn gains(scenario: &Scenario) -> String {
     format!("a = {}, c = {}, ε = {} s", l.a, l.c, l.epsilon)
 }
 
-/// A distance in metres with three significant digits, however small.
+/// A distance in metres: to the millimetre, or in scientific notation below a centimetre.
 fn metres(d: f64) -> String {
     if d >= 0.01 {
         format!("{d:.3}")
