@@ -267,7 +267,8 @@ impl Running for ExternalLoop {
         let snap = 1e-9 * self.period;
         loop {
             let sample_time = self.dynamic.next_sample as f64 * self.period;
-            if sample_time > to + snap {
+            // A sample at `to` belongs to the next step, which sees the input set for it.
+            if sample_time >= to - snap {
                 break;
             }
             if let Some(reason) = self.move_to(sample_time.max(self.dynamic.t)) {

@@ -1,0 +1,90 @@
+//! The checked-in modelDescription/<Model>.xml files are what the variable tables generate, and
+//! the tables obey the rules importers rely on.
+
+use esc_fmu::description::model_description;
+use esc_fmu::model::{Causality, Kind};
+use esc_fmu::models;
+use std::collections::HashSet;
+use std::path::PathBuf;
+
+fn checked_in_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../modelDescription")
+}
+
+#[test]
+fn checked_in_descriptions_match_the_generator() {
+    for info in models::all() {
+        let path = checked_in_dir().join(format!("{}.xml", info.identifier));
+        let on_disk = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            on_disk == model_description(&info),
+            "{} differs from the variable table of {}; regenerate with \
+             `cargo run --release -p esc-fmu --bin esc-fmu-build -- --descriptions modelDescription`",
+            path.display(),
+            info.identifier
+        );
+    }
+}
+
+#[test]
+fn value_references_are_unique_per_base_type_and_guids_differ() {
+    let mut guids = HashSet::new();
+    for info in models::all() {
+        let mut seen = HashSet::new();
+        for v in &info.variables {
+            assert!(
+                seen.insert((v.kind.base(), v.value_reference)),
+                "{}: {:?} value reference {} twice",
+                info.identifier,
+                v.kind.base(),
+                v.value_reference
+            );
+        }
+        assert!(guids.insert(info.guid()), "{}: GUID shared", info.identifier);
+        assert_eq!(info.guid(), info.guid());
+    }
+}
+
+#[test]
+fn tables_follow_the_fmi_rules() {
+    for info in models::all() {
+        let independent: Vec<_> = info
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Independent)
+            .collect();
+        assert_eq!(independent.len(), 1, "{}", info.identifier);
+        assert!(independent[0].start.is_none() && matches!(independent[0].kind, Kind::Real { .. }));
+        for v in &info.variables {
+            match v.causality {
+                Causality::Output => assert!(v.start.is_none(), "{}", v.name),
+                Causality::Input | Causality::Parameter => assert!(v.start.is_some(), "{}", v.name),
+                Causality::Independent => {}
+            }
+            for input in v.depends_on {
+                assert!(
+                    info.variables
+                        .iter()
+                        .any(|i| i.name == *input && i.causality == Causality::Input),
+                    "{}: {} depends on {input}, which is not an input",
+                    info.identifier,
+                    v.name
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_closed_loop_has_every_scenario_key_but_the_run_length() {
+    let loop_model = models::esc_unicycle::info();
+    for key in esc_core::Scenario::known_keys() {
+        if key == "sim.t_end" || key == "sim.output_interval" {
+            continue;
+        }
+        assert!(
+            loop_model.variables.iter().any(|v| v.name == key),
+            "EscUnicycle has no parameter for scenario key `{key}`"
+        );
+    }
+}

@@ -1,0 +1,134 @@
+"""Shared by the FMU tests: building the FMUs and the CLI, running `esc`, and driving one FMU
+instance call by call through fmpy with its log messages collected."""
+
+import math
+import subprocess
+import tomllib
+from ctypes import byref
+from pathlib import Path
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+from fmpy.logging import addLoggerProxy
+
+ROOT = Path(__file__).resolve().parents[2]
+MODELS = ("EscUnicycle", "EscController", "Unicycle", "Objective")
+ESC = ROOT / "target" / "release" / "esc"
+
+
+def cargo(*args):
+    subprocess.run(["cargo", *args], cwd=ROOT, check=True)
+
+
+def build_fmus():
+    cargo("run", "--quiet", "--release", "-p", "esc-fmu", "--bin", "esc-fmu-build")
+    paths = {m: ROOT / "target" / "fmu" / f"{m}.fmu" for m in MODELS}
+    missing = [str(p) for p in paths.values() if not p.is_file()]
+    assert not missing, f"esc-fmu-build did not write {missing}"
+    return paths
+
+
+def esc_binary():
+    if not ESC.is_file():
+        cargo("build", "--quiet", "--release", "-p", "esc-cli")
+    return ESC
+
+
+def esc_simulate(out_dir, preset, *assignments):
+    """`esc simulate --preset PRESET --set ...`: trajectory.csv as a structured array."""
+    args = [str(esc_binary()), "simulate", "--preset", preset, "--out", str(out_dir)]
+    for a in assignments:
+        args += ["--set", a]
+    subprocess.run(args, check=True, capture_output=True)
+    return np.genfromtxt(Path(out_dir) / "trajectory.csv", delimiter=",", names=True)
+
+
+def esc_scenario(preset):
+    """The preset as `esc scenario` prints it, flattened to {"section.key": value}."""
+    text = subprocess.run(
+        [str(esc_binary()), "scenario", preset], check=True, capture_output=True, text=True
+    ).stdout
+    return {f"{s}.{k}": v for s, keys in tomllib.loads(text).items() for k, v in keys.items()}
+
+
+def start_values(model_description, scenario):
+    """The FMU parameters of `scenario` (as esc_scenario gives it): enumeration items by number,
+    an infinite limit as 0 (modelDescription.xml cannot hold INF)."""
+    values = {}
+    for v in model_description.modelVariables:
+        if v.causality != "parameter" or v.name not in scenario:
+            continue
+        x = scenario[v.name]
+        if v.type == "Enumeration":
+            x = next(int(i.value) for i in v.declaredType.items if i.name == x)
+        elif isinstance(x, float) and math.isinf(x):
+            x = 0.0
+        values[v.name] = x
+    return values
+
+
+class Unpacked:
+    """An extracted FMU and its model description."""
+
+    def __init__(self, fmu_path):
+        self.path = fmu_path
+        self.dir = extract(str(fmu_path))
+        self.md = read_model_description(str(fmu_path))
+        self.variables = {v.name: v for v in self.md.modelVariables}
+
+
+class Slave:
+    """One FMU instance driven call by call; every log message lands in `messages` as
+    (status, category, text)."""
+
+    def __init__(self, unpacked, name="instance", logging_on=True, guid=None):
+        self.md = unpacked.md
+        self.variables = unpacked.variables
+        self.messages = []
+
+        def log(_env, _name, status, category, message):
+            self.messages.append((status, category.decode(), message.decode()))
+
+        self.callbacks = fmi2CallbackFunctions()
+        self.callbacks.logger = fmi2CallbackLoggerTYPE(log)
+        addLoggerProxy(byref(self.callbacks))
+        self.fmu = FMU2Slave(
+            guid=guid or self.md.guid,
+            unzipDirectory=unpacked.dir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
+        self.fmu.instantiate(callbacks=self.callbacks, loggingOn=logging_on)
+
+    def vr(self, name):
+        return self.variables[name].valueReference
+
+    def set(self, **values):
+        for name, x in values.items():
+            self.set_one(name, x)
+
+    def set_one(self, name, x):
+        v = self.variables[name]
+        if v.type == "Real":
+            self.fmu.setReal([v.valueReference], [float(x)])
+        elif v.type == "Boolean":
+            self.fmu.setBoolean([v.valueReference], [bool(x)])
+        else:
+            self.fmu.setInteger([v.valueReference], [int(x)])
+
+    def get(self, *names):
+        return self.fmu.getReal([self.vr(n) for n in names])
+
+    def start(self, start_time=0.0, stop_time=None, **parameters):
+        self.fmu.setupExperiment(startTime=start_time, stopTime=stop_time)
+        for name, x in parameters.items():
+            self.set_one(name, x)
+        self.fmu.enterInitializationMode()
+        self.fmu.exitInitializationMode()
+
+    def errors(self):
+        return [text for status, category, text in self.messages if status == 3 and category == "logStatusError"]
+
+    def free(self):
+        self.fmu.freeInstance()
