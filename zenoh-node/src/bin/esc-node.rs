@@ -1,0 +1,155 @@
+//! `esc-node`: the ESC source-seeking controller for ROS 2 robots over zenoh.
+//!
+//! `esc-node --config examples/zenoh/burger-ros2dds.toml`
+
+use clap::Parser;
+use esc_zenoh_node::clock::{NodeClock, SimClock};
+use esc_zenoh_node::config::NodeConfig;
+use esc_zenoh_node::node::{self, RobotNode};
+use esc_zenoh_node::session::{self, SessionFlags};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+#[derive(Parser, Debug)]
+#[command(version, about = "ESC source seeking for ROS 2 robots over zenoh")]
+struct Args {
+    /// The node's configuration (TOML or json5); without it, one Burger on Table 2 over ros2dds.
+    #[arg(short, long)]
+    config: Option<PathBuf>,
+    /// A zenoh configuration file (json5), used untouched; overrides the one the config names.
+    #[arg(long)]
+    zenoh_config: Option<PathBuf>,
+    /// `ros2dds` or `rmw_zenoh`.
+    #[arg(long)]
+    flavour: Option<String>,
+    /// Follow the clock topic instead of the wall clock.
+    #[arg(long)]
+    use_sim_time: bool,
+    /// The namespace of the (single) robot.
+    #[arg(long)]
+    namespace: Option<String>,
+    /// Validate, print the keys and exit.
+    #[arg(long)]
+    check: bool,
+    #[command(flatten)]
+    session: SessionFlags,
+}
+
+fn load(args: &Args) -> Result<NodeConfig, String> {
+    let mut c = match &args.config {
+        Some(p) => NodeConfig::from_file(p).map_err(|e| e.to_string())?,
+        None => NodeConfig::default(),
+    };
+    if let Some(z) = &args.zenoh_config {
+        c.transport.zenoh_config = Some(z.clone());
+    }
+    if let Some(f) = &args.flavour {
+        c.transport.flavour = f.clone();
+    }
+    c.transport.use_sim_time |= args.use_sim_time;
+    if let Some(ns) = &args.namespace {
+        match c.robots.as_mut_slice() {
+            [one] => one.namespace = ns.clone(),
+            _ => return Err("`--namespace` needs exactly one robot in the configuration".into()),
+        }
+    }
+    Ok(c)
+}
+
+#[tokio::main]
+async fn main() -> ExitCode {
+    let args = Args::parse();
+    let config = match load(&args) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("esc-node: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let (flavour, robots) = match config.validate() {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("esc-node: invalid configuration: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let zenoh_config = match session::zenoh_config(config.transport.zenoh_config.as_deref(), &args.session) {
+        Ok(z) => z,
+        Err(e) => {
+            eprintln!("esc-node: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if args.check {
+        for r in &robots {
+            println!("{}", esc_zenoh_node::node::describe_keys(flavour, &r.config));
+        }
+        return ExitCode::SUCCESS;
+    }
+    match serve(zenoh_config, flavour, &robots, &config).await {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("esc-node: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+async fn serve(
+    zenoh_config: zenoh::Config,
+    flavour: esc_zenoh_node::keys::Flavour,
+    robots: &[esc_zenoh_node::config::ValidRobot],
+    config: &NodeConfig,
+) -> Result<(), String> {
+    let session = session::open(zenoh_config).await.map_err(|e| e.to_string())?;
+    let (clock, sim) = if config.transport.use_sim_time {
+        let sim = SimClock::subscribe(&session, flavour, &config.transport.clock_topic)
+            .await
+            .map_err(|e| e.to_string())?;
+        (sim.clock.clone(), Some(sim))
+    } else {
+        (NodeClock::Wall(std::time::Instant::now()), None)
+    };
+    let mut nodes = Vec::new();
+    for r in robots {
+        nodes.push(
+            RobotNode::declare(&session, flavour, r, clock.clone())
+                .await
+                .map_err(|e| e.to_string())?,
+        );
+    }
+    eprintln!("esc-node: {} robot(s) running ({})", nodes.len(), session.zid());
+    let shutdown = Arc::new(AtomicBool::new(false));
+    let stop = shutdown.clone();
+    let worker = std::thread::spawn(move || {
+        node::run(&nodes, &clock, sim.as_ref().map(|s| &s.samples), &stop);
+        drop(sim);
+        nodes
+    });
+    wait_for_signal().await;
+    shutdown.store(true, Ordering::Relaxed);
+    let nodes = tokio::task::spawn_blocking(move || worker.join())
+        .await
+        .map_err(|e| e.to_string())?
+        .map_err(|_| "the control loop panicked".to_string())?;
+    eprintln!("esc-node: stopped, zero velocity sent");
+    drop(nodes);
+    session.close().await.map_err(|e| e.to_string())
+}
+
+async fn wait_for_signal() {
+    use tokio::signal::unix::{signal, SignalKind};
+    match signal(SignalKind::terminate()) {
+        Ok(mut term) => {
+            tokio::select! {
+                _ = tokio::signal::ctrl_c() => {}
+                _ = term.recv() => {}
+            }
+        }
+        Err(_) => {
+            let _ = tokio::signal::ctrl_c().await;
+        }
+    }
+}

@@ -1,0 +1,613 @@
+//! XCDR1 little-endian (the ROS 2 wire format) for the seven messages the node speaks.
+//!
+//! A sample is the 4-byte encapsulation header `00 01 00 00` and the body; primitives are
+//! aligned to their size counting from the byte after the header; a string is a `u32` length
+//! that includes the NUL, the bytes and the NUL; fixed arrays have no length prefix.
+
+/// Why bytes are not a message of the expected type.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum CdrError {
+    #[error("{len} bytes: shorter than the 4-byte encapsulation header")]
+    NoHeader { len: usize },
+    #[error("encapsulation {0:#04x}{1:02x} is big-endian CDR, which is not supported")]
+    BigEndian(u8, u8),
+    #[error("encapsulation {0:#04x}{1:02x} is not little-endian CDR (0x0001)")]
+    UnknownEncapsulation(u8, u8),
+    #[error("`{field}` needs {needed} bytes at offset {offset}, the sample has {len}")]
+    Truncated {
+        field: &'static str,
+        offset: usize,
+        needed: usize,
+        len: usize,
+    },
+    #[error("`{field}` has string length {length}: must be at least 1 (the NUL)")]
+    EmptyStringLength { field: &'static str, length: u32 },
+    #[error("`{field}` is not NUL-terminated")]
+    MissingNul { field: &'static str },
+    #[error("`{field}` is not UTF-8")]
+    NotUtf8 { field: &'static str },
+}
+
+const HEADER: [u8; 4] = [0x00, 0x01, 0x00, 0x00];
+
+/// Appends aligned primitives after the encapsulation header.
+#[derive(Debug)]
+pub struct Writer {
+    buf: Vec<u8>,
+}
+
+impl Writer {
+    pub fn with_capacity(body: usize) -> Self {
+        let mut buf = Vec::with_capacity(body + 4);
+        buf.extend_from_slice(&HEADER);
+        Self { buf }
+    }
+
+    fn align(&mut self, n: usize) {
+        while !(self.buf.len() - 4).is_multiple_of(n) {
+            self.buf.push(0);
+        }
+    }
+
+    pub fn u32(&mut self, v: u32) {
+        self.align(4);
+        self.buf.extend_from_slice(&v.to_le_bytes());
+    }
+
+    pub fn i32(&mut self, v: i32) {
+        self.align(4);
+        self.buf.extend_from_slice(&v.to_le_bytes());
+    }
+
+    pub fn f32(&mut self, v: f32) {
+        self.align(4);
+        self.buf.extend_from_slice(&v.to_le_bytes());
+    }
+
+    pub fn f64(&mut self, v: f64) {
+        self.align(8);
+        self.buf.extend_from_slice(&v.to_le_bytes());
+    }
+
+    pub fn string(&mut self, s: &str) {
+        self.u32(s.len() as u32 + 1);
+        self.buf.extend_from_slice(s.as_bytes());
+        self.buf.push(0);
+    }
+
+    pub fn finish(self) -> Vec<u8> {
+        self.buf
+    }
+}
+
+/// Reads aligned primitives after the encapsulation header; every read is bounds-checked.
+#[derive(Debug)]
+pub struct Reader<'a> {
+    body: &'a [u8],
+    pos: usize,
+}
+
+impl<'a> Reader<'a> {
+    /// Checks the encapsulation header (little-endian CDR; the option bytes are ignored).
+    pub fn new(sample: &'a [u8]) -> Result<Self, CdrError> {
+        match sample {
+            [0x00, 0x01, _, _, ..] => Ok(Self {
+                body: &sample[4..],
+                pos: 0,
+            }),
+            [a @ 0x00, b @ 0x00, _, _, ..] => Err(CdrError::BigEndian(*a, *b)),
+            [a, b, _, _, ..] => Err(CdrError::UnknownEncapsulation(*a, *b)),
+            _ => Err(CdrError::NoHeader { len: sample.len() }),
+        }
+    }
+
+    fn take(&mut self, field: &'static str, align: usize, n: usize) -> Result<&'a [u8], CdrError> {
+        let start = self.pos.div_ceil(align) * align;
+        let end = start.checked_add(n).filter(|&e| e <= self.body.len());
+        match end {
+            Some(end) => {
+                self.pos = end;
+                Ok(&self.body[start..end])
+            }
+            None => Err(CdrError::Truncated {
+                field,
+                offset: start + 4,
+                needed: n,
+                len: self.body.len() + 4,
+            }),
+        }
+    }
+
+    pub fn u32(&mut self, field: &'static str) -> Result<u32, CdrError> {
+        let b = self.take(field, 4, 4)?;
+        Ok(u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    }
+
+    pub fn i32(&mut self, field: &'static str) -> Result<i32, CdrError> {
+        Ok(self.u32(field)? as i32)
+    }
+
+    pub fn f32(&mut self, field: &'static str) -> Result<f32, CdrError> {
+        Ok(f32::from_bits(self.u32(field)?))
+    }
+
+    pub fn f64(&mut self, field: &'static str) -> Result<f64, CdrError> {
+        let b = self.take(field, 8, 8)?;
+        let mut a = [0u8; 8];
+        a.copy_from_slice(b);
+        Ok(f64::from_le_bytes(a))
+    }
+
+    pub fn string(&mut self, field: &'static str) -> Result<String, CdrError> {
+        let length = self.u32(field)?;
+        if length == 0 {
+            return Err(CdrError::EmptyStringLength { field, length });
+        }
+        let bytes = self.take(field, 1, length as usize)?;
+        let (nul, text) = bytes.split_last().expect("length ≥ 1");
+        if *nul != 0 {
+            return Err(CdrError::MissingNul { field });
+        }
+        String::from_utf8(text.to_vec()).map_err(|_| CdrError::NotUtf8 { field })
+    }
+}
+
+/// A ROS 2 message type with its CDR encoding.
+pub trait Message: Sized {
+    /// The ROS name, `geometry_msgs/msg/Twist`.
+    const ROS_TYPE: &'static str;
+    /// The DDS name rmw_zenoh puts in key expressions, `geometry_msgs::msg::dds_::Twist_`.
+    const DDS_TYPE: &'static str;
+    /// The body size of a typical sample, for the buffer.
+    const SIZE_HINT: usize;
+
+    fn write(&self, w: &mut Writer);
+    fn read(r: &mut Reader<'_>) -> Result<Self, CdrError>;
+
+    fn to_cdr(&self) -> Vec<u8> {
+        let mut w = Writer::with_capacity(Self::SIZE_HINT);
+        self.write(&mut w);
+        w.finish()
+    }
+
+    fn from_cdr(sample: &[u8]) -> Result<Self, CdrError> {
+        Self::read(&mut Reader::new(sample)?)
+    }
+}
+
+/// builtin_interfaces/Time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Time {
+    pub sec: i32,
+    pub nanosec: u32,
+}
+
+impl Time {
+    /// Seconds as f64.
+    pub fn seconds(&self) -> f64 {
+        f64::from(self.sec) + f64::from(self.nanosec) * 1e-9
+    }
+
+    /// The time nearest `t` seconds (0 for non-finite or negative `t`, saturating far ahead).
+    pub fn from_seconds(t: f64) -> Self {
+        if !t.is_finite() || t <= 0.0 {
+            return Self::default();
+        }
+        let ns = (t * 1e9).round().min(i32::MAX as f64 * 1e9) as u64;
+        Self {
+            sec: (ns / 1_000_000_000) as i32,
+            nanosec: (ns % 1_000_000_000) as u32,
+        }
+    }
+
+    fn write(&self, w: &mut Writer) {
+        w.i32(self.sec);
+        w.u32(self.nanosec);
+    }
+
+    fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
+        Ok(Self {
+            sec: r.i32("stamp.sec")?,
+            nanosec: r.u32("stamp.nanosec")?,
+        })
+    }
+}
+
+/// std_msgs/Header.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Header {
+    pub stamp: Time,
+    pub frame_id: String,
+}
+
+impl Header {
+    pub fn new(stamp: Time, frame_id: &str) -> Self {
+        Self {
+            stamp,
+            frame_id: frame_id.to_string(),
+        }
+    }
+
+    fn write(&self, w: &mut Writer) {
+        self.stamp.write(w);
+        w.string(&self.frame_id);
+    }
+
+    fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
+        Ok(Self {
+            stamp: Time::read(r)?,
+            frame_id: r.string("header.frame_id")?,
+        })
+    }
+}
+
+/// geometry_msgs/Vector3 (and Point: the same layout).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Vector3 {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+}
+
+impl Vector3 {
+    fn write(&self, w: &mut Writer) {
+        w.f64(self.x);
+        w.f64(self.y);
+        w.f64(self.z);
+    }
+
+    fn read(r: &mut Reader<'_>, field: &'static str) -> Result<Self, CdrError> {
+        Ok(Self {
+            x: r.f64(field)?,
+            y: r.f64(field)?,
+            z: r.f64(field)?,
+        })
+    }
+}
+
+/// geometry_msgs/Quaternion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Quaternion {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+    pub w: f64,
+}
+
+impl Default for Quaternion {
+    fn default() -> Self {
+        Self::from_yaw(0.0)
+    }
+}
+
+impl Quaternion {
+    /// The rotation by `yaw` about z.
+    pub fn from_yaw(yaw: f64) -> Self {
+        let (s, c) = (0.5 * yaw).sin_cos();
+        Self {
+            x: 0.0,
+            y: 0.0,
+            z: s,
+            w: c,
+        }
+    }
+
+    /// The heading about z.
+    pub fn yaw(&self) -> f64 {
+        (2.0 * (self.w * self.z + self.x * self.y)).atan2(1.0 - 2.0 * (self.y * self.y + self.z * self.z))
+    }
+}
+
+/// geometry_msgs/Pose.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Pose {
+    pub position: Vector3,
+    pub orientation: Quaternion,
+}
+
+impl Pose {
+    fn write(&self, w: &mut Writer) {
+        self.position.write(w);
+        let q = &self.orientation;
+        for v in [q.x, q.y, q.z, q.w] {
+            w.f64(v);
+        }
+    }
+
+    fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
+        let position = Vector3::read(r, "pose.position")?;
+        let f = "pose.orientation";
+        let orientation = Quaternion {
+            x: r.f64(f)?,
+            y: r.f64(f)?,
+            z: r.f64(f)?,
+            w: r.f64(f)?,
+        };
+        Ok(Self {
+            position,
+            orientation,
+        })
+    }
+}
+
+/// geometry_msgs/Twist.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Twist {
+    pub linear: Vector3,
+    pub angular: Vector3,
+}
+
+impl Twist {
+    /// Forward speed v and turn rate Ω, the rest zero.
+    pub fn planar(v: f64, omega: f64) -> Self {
+        Self {
+            linear: Vector3 { x: v, y: 0.0, z: 0.0 },
+            angular: Vector3 {
+                x: 0.0,
+                y: 0.0,
+                z: omega,
+            },
+        }
+    }
+}
+
+impl Message for Twist {
+    const ROS_TYPE: &'static str = "geometry_msgs/msg/Twist";
+    const DDS_TYPE: &'static str = "geometry_msgs::msg::dds_::Twist_";
+    const SIZE_HINT: usize = 48;
+
+    fn write(&self, w: &mut Writer) {
+        self.linear.write(w);
+        self.angular.write(w);
+    }
+
+    fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
+        Ok(Self {
+            linear: Vector3::read(r, "linear")?,
+            angular: Vector3::read(r, "angular")?,
+        })
+    }
+}
+
+/// geometry_msgs/TwistStamped.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TwistStamped {
+    pub header: Header,
+    pub twist: Twist,
+}
+
+impl Message for TwistStamped {
+    const ROS_TYPE: &'static str = "geometry_msgs/msg/TwistStamped";
+    const DDS_TYPE: &'static str = "geometry_msgs::msg::dds_::TwistStamped_";
+    const SIZE_HINT: usize = 72;
+
+    fn write(&self, w: &mut Writer) {
+        self.header.write(w);
+        self.twist.write(w);
+    }
+
+    fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
+        Ok(Self {
+            header: Header::read(r)?,
+            twist: Twist::read(r)?,
+        })
+    }
+}
+
+/// geometry_msgs/PoseStamped.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PoseStamped {
+    pub header: Header,
+    pub pose: Pose,
+}
+
+impl Message for PoseStamped {
+    const ROS_TYPE: &'static str = "geometry_msgs/msg/PoseStamped";
+    const DDS_TYPE: &'static str = "geometry_msgs::msg::dds_::PoseStamped_";
+    const SIZE_HINT: usize = 72;
+
+    fn write(&self, w: &mut Writer) {
+        self.header.write(w);
+        self.pose.write(w);
+    }
+
+    fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
+        Ok(Self {
+            header: Header::read(r)?,
+            pose: Pose::read(r)?,
+        })
+    }
+}
+
+/// nav_msgs/Odometry (pose and twist with their 6×6 covariances).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Odometry {
+    pub header: Header,
+    pub child_frame_id: String,
+    pub pose: Pose,
+    pub pose_covariance: [f64; 36],
+    pub twist: Twist,
+    pub twist_covariance: [f64; 36],
+}
+
+impl Default for Odometry {
+    fn default() -> Self {
+        Self {
+            header: Header::default(),
+            child_frame_id: String::new(),
+            pose: Pose::default(),
+            pose_covariance: [0.0; 36],
+            twist: Twist::default(),
+            twist_covariance: [0.0; 36],
+        }
+    }
+}
+
+fn read_covariance(r: &mut Reader<'_>, field: &'static str) -> Result<[f64; 36], CdrError> {
+    let mut c = [0.0; 36];
+    for v in &mut c {
+        *v = r.f64(field)?;
+    }
+    Ok(c)
+}
+
+impl Message for Odometry {
+    const ROS_TYPE: &'static str = "nav_msgs/msg/Odometry";
+    const DDS_TYPE: &'static str = "nav_msgs::msg::dds_::Odometry_";
+    const SIZE_HINT: usize = 720;
+
+    fn write(&self, w: &mut Writer) {
+        self.header.write(w);
+        w.string(&self.child_frame_id);
+        self.pose.write(w);
+        self.pose_covariance.iter().for_each(|&v| w.f64(v));
+        self.twist.write(w);
+        self.twist_covariance.iter().for_each(|&v| w.f64(v));
+    }
+
+    fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
+        Ok(Self {
+            header: Header::read(r)?,
+            child_frame_id: r.string("child_frame_id")?,
+            pose: Pose::read(r)?,
+            pose_covariance: read_covariance(r, "pose.covariance")?,
+            twist: Twist::read(r)?,
+            twist_covariance: read_covariance(r, "twist.covariance")?,
+        })
+    }
+}
+
+/// std_msgs/Float32.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Float32 {
+    pub data: f32,
+}
+
+impl Message for Float32 {
+    const ROS_TYPE: &'static str = "std_msgs/msg/Float32";
+    const DDS_TYPE: &'static str = "std_msgs::msg::dds_::Float32_";
+    const SIZE_HINT: usize = 4;
+
+    fn write(&self, w: &mut Writer) {
+        w.f32(self.data);
+    }
+
+    fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
+        Ok(Self { data: r.f32("data")? })
+    }
+}
+
+/// std_msgs/Float64.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Float64 {
+    pub data: f64,
+}
+
+impl Message for Float64 {
+    const ROS_TYPE: &'static str = "std_msgs/msg/Float64";
+    const DDS_TYPE: &'static str = "std_msgs::msg::dds_::Float64_";
+    const SIZE_HINT: usize = 8;
+
+    fn write(&self, w: &mut Writer) {
+        w.f64(self.data);
+    }
+
+    fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
+        Ok(Self { data: r.f64("data")? })
+    }
+}
+
+/// rosgraph_msgs/Clock.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Clock {
+    pub clock: Time,
+}
+
+impl Message for Clock {
+    const ROS_TYPE: &'static str = "rosgraph_msgs/msg/Clock";
+    const DDS_TYPE: &'static str = "rosgraph_msgs::msg::dds_::Clock_";
+    const SIZE_HINT: usize = 8;
+
+    fn write(&self, w: &mut Writer) {
+        self.clock.write(w);
+    }
+
+    fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
+        Ok(Self {
+            clock: Time::read(r)?,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_match_the_ros_layouts() {
+        let stamp = Time { sec: 1, nanosec: 2 };
+        assert_eq!(Twist::planar(0.1, 1.4).to_cdr().len(), 52);
+        assert_eq!(Float64 { data: 1.0 }.to_cdr().len(), 12);
+        assert_eq!(Float32 { data: 1.0 }.to_cdr().len(), 8);
+        assert_eq!(Clock { clock: stamp }.to_cdr().len(), 12);
+        let ts = TwistStamped {
+            header: Header::new(stamp, "base_link"),
+            twist: Twist::planar(0.1, 1.4),
+        };
+        assert_eq!(ts.to_cdr().len(), 76);
+        let ps = PoseStamped {
+            header: Header::new(stamp, "map"),
+            pose: Pose::default(),
+        };
+        assert_eq!(ps.to_cdr().len(), 76);
+        let odom = Odometry {
+            header: Header::new(stamp, "odom"),
+            child_frame_id: "base_footprint".into(),
+            ..Odometry::default()
+        };
+        let bytes = odom.to_cdr();
+        assert_eq!(bytes.len(), 724);
+        assert_eq!(Odometry::from_cdr(&bytes).unwrap(), odom);
+        assert_eq!(TwistStamped::from_cdr(&ts.to_cdr()).unwrap(), ts);
+    }
+
+    #[test]
+    fn malformed_samples_are_typed_errors() {
+        assert_eq!(Twist::from_cdr(&[0, 1]), Err(CdrError::NoHeader { len: 2 }));
+        assert_eq!(Twist::from_cdr(&[0, 0, 0, 0]), Err(CdrError::BigEndian(0, 0)));
+        assert!(matches!(
+            Twist::from_cdr(&[0, 1, 0, 0, 1, 2]),
+            Err(CdrError::Truncated { field: "linear", .. })
+        ));
+        let mut bad = TwistStamped::default().to_cdr();
+        bad[12] = 0xff; // the frame_id length
+        assert!(matches!(
+            TwistStamped::from_cdr(&bad),
+            Err(CdrError::Truncated {
+                field: "header.frame_id",
+                ..
+            })
+        ));
+        let mut zero = TwistStamped::default().to_cdr();
+        zero[12] = 0;
+        assert!(matches!(
+            TwistStamped::from_cdr(&zero),
+            Err(CdrError::EmptyStringLength { .. })
+        ));
+    }
+
+    #[test]
+    fn yaw_round_trips() {
+        for yaw in [-3.0, -1.0, 0.0, 0.5, 3.1] {
+            assert!((Quaternion::from_yaw(yaw).yaw() - yaw).abs() < 1e-12);
+        }
+        assert_eq!(
+            Time::from_seconds(1.5),
+            Time {
+                sec: 1,
+                nanosec: 500_000_000
+            }
+        );
+        assert_eq!(Time::from_seconds(f64::NAN), Time::default());
+    }
+}

@@ -1,0 +1,255 @@
+//! One robot's control step, free of any transport: the latest pose and measurement, the
+//! watchdog, the enable switch and the core controller → the command to publish.
+//! Every path that is not a healthy update commands zero velocity.
+
+use crate::config::MeasurementSource;
+use crate::watchdog::{Latest, Watchdog};
+use esc_core::objective::{Field, Objective};
+use esc_core::unicycle::{Command, Pose};
+use esc_core::{Controller, ControllerError, Scenario};
+use serde::Serialize;
+
+/// What the last step did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum State {
+    /// No step yet.
+    Waiting,
+    Running,
+    Disabled,
+    /// An input J depends on is missing or older than the timeout.
+    Stale,
+    /// A non-finite input or a controller error.
+    Fault,
+}
+
+impl State {
+    pub fn name(self) -> &'static str {
+        match self {
+            State::Waiting => "waiting",
+            State::Running => "running",
+            State::Disabled => "disabled",
+            State::Stale => "stale",
+            State::Fault => "fault",
+        }
+    }
+}
+
+/// Message counters of one robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct Counters {
+    /// Samples decoded and taken.
+    pub received: u64,
+    /// Samples that did not decode, carried non-finite values or a wrong attachment.
+    pub rejected: u64,
+    /// Steps that found their input stale.
+    pub stale: u64,
+}
+
+/// The result of one step, for the publisher and the telemetry.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Step {
+    pub t: f64,
+    pub x: f64,
+    pub y: f64,
+    #[serde(rename = "J")]
+    pub j: f64,
+    #[serde(rename = "J_tilde")]
+    pub j_tilde: f64,
+    pub h: f64,
+    pub v: f64,
+    pub omega: f64,
+    pub state: State,
+}
+
+/// One robot's controller with its inputs.
+#[derive(Debug, Clone)]
+pub struct RobotControl {
+    pub controller: Controller,
+    pub objective: Objective,
+    pub source: MeasurementSource,
+    pub watchdog: Watchdog,
+    pub enabled: bool,
+    pub pose: Option<Latest<Pose>>,
+    pub measurement: Option<Latest<f64>>,
+    pub counters: Counters,
+    pub state: State,
+    last_t: Option<f64>,
+}
+
+impl RobotControl {
+    pub fn new(scenario: &Scenario, source: MeasurementSource, timeout: f64, enabled: bool) -> Self {
+        Self {
+            controller: Controller::from_scenario(scenario),
+            objective: scenario.objective(),
+            source,
+            watchdog: Watchdog { timeout },
+            enabled,
+            pose: None,
+            measurement: None,
+            counters: Counters::default(),
+            state: State::Waiting,
+            last_t: None,
+        }
+    }
+
+    /// A pose arrived at `now`; a non-finite one is kept (the next step commands zero) and counted.
+    pub fn pose_arrived(&mut self, pose: Pose, now: f64) {
+        if [pose.x, pose.y, pose.theta].iter().all(|v| v.is_finite()) {
+            self.counters.received += 1;
+        } else {
+            self.counters.rejected += 1;
+        }
+        self.pose = Some(Latest {
+            value: pose,
+            arrived: now,
+        });
+    }
+
+    pub fn measurement_arrived(&mut self, j: f64, now: f64) {
+        if j.is_finite() {
+            self.counters.received += 1;
+        } else {
+            self.counters.rejected += 1;
+        }
+        self.measurement = Some(Latest {
+            value: j,
+            arrived: now,
+        });
+    }
+
+    /// A sample that did not decode.
+    pub fn rejected(&mut self) {
+        self.counters.rejected += 1;
+    }
+
+    /// The clock went back (a simulator restarted): forget the inputs and the controller's history.
+    pub fn restart(&mut self) {
+        self.controller.reset();
+        self.pose = None;
+        self.measurement = None;
+        self.last_t = None;
+    }
+
+    /// The step at node time `t`.
+    pub fn step(&mut self, t: f64) -> Step {
+        if self.last_t.is_some_and(|last| t < last) {
+            self.restart();
+        }
+        self.last_t = Some(t);
+        let pose = self.pose.map(|p| p.value);
+        let (x, y) = pose.map_or((f64::NAN, f64::NAN), |p| (p.x, p.y));
+        let fresh_j = match self.source {
+            MeasurementSource::Known => self
+                .watchdog
+                .is_fresh(&self.pose, t)
+                .then(|| self.objective.value(x, y)),
+            MeasurementSource::Float32 | MeasurementSource::Float64 => self
+                .watchdog
+                .is_fresh(&self.measurement, t)
+                .then(|| self.measurement.map_or(f64::NAN, |m| m.value)),
+        };
+        let pose_ok = pose.is_none_or(|p| [p.x, p.y, p.theta].iter().all(|v| v.is_finite()));
+        let (state, command, j) = match fresh_j {
+            _ if !self.enabled => (State::Disabled, Command::STOP, fresh_j.unwrap_or(f64::NAN)),
+            None => {
+                self.counters.stale += 1;
+                (State::Stale, Command::STOP, f64::NAN)
+            }
+            Some(j) if !j.is_finite() || !pose_ok => (State::Fault, Command::STOP, j),
+            Some(j) => match self.controller.update(t, j) {
+                Ok(c) => (State::Running, c, j),
+                Err(ControllerError::TimeWentBack { .. }) => {
+                    self.controller.reset();
+                    match self.controller.update(t, j) {
+                        Ok(c) => (State::Running, c, j),
+                        Err(_) => (State::Fault, Command::STOP, j),
+                    }
+                }
+                Err(_) => (State::Fault, Command::STOP, j),
+            },
+        };
+        self.state = state;
+        Step {
+            t,
+            x,
+            y,
+            j,
+            j_tilde: self.controller.j_tilde(),
+            h: self.controller.filter_state(),
+            v: command.v,
+            omega: command.omega,
+            state,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use esc_core::preset;
+
+    fn burger() -> RobotControl {
+        RobotControl::new(&preset("table2").unwrap(), MeasurementSource::Known, 0.5, true)
+    }
+
+    fn at(x: f64, y: f64) -> Pose {
+        Pose { x, y, theta: 0.0 }
+    }
+
+    #[test]
+    fn a_fresh_pose_gives_the_core_command() {
+        let mut r = burger();
+        assert_eq!(r.step(0.0).state, State::Stale);
+        r.pose_arrived(at(1.6, -1.4), 0.0);
+        let s = r.step(0.02);
+        let mut reference = Controller::from_scenario(&preset("table2").unwrap());
+        let j = r.objective.value(1.6, -1.4);
+        let expected = reference.update(0.02, j).unwrap();
+        assert_eq!(
+            (s.state, s.v, s.omega),
+            (State::Running, expected.v, expected.omega)
+        );
+        assert!(s.v != 0.0);
+    }
+
+    #[test]
+    fn stale_nan_and_disabled_give_zero() {
+        let mut r = burger();
+        r.pose_arrived(at(1.6, -1.4), 0.0);
+        assert_eq!(r.step(0.5).state, State::Running);
+        let s = r.step(0.52);
+        assert_eq!((s.state, s.v, s.omega), (State::Stale, 0.0, 0.0));
+        r.pose_arrived(at(f64::NAN, -1.4), 0.6);
+        let s = r.step(0.62);
+        assert_eq!((s.state, s.v, s.omega), (State::Fault, 0.0, 0.0));
+        assert_eq!(r.counters.rejected, 1);
+        r.pose_arrived(at(1.6, -1.4), 0.7);
+        r.enabled = false;
+        let s = r.step(0.72);
+        assert_eq!((s.state, s.v, s.omega), (State::Disabled, 0.0, 0.0));
+    }
+
+    #[test]
+    fn a_clock_restart_resumes_control() {
+        let mut r = burger();
+        r.pose_arrived(at(1.6, -1.4), 100.0);
+        assert_eq!(r.step(100.02).state, State::Running);
+        let s = r.step(0.0);
+        assert_eq!(s.state, State::Stale);
+        r.pose_arrived(at(1.6, -1.4), 0.01);
+        assert_eq!(r.step(0.02).state, State::Running);
+    }
+
+    #[test]
+    fn a_measurement_topic_feeds_j() {
+        let mut r = RobotControl::new(&preset("table2").unwrap(), MeasurementSource::Float64, 0.5, true);
+        r.pose_arrived(at(1.6, -1.4), 0.0);
+        assert_eq!(r.step(0.0).state, State::Stale);
+        r.measurement_arrived(f64::INFINITY, 0.0);
+        assert_eq!(r.step(0.01).state, State::Fault);
+        r.measurement_arrived(0.3, 0.02);
+        let s = r.step(0.02);
+        assert_eq!((s.state, s.j), (State::Running, 0.3));
+    }
+}

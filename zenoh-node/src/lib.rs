@@ -1,0 +1,25 @@
+//! # esc-zenoh-node: the ESC controller on a ROS 2 robot over zenoh
+//!
+//! * [`cdr`]: the CDR codec of the seven messages (Twist, TwistStamped, Odometry, PoseStamped,
+//!   Float32, Float64, Clock).
+//! * [`keys`]: key expressions of zenoh-bridge-ros2dds and rmw_zenoh, type hashes, the
+//!   rmw_zenoh attachment.
+//! * [`config`]: the node's and the virtual robot's configuration files.
+//! * [`session`]: the zenoh session from a zenoh configuration file and flags.
+//! * [`clock`]: wall time or the clock topic.
+//! * [`watchdog`], [`control`]: one robot's step, failing safe to zero velocity.
+//! * [`telemetry`], [`params`]: what the node tells and what it lets change.
+//! * [`node`]: the `esc-node` loop; [`robot_sim`]: the `esc-robot-sim` virtual robot.
+
+pub mod cdr;
+pub mod clock;
+pub mod config;
+pub mod control;
+pub mod keys;
+pub mod node;
+pub mod params;
+pub mod publisher;
+pub mod robot_sim;
+pub mod session;
+pub mod telemetry;
+pub mod watchdog;

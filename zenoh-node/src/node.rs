@@ -1,0 +1,362 @@
+//! `esc-node`: for each robot, subscribers that keep the latest pose and measurement, a fixed-
+//! rate loop that runs the core controller and publishes cmd_vel, telemetry, the enable switch,
+//! the parameter queryable and the liveliness token.
+
+use crate::cdr::{Float32, Float64, Header, Message, Odometry, PoseStamped, Time, Twist, TwistStamped};
+use crate::clock::NodeClock;
+use crate::config::{CmdVelType, MeasurementSource, PoseSource, ValidRobot};
+use crate::control::{RobotControl, Step};
+use crate::keys::{esc_key, topic_key, topic_name, Flavour};
+use crate::params;
+use crate::publisher::RosPublisher;
+use crate::session::{declare_error, SessionError};
+use crate::telemetry::Telemetry;
+use esc_core::unicycle::Pose;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{mpsc, Arc, Mutex};
+use std::time::{Duration, Instant};
+use zenoh::liveliness::LivelinessToken;
+use zenoh::pubsub::{Publisher, Subscriber};
+use zenoh::qos::CongestionControl;
+use zenoh::query::Queryable;
+use zenoh::Wait;
+
+/// Locks, recovering the data of a poisoned lock (a panic elsewhere must not stop the loop).
+pub(crate) fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// One robot: its control state and its zenoh entities.
+pub struct RobotNode {
+    pub namespace: String,
+    pub control: Arc<Mutex<RobotControl>>,
+    period: f64,
+    cmd_vel: RosPublisher,
+    cmd_vel_type: CmdVelType,
+    telemetry: Publisher<'static>,
+    sim_time: bool,
+    _subscribers: Vec<Subscriber<()>>,
+    _params: Queryable<()>,
+    _alive: LivelinessToken,
+}
+
+fn pose_of_odometry(o: &Odometry) -> Pose {
+    Pose {
+        x: o.pose.position.x,
+        y: o.pose.position.y,
+        theta: o.pose.orientation.yaw(),
+    }
+}
+
+fn pose_of_stamped(p: &PoseStamped) -> Pose {
+    Pose {
+        x: p.pose.position.x,
+        y: p.pose.position.y,
+        theta: p.pose.orientation.yaw(),
+    }
+}
+
+/// Subscribes `key`, decoding `M` and handing it to `take` with the arrival time; samples that
+/// do not decode are counted as rejected.
+async fn subscribe<M, F>(
+    session: &zenoh::Session,
+    key: String,
+    control: Arc<Mutex<RobotControl>>,
+    clock: NodeClock,
+    take: F,
+) -> Result<Subscriber<()>, SessionError>
+where
+    M: Message + 'static,
+    F: Fn(&mut RobotControl, M, f64) + Send + Sync + 'static,
+{
+    session
+        .declare_subscriber(key.clone())
+        .callback(move |sample| {
+            let now = clock.now();
+            let decoded = M::from_cdr(&sample.payload().to_bytes());
+            let mut c = lock(&control);
+            match decoded {
+                Ok(m) => take(&mut c, m, now),
+                Err(_) => c.rejected(),
+            }
+        })
+        .await
+        .map_err(|e| declare_error(&key, e))
+}
+
+/// `true`/`false` (also `1`/`0`, `on`/`off`) as text.
+pub fn parse_enable(payload: &[u8]) -> Option<bool> {
+    match std::str::from_utf8(payload)
+        .ok()?
+        .trim()
+        .to_ascii_lowercase()
+        .as_str()
+    {
+        "true" | "1" | "on" => Some(true),
+        "false" | "0" | "off" => Some(false),
+        _ => None,
+    }
+}
+
+impl RobotNode {
+    pub async fn declare(
+        session: &zenoh::Session,
+        flavour: Flavour,
+        robot: &ValidRobot,
+        clock: NodeClock,
+    ) -> Result<Self, SessionError> {
+        let cfg = &robot.config;
+        let ns = cfg.namespace.trim_matches('/').to_string();
+        let control = Arc::new(Mutex::new(RobotControl::new(
+            &robot.scenario,
+            cfg.measurement,
+            cfg.stale_timeout,
+            cfg.enabled,
+        )));
+        let cmd_name = topic_name(&ns, &cfg.cmd_vel_topic);
+        let cmd_vel = match cfg.cmd_vel_type {
+            CmdVelType::Twist => RosPublisher::declare::<Twist>(session, flavour, &cmd_name, true).await?,
+            CmdVelType::TwistStamped => {
+                RosPublisher::declare::<TwistStamped>(session, flavour, &cmd_name, true).await?
+            }
+        };
+        let telemetry_key = esc_key(&ns, "telemetry");
+        let telemetry = session
+            .declare_publisher(telemetry_key.clone())
+            .congestion_control(CongestionControl::Drop)
+            .await
+            .map_err(|e| declare_error(&telemetry_key, e))?;
+
+        let mut subscribers = Vec::new();
+        let pose_name = topic_name(&ns, cfg.pose_topic());
+        subscribers.push(match cfg.pose_source {
+            PoseSource::Odom => {
+                let key = topic_key::<Odometry>(flavour, &pose_name);
+                subscribe::<Odometry, _>(session, key, control.clone(), clock.clone(), |c, m, now| {
+                    c.pose_arrived(pose_of_odometry(&m), now)
+                })
+                .await?
+            }
+            PoseSource::Pose => {
+                let key = topic_key::<PoseStamped>(flavour, &pose_name);
+                subscribe::<PoseStamped, _>(session, key, control.clone(), clock.clone(), |c, m, now| {
+                    c.pose_arrived(pose_of_stamped(&m), now)
+                })
+                .await?
+            }
+        });
+        let m_name = topic_name(&ns, &cfg.measurement_topic);
+        match cfg.measurement {
+            MeasurementSource::Known => {}
+            MeasurementSource::Float32 => {
+                let key = topic_key::<Float32>(flavour, &m_name);
+                subscribers.push(
+                    subscribe::<Float32, _>(session, key, control.clone(), clock.clone(), |c, m, now| {
+                        c.measurement_arrived(f64::from(m.data), now)
+                    })
+                    .await?,
+                );
+            }
+            MeasurementSource::Float64 => {
+                let key = topic_key::<Float64>(flavour, &m_name);
+                subscribers.push(
+                    subscribe::<Float64, _>(session, key, control.clone(), clock.clone(), |c, m, now| {
+                        c.measurement_arrived(m.data, now)
+                    })
+                    .await?,
+                );
+            }
+        }
+        let enable_key = esc_key(&ns, "enable");
+        let switch = control.clone();
+        subscribers.push(
+            session
+                .declare_subscriber(enable_key.clone())
+                .callback(move |sample| {
+                    if let Some(on) = parse_enable(&sample.payload().to_bytes()) {
+                        lock(&switch).enabled = on;
+                    }
+                })
+                .await
+                .map_err(|e| declare_error(&enable_key, e))?,
+        );
+        let params = params::declare(
+            session,
+            esc_key(&ns, "params"),
+            robot.scenario.clone(),
+            control.clone(),
+        )
+        .await?;
+        let alive_key = esc_key(&ns, "alive");
+        let alive = session
+            .liveliness()
+            .declare_token(alive_key.clone())
+            .await
+            .map_err(|e| declare_error(&alive_key, e))?;
+        Ok(Self {
+            namespace: ns,
+            control,
+            period: 1.0 / cfg.rate_hz,
+            cmd_vel,
+            cmd_vel_type: cfg.cmd_vel_type,
+            telemetry,
+            sim_time: matches!(clock, NodeClock::Sim(..)),
+            _subscribers: subscribers,
+            _params: params,
+            _alive: alive,
+        })
+    }
+
+    fn stamp(&self, t: f64) -> Time {
+        if self.sim_time {
+            Time::from_seconds(t)
+        } else {
+            let now = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH);
+            Time::from_seconds(now.map_or(0.0, |d| d.as_secs_f64()))
+        }
+    }
+
+    /// The cmd_vel sample for (v, Ω) at node time `t`.
+    pub fn command_payload(&self, v: f64, omega: f64, t: f64) -> Vec<u8> {
+        let twist = Twist::planar(v, omega);
+        match self.cmd_vel_type {
+            CmdVelType::Twist => twist.to_cdr(),
+            CmdVelType::TwistStamped => TwistStamped {
+                header: Header::new(self.stamp(t), "base_link"),
+                twist,
+            }
+            .to_cdr(),
+        }
+    }
+
+    /// Publishes (v, Ω), with the rmw_zenoh attachment when that is the flavour.
+    pub fn publish_command(&self, v: f64, omega: f64, t: f64) {
+        self.cmd_vel.put(self.command_payload(v, omega, t));
+    }
+
+    /// One control step at node time `t`: command and telemetry.
+    pub fn tick(&self, t: f64) -> Step {
+        let (step, record) = {
+            let mut c = lock(&self.control);
+            let step = c.step(t);
+            (step, Telemetry::new(&step, &c.counters, c.enabled))
+        };
+        self.publish_command(step.v, step.omega, t);
+        let _ = self.telemetry.put(record.to_cbor()).wait();
+        step
+    }
+
+    /// Zero velocity, a few times (the robot keeps the last command it hears).
+    pub fn stop(&self, t: f64) {
+        for _ in 0..3 {
+            self.publish_command(0.0, 0.0, t);
+        }
+    }
+
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+}
+
+/// Runs every robot's loop on this thread until `shutdown`, then sends each zero velocity.
+///
+/// Wall clock: each robot at its own rate, on deadlines (no drift; a late step is not
+/// repeated). Clock topic: a robot steps on the first clock sample of each of its periods.
+pub fn run(
+    nodes: &[RobotNode],
+    clock: &NodeClock,
+    samples: Option<&mpsc::Receiver<f64>>,
+    shutdown: &AtomicBool,
+) {
+    let poll = Duration::from_millis(50);
+    match samples {
+        None => {
+            let start = Instant::now();
+            let mut next: Vec<(u64, Instant)> = nodes.iter().map(|_| (0, start)).collect();
+            while !shutdown.load(Ordering::Relaxed) {
+                let due = next.iter().map(|n| n.1).min().unwrap_or(start + poll);
+                let now = Instant::now();
+                if due > now {
+                    std::thread::sleep((due - now).min(poll));
+                    continue;
+                }
+                let t = clock.now();
+                for (node, (k, at)) in nodes.iter().zip(next.iter_mut()) {
+                    if *at <= now {
+                        node.tick(t);
+                        let period = Duration::from_secs_f64(node.period);
+                        // Skip the periods already missed rather than bunching steps.
+                        while *at <= Instant::now() {
+                            *k += 1;
+                            *at = start + period.mul_f64(*k as f64);
+                        }
+                    }
+                }
+            }
+        }
+        Some(samples) => {
+            let mut last: Vec<Option<i64>> = vec![None; nodes.len()];
+            while !shutdown.load(Ordering::Relaxed) {
+                let Ok(mut t) = samples.recv_timeout(poll) else {
+                    continue;
+                };
+                // The latest sample only.
+                while let Ok(newer) = samples.try_recv() {
+                    t = newer;
+                }
+                if !t.is_finite() {
+                    continue;
+                }
+                for (node, last) in nodes.iter().zip(last.iter_mut()) {
+                    let index = (t / node.period + 1e-6).floor() as i64;
+                    // A clock that went back (a restarted simulator) starts the count anew.
+                    if last.is_none_or(|l| index > l || index < l - 1) {
+                        *last = Some(index);
+                        node.tick(t);
+                    }
+                }
+            }
+        }
+    }
+    let t = clock.now();
+    for node in nodes {
+        node.stop(t);
+    }
+}
+
+/// The keys a robot uses, one per line (`esc-node --check`).
+pub fn describe_keys(flavour: Flavour, cfg: &crate::config::RobotConfig) -> String {
+    let ns = cfg.namespace.trim_matches('/');
+    let cmd = topic_name(ns, &cfg.cmd_vel_topic);
+    let pose = topic_name(ns, cfg.pose_topic());
+    let m = topic_name(ns, &cfg.measurement_topic);
+    let mut lines = vec![
+        format!(
+            "cmd_vel    {}",
+            match cfg.cmd_vel_type {
+                CmdVelType::Twist => topic_key::<Twist>(flavour, &cmd),
+                CmdVelType::TwistStamped => topic_key::<TwistStamped>(flavour, &cmd),
+            }
+        ),
+        format!(
+            "pose       {}",
+            match cfg.pose_source {
+                PoseSource::Odom => topic_key::<Odometry>(flavour, &pose),
+                PoseSource::Pose => topic_key::<PoseStamped>(flavour, &pose),
+            }
+        ),
+    ];
+    match cfg.measurement {
+        MeasurementSource::Known => lines.push("measurement known (J from the pose)".into()),
+        MeasurementSource::Float32 => {
+            lines.push(format!("measurement {}", topic_key::<Float32>(flavour, &m)))
+        }
+        MeasurementSource::Float64 => {
+            lines.push(format!("measurement {}", topic_key::<Float64>(flavour, &m)))
+        }
+    }
+    for leaf in ["telemetry", "enable", "params", "alive"] {
+        lines.push(format!("{leaf:<10} {}", esc_key(ns, leaf)));
+    }
+    lines.join("\n")
+}

@@ -1,0 +1,89 @@
+//! The zenoh session: the user's zenoh configuration file untouched (mode, endpoints, TLS,
+//! user/password, access control), and flags for the common overrides.
+
+use std::path::Path;
+
+#[derive(Debug, thiserror::Error)]
+pub enum SessionError {
+    #[error("zenoh configuration {path}: {reason}")]
+    ConfigFile { path: String, reason: String },
+    #[error("zenoh configuration `{key}` = {value}: {reason}")]
+    ConfigKey {
+        key: &'static str,
+        value: String,
+        reason: String,
+    },
+    #[error("cannot open the zenoh session: {0}")]
+    Open(String),
+    #[error("cannot declare `{key}`: {reason}")]
+    Declare { key: String, reason: String },
+}
+
+/// Flags over the configuration file.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct SessionFlags {
+    /// zenoh mode: peer, client or router.
+    #[arg(long)]
+    pub mode: Option<String>,
+    /// Endpoint to listen on (repeatable), e.g. tcp/127.0.0.1:7447.
+    #[arg(long)]
+    pub listen: Vec<String>,
+    /// Endpoint to connect to (repeatable), e.g. tcp/127.0.0.1:7447.
+    #[arg(long)]
+    pub connect: Vec<String>,
+    /// Turn multicast scouting off.
+    #[arg(long)]
+    pub no_multicast_scouting: bool,
+}
+
+fn set(config: &mut zenoh::Config, key: &'static str, value: String) -> Result<(), SessionError> {
+    config
+        .insert_json5(key, &value)
+        .map_err(|e| SessionError::ConfigKey {
+            key,
+            value,
+            reason: e.to_string(),
+        })
+}
+
+fn endpoints(list: &[String]) -> String {
+    let quoted: Vec<String> = list.iter().map(|e| format!("{e:?}")).collect();
+    format!("[{}]", quoted.join(","))
+}
+
+/// The zenoh configuration: the file (or zenoh's defaults), then the flags.
+pub fn zenoh_config(file: Option<&Path>, flags: &SessionFlags) -> Result<zenoh::Config, SessionError> {
+    let mut config = match file {
+        Some(path) => zenoh::Config::from_file(path).map_err(|e| SessionError::ConfigFile {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })?,
+        None => zenoh::Config::default(),
+    };
+    if let Some(mode) = &flags.mode {
+        set(&mut config, "mode", format!("{mode:?}"))?;
+    }
+    if !flags.listen.is_empty() {
+        set(&mut config, "listen/endpoints", endpoints(&flags.listen))?;
+    }
+    if !flags.connect.is_empty() {
+        set(&mut config, "connect/endpoints", endpoints(&flags.connect))?;
+    }
+    if flags.no_multicast_scouting {
+        set(&mut config, "scouting/multicast/enabled", "false".into())?;
+    }
+    Ok(config)
+}
+
+pub async fn open(config: zenoh::Config) -> Result<zenoh::Session, SessionError> {
+    zenoh::open(config)
+        .await
+        .map_err(|e| SessionError::Open(e.to_string()))
+}
+
+pub(crate) fn declare_error(key: &str, e: impl std::fmt::Display) -> SessionError {
+    SessionError::Declare {
+        key: key.to_string(),
+        reason: e.to_string(),
+    }
+}
