@@ -78,20 +78,25 @@ class Unpacked:
         self.variables = {v.name: v for v in self.md.modelVariables}
 
 
+# fmpy's formatting proxy keeps one logger for the whole process, so messages are routed by the
+# instance name the FMU passes along.
+MESSAGES = {}
+
+
+def _log(_env, name, status, category, message):
+    MESSAGES.setdefault(name.decode(), []).append((status, category.decode(), message.decode()))
+
+
 class Slave:
     """One FMU instance driven call by call; every log message lands in `messages` as
-    (status, category, text)."""
+    (status, category, text). Instance names must be unique among live instances."""
 
     def __init__(self, unpacked, name="instance", logging_on=True, guid=None):
         self.md = unpacked.md
         self.variables = unpacked.variables
-        self.messages = []
-
-        def log(_env, _name, status, category, message):
-            self.messages.append((status, category.decode(), message.decode()))
-
+        self.messages = MESSAGES[name] = []
         self.callbacks = fmi2CallbackFunctions()
-        self.callbacks.logger = fmi2CallbackLoggerTYPE(log)
+        self.callbacks.logger = fmi2CallbackLoggerTYPE(_log)
         addLoggerProxy(byref(self.callbacks))
         self.fmu = FMU2Slave(
             guid=guid or self.md.guid,
