@@ -300,8 +300,9 @@ fn report_run(report: &mut Report, name: &str, scenario: &Scenario, outcome: &Ou
             let reason = match d.reason {
                 DivergenceReason::NonFinite => "the state stopped being finite".to_string(),
                 DivergenceReason::TooFar => format!(
-                    "more than sim.divergence_distance = {} m from the target",
-                    scenario.sim.divergence_distance
+                    "driven more than {:.3} m from the target: sim.divergence_distance and \
+                     sim.divergence_factor set this bound",
+                    scenario.divergence_bound()
                 ),
             };
             report.line(format_args!("  diverged at t = {} s ({reason})", d.time));

@@ -97,6 +97,8 @@ impl HeldNoise {
 pub struct TransportDelay {
     delay: f64,
     initial: f64,
+    /// Time of the very first record: before it is τ old the output is `initial`.
+    first: Option<f64>,
     history: VecDeque<(f64, f64)>,
 }
 
@@ -106,12 +108,14 @@ impl TransportDelay {
         Self {
             delay,
             initial,
+            first: None,
             history: VecDeque::with_capacity(1024),
         }
     }
 
     /// Records the signal's value at `t` (after the last record).
     pub fn record(&mut self, t: f64, value: f64) {
+        self.first.get_or_insert(t);
         self.history.push_back((t, value));
     }
 
@@ -120,14 +124,19 @@ impl TransportDelay {
     /// older than the one before `t − τ` are dropped.
     pub fn output(&mut self, t: f64, current: f64) -> f64 {
         let s = t - self.delay;
-        match self.history.front() {
-            Some(&(first, _)) if s >= first => {}
+        match self.first {
+            Some(first) if s >= first => {}
             _ => return self.initial,
         }
         while self.history.len() > 1 && self.history[1].0 <= s {
             self.history.pop_front();
         }
         let (t0, v0) = self.history[0];
+        // A query a rounding error before the oldest kept record (the same instant computed
+        // two ways) gets that record, not the initial value.
+        if s <= t0 {
+            return v0;
+        }
         let (t1, v1) = self.history.get(1).copied().unwrap_or((t, current));
         if t1 <= t0 {
             return v0;
@@ -229,6 +238,18 @@ mod tests {
         d.record(1.0, 1.0);
         // Between records at 1.0 (value 1) and the current time 2.0 (value 3).
         assert!((d.output(2.0, 3.0) - 2.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_query_a_rounding_error_back_keeps_the_signal() {
+        let mut d = TransportDelay::new(0.05, -1.0);
+        for k in 0..=20 {
+            d.record(0.01 * f64::from(k), f64::from(k));
+        }
+        assert!((d.output(0.12, 12.0) - 7.0).abs() < 1e-9);
+        // The same instant again, one rounding error earlier.
+        assert!((d.output(0.12 - 1e-17 - f64::EPSILON * 0.12, 12.0) - 7.0).abs() < 1e-9);
+        assert_eq!(d.output(0.0499, 0.0), -1.0);
     }
 
     #[test]

@@ -237,6 +237,9 @@ pub struct SimSection {
     pub output_interval: f64,
     /// A run whose distance to the target exceeds this is stopped as diverged, m.
     pub divergence_distance: f64,
+    /// … or exceeds this many times its initial distance (never less than 0.5 m): a robot
+    /// that ends up that far has been driven away, not merely failed to converge.
+    pub divergence_factor: f64,
 }
 
 impl Default for SimSection {
@@ -246,6 +249,7 @@ impl Default for SimSection {
             step: None,
             output_interval: 0.01,
             divergence_distance: 100.0,
+            divergence_factor: 2.0,
         }
     }
 }
@@ -465,7 +469,22 @@ impl Scenario {
             "more than 1e8 rows: raise sim.output_interval",
         )?;
         positive("sim.divergence_distance", s.divergence_distance)?;
+        require(
+            "sim.divergence_factor",
+            s.divergence_factor,
+            s.divergence_factor > 1.0,
+            "must be > 1",
+        )?;
         Ok(())
+    }
+
+    /// The distance from the target beyond which a run is stopped as diverged:
+    /// `min(divergence_distance, max(divergence_factor × initial distance, 0.5 m))`.
+    pub fn divergence_bound(&self) -> f64 {
+        let initial = (self.robot.x0 - self.objective.xd).hypot(self.robot.y0 - self.objective.yd);
+        self.sim
+            .divergence_distance
+            .min((self.sim.divergence_factor * initial).max(0.5))
     }
 
     pub fn velocity_law(&self) -> VelocityLaw {

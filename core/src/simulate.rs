@@ -45,7 +45,7 @@ pub struct Divergence {
 pub enum DivergenceReason {
     /// The state stopped being a finite number.
     NonFinite,
-    /// The robot went farther from the target than `sim.divergence_distance`.
+    /// The robot went farther from the target than [`Scenario::divergence_bound`].
     TooFar,
 }
 
@@ -79,7 +79,7 @@ impl Guard {
         Self {
             xd,
             yd,
-            max_distance_squared: s.sim.divergence_distance.powi(2),
+            max_distance_squared: s.divergence_bound().powi(2),
         }
     }
 
@@ -938,6 +938,16 @@ mod tests {
             .all(|r| [r.x, r.y, r.theta, r.j, r.j_measured, r.v, r.h]
                 .iter()
                 .all(|v| v.is_finite())));
+    }
+
+    #[test]
+    fn without_the_filter_h_stays_zero() {
+        let mut sim = Simulation::new(&scenario("table1", &[])).unwrap();
+        sim.advance_to(0.5);
+        assert_eq!(sim.sample().h, 0.0);
+        let mut filtered = Simulation::new(&scenario("table1", &["filter.enabled=true"])).unwrap();
+        filtered.advance_to(0.5);
+        assert!(filtered.sample().h > 0.0);
     }
 
     #[test]
