@@ -28,6 +28,8 @@ pub enum CdrError {
     NotUtf8 { field: &'static str },
 }
 
+use serde::{Deserialize, Serialize};
+
 const HEADER: [u8; 4] = [0x00, 0x01, 0x00, 0x00];
 
 /// Appends aligned primitives after the encapsulation header.
@@ -176,7 +178,7 @@ pub trait Message: Sized {
 }
 
 /// builtin_interfaces/Time.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct Time {
     pub sec: i32,
     pub nanosec: u32,
@@ -214,7 +216,7 @@ impl Time {
 }
 
 /// std_msgs/Header.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Header {
     pub stamp: Time,
     pub frame_id: String,
@@ -242,7 +244,7 @@ impl Header {
 }
 
 /// geometry_msgs/Vector3 (and Point: the same layout).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Vector3 {
     pub x: f64,
     pub y: f64,
@@ -266,7 +268,7 @@ impl Vector3 {
 }
 
 /// geometry_msgs/Quaternion.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Quaternion {
     pub x: f64,
     pub y: f64,
@@ -299,7 +301,7 @@ impl Quaternion {
 }
 
 /// geometry_msgs/Pose.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Pose {
     pub position: Vector3,
     pub orientation: Quaternion,
@@ -331,7 +333,7 @@ impl Pose {
 }
 
 /// geometry_msgs/Twist.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Twist {
     pub linear: Vector3,
     pub angular: Vector3,
@@ -370,7 +372,7 @@ impl Message for Twist {
 }
 
 /// geometry_msgs/TwistStamped.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct TwistStamped {
     pub header: Header,
     pub twist: Twist,
@@ -395,7 +397,7 @@ impl Message for TwistStamped {
 }
 
 /// geometry_msgs/PoseStamped.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct PoseStamped {
     pub header: Header,
     pub pose: Pose,
@@ -419,36 +421,67 @@ impl Message for PoseStamped {
     }
 }
 
-/// nav_msgs/Odometry (pose and twist with their 6×6 covariances).
-#[derive(Debug, Clone, PartialEq)]
+/// A 6×6 row-major covariance (serde: a list of 36 numbers).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Covariance(pub [f64; 36]);
+
+impl Default for Covariance {
+    fn default() -> Self {
+        Self([0.0; 36])
+    }
+}
+
+impl Serialize for Covariance {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.0.as_slice().serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for Covariance {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = Vec::<f64>::deserialize(d)?;
+        let n = v.len();
+        v.try_into()
+            .map(Covariance)
+            .map_err(|_| serde::de::Error::invalid_length(n, &"36 numbers"))
+    }
+}
+
+impl Covariance {
+    fn write(&self, w: &mut Writer) {
+        self.0.iter().for_each(|&v| w.f64(v));
+    }
+
+    fn read(r: &mut Reader<'_>, field: &'static str) -> Result<Self, CdrError> {
+        let mut c = [0.0; 36];
+        for v in &mut c {
+            *v = r.f64(field)?;
+        }
+        Ok(Self(c))
+    }
+}
+
+/// geometry_msgs/PoseWithCovariance.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct PoseWithCovariance {
+    pub pose: Pose,
+    pub covariance: Covariance,
+}
+
+/// geometry_msgs/TwistWithCovariance.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct TwistWithCovariance {
+    pub twist: Twist,
+    pub covariance: Covariance,
+}
+
+/// nav_msgs/Odometry.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Odometry {
     pub header: Header,
     pub child_frame_id: String,
-    pub pose: Pose,
-    pub pose_covariance: [f64; 36],
-    pub twist: Twist,
-    pub twist_covariance: [f64; 36],
-}
-
-impl Default for Odometry {
-    fn default() -> Self {
-        Self {
-            header: Header::default(),
-            child_frame_id: String::new(),
-            pose: Pose::default(),
-            pose_covariance: [0.0; 36],
-            twist: Twist::default(),
-            twist_covariance: [0.0; 36],
-        }
-    }
-}
-
-fn read_covariance(r: &mut Reader<'_>, field: &'static str) -> Result<[f64; 36], CdrError> {
-    let mut c = [0.0; 36];
-    for v in &mut c {
-        *v = r.f64(field)?;
-    }
-    Ok(c)
+    pub pose: PoseWithCovariance,
+    pub twist: TwistWithCovariance,
 }
 
 impl Message for Odometry {
@@ -459,26 +492,30 @@ impl Message for Odometry {
     fn write(&self, w: &mut Writer) {
         self.header.write(w);
         w.string(&self.child_frame_id);
-        self.pose.write(w);
-        self.pose_covariance.iter().for_each(|&v| w.f64(v));
-        self.twist.write(w);
-        self.twist_covariance.iter().for_each(|&v| w.f64(v));
+        self.pose.pose.write(w);
+        self.pose.covariance.write(w);
+        self.twist.twist.write(w);
+        self.twist.covariance.write(w);
     }
 
     fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
         Ok(Self {
             header: Header::read(r)?,
             child_frame_id: r.string("child_frame_id")?,
-            pose: Pose::read(r)?,
-            pose_covariance: read_covariance(r, "pose.covariance")?,
-            twist: Twist::read(r)?,
-            twist_covariance: read_covariance(r, "twist.covariance")?,
+            pose: PoseWithCovariance {
+                pose: Pose::read(r)?,
+                covariance: Covariance::read(r, "pose.covariance")?,
+            },
+            twist: TwistWithCovariance {
+                twist: Twist::read(r)?,
+                covariance: Covariance::read(r, "twist.covariance")?,
+            },
         })
     }
 }
 
 /// std_msgs/Float32.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Float32 {
     pub data: f32,
 }
@@ -498,7 +535,7 @@ impl Message for Float32 {
 }
 
 /// std_msgs/Float64.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Float64 {
     pub data: f64,
 }
@@ -518,7 +555,7 @@ impl Message for Float64 {
 }
 
 /// rosgraph_msgs/Clock.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Clock {
     pub clock: Time,
 }

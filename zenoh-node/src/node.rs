@@ -42,9 +42,9 @@ pub struct RobotNode {
 
 fn pose_of_odometry(o: &Odometry) -> Pose {
     Pose {
-        x: o.pose.position.x,
-        y: o.pose.position.y,
-        theta: o.pose.orientation.yaw(),
+        x: o.pose.pose.position.x,
+        y: o.pose.pose.position.y,
+        theta: o.pose.pose.orientation.yaw(),
     }
 }
 

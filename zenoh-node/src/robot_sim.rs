@@ -5,8 +5,8 @@
 //! the clock, at a chosen multiple of real time.
 
 use crate::cdr::{
-    Clock, Float32, Float64, Header, Message, Odometry, Pose as RosPose, PoseStamped, Quaternion, Time,
-    Twist, TwistStamped, Vector3,
+    Clock, Covariance, Float32, Float64, Header, Message, Odometry, Pose as RosPose, PoseStamped,
+    PoseWithCovariance, Quaternion, Time, Twist, TwistStamped, TwistWithCovariance, Vector3,
 };
 use crate::config::{
     build_scenario, check_name, invalid, read_document, resolve, CmdVelType, ConfigError, RobotModel,
@@ -357,9 +357,14 @@ impl SimRobot {
             let odom = Odometry {
                 header: Header::new(stamp, "odom"),
                 child_frame_id: "base_footprint".into(),
-                pose: ros_pose,
-                twist: Twist::planar(self.executed.v, self.executed.omega),
-                ..Odometry::default()
+                pose: PoseWithCovariance {
+                    pose: ros_pose,
+                    covariance: Covariance::default(),
+                },
+                twist: TwistWithCovariance {
+                    twist: Twist::planar(self.executed.v, self.executed.omega),
+                    covariance: Covariance::default(),
+                },
             };
             self.odom.put(odom.to_cdr());
             if let Some(p) = &self.pose_out {

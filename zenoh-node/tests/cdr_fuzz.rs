@@ -18,9 +18,12 @@ fn odometry(x: f64, y: f64, yaw: f64, frame: &str) -> Odometry {
     Odometry {
         header: Header::new(Time { sec: 3, nanosec: 4 }, frame),
         child_frame_id: "base_footprint".into(),
-        pose: Pose {
-            position: Vector3 { x, y, z: 0.0 },
-            orientation: Quaternion::from_yaw(yaw),
+        pose: PoseWithCovariance {
+            pose: Pose {
+                position: Vector3 { x, y, z: 0.0 },
+                orientation: Quaternion::from_yaw(yaw),
+            },
+            covariance: Covariance([0.5; 36]),
         },
         ..Odometry::default()
     }
