@@ -911,9 +911,7 @@ mod tests {
 
     #[test]
     fn output_sampling_does_not_change_the_trajectory() {
-        // (With a delay the loop amplifies rounding differences during the transient, so the
-        // comparison is made without one.)
-        let s = scenario("table1", &["sim.t_end=2", "filter.enabled=true"]);
+        let s = scenario("delay-0.05", &["sim.t_end=2", "filter.enabled=true"]);
         let mut a = Simulation::new(&s).unwrap();
         let mut b = Simulation::new(&s).unwrap();
         for t in output_times(2.0, 0.013) {
