@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{bffecc01-ccf4-43f0-9cc4-dd61a99c537d}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{240ce90b-2ea4-0401-d28f-5fe005d2e1ac}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EscUnicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -198,53 +198,56 @@
       <Real unit="m" start="100.0"/>
     </ScalarVariable>
     <!-- 39 -->
-    <ScalarVariable name="use_external_objective" valueReference="38" causality="parameter" variability="fixed" initial="exact" description="Take the measurement from the input J_external instead of the objective parameters">
-      <Boolean start="false"/>
+    <ScalarVariable name="sim.divergence_factor" valueReference="38" causality="parameter" variability="fixed" initial="exact" description="... or farther than this many times the initial distance (never less than 0.5 m)">
+      <Real start="2.0"/>
     </ScalarVariable>
     <!-- 40 -->
-    <ScalarVariable name="J_external" valueReference="39" causality="input" variability="continuous" description="Measured objective supplied by the importer (used when use_external_objective)">
-      <Real start="0.0"/>
+    <ScalarVariable name="use_external_objective" valueReference="39" causality="parameter" variability="fixed" initial="exact" description="Take the measurement from the input J_external instead of the objective parameters">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- 41 -->
-    <ScalarVariable name="x" valueReference="40" causality="output" variability="continuous" initial="calculated" description="Robot x">
-      <Real unit="m"/>
+    <ScalarVariable name="J_external" valueReference="40" causality="input" variability="continuous" description="Measured objective supplied by the importer (used when use_external_objective)">
+      <Real start="0.0"/>
     </ScalarVariable>
     <!-- 42 -->
-    <ScalarVariable name="y" valueReference="41" causality="output" variability="continuous" initial="calculated" description="Robot y">
+    <ScalarVariable name="x" valueReference="41" causality="output" variability="continuous" initial="calculated" description="Robot x">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 43 -->
-    <ScalarVariable name="theta" valueReference="42" causality="output" variability="continuous" initial="calculated" description="Robot heading">
-      <Real unit="rad"/>
+    <ScalarVariable name="y" valueReference="42" causality="output" variability="continuous" initial="calculated" description="Robot y">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- 44 -->
-    <ScalarVariable name="v" valueReference="43" causality="output" variability="continuous" initial="calculated" description="Speed applied to the robot">
-      <Real unit="m/s"/>
+    <ScalarVariable name="theta" valueReference="43" causality="output" variability="continuous" initial="calculated" description="Robot heading">
+      <Real unit="rad"/>
     </ScalarVariable>
     <!-- 45 -->
-    <ScalarVariable name="omega" valueReference="44" causality="output" variability="continuous" initial="calculated" description="Turn rate applied to the robot">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="v" valueReference="44" causality="output" variability="continuous" initial="calculated" description="Speed applied to the robot">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 46 -->
-    <ScalarVariable name="J" valueReference="45" causality="output" variability="continuous" initial="calculated" description="Objective at (x, y) (J_external with an external objective)">
-      <Real/>
+    <ScalarVariable name="omega" valueReference="45" causality="output" variability="continuous" initial="calculated" description="Turn rate applied to the robot">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- 47 -->
-    <ScalarVariable name="J_measured" valueReference="46" causality="output" variability="continuous" initial="calculated" description="What the controller sees: delayed, noisy, quantised J">
+    <ScalarVariable name="J" valueReference="46" causality="output" variability="continuous" initial="calculated" description="Objective at (x, y) (J_external with an external objective)">
       <Real/>
     </ScalarVariable>
     <!-- 48 -->
-    <ScalarVariable name="h" valueReference="47" causality="output" variability="continuous" initial="calculated" description="State of the high-pass filter">
+    <ScalarVariable name="J_measured" valueReference="47" causality="output" variability="continuous" initial="calculated" description="What the controller sees: delayed, noisy, quantised J">
       <Real/>
     </ScalarVariable>
     <!-- 49 -->
-    <ScalarVariable name="distance" valueReference="48" causality="output" variability="continuous" initial="calculated" description="Distance to the target (objective.xd, objective.yd)">
+    <ScalarVariable name="h" valueReference="48" causality="output" variability="continuous" initial="calculated" description="State of the high-pass filter">
+      <Real/>
+    </ScalarVariable>
+    <!-- 50 -->
+    <ScalarVariable name="distance" valueReference="49" causality="output" variability="continuous" initial="calculated" description="Distance to the target (objective.xd, objective.yd)">
       <Real unit="m"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="41" dependencies=""/>
       <Unknown index="42" dependencies=""/>
       <Unknown index="43" dependencies=""/>
       <Unknown index="44" dependencies=""/>
@@ -253,9 +256,9 @@
       <Unknown index="47" dependencies=""/>
       <Unknown index="48" dependencies=""/>
       <Unknown index="49" dependencies=""/>
+      <Unknown index="50" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="41"/>
       <Unknown index="42"/>
       <Unknown index="43"/>
       <Unknown index="44"/>
@@ -264,6 +267,7 @@
       <Unknown index="47"/>
       <Unknown index="48"/>
       <Unknown index="49"/>
+      <Unknown index="50"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

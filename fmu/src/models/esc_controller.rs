@@ -3,7 +3,7 @@
 //! feedthrough), held over the step that follows, exactly as the sampled loop of `esc simulate`
 //! holds them between samples. The defaults are the paper's Table 2 robot experiment.
 
-use super::scenario_parameters::{gains, parameter, scenario};
+use super::scenario_parameters::{gains, parameters, scenario};
 use crate::model::{DefaultExperiment, ModelInfo, Running, StepEnd, Values, Variable};
 use esc_core::controller::ControllerState;
 use esc_core::unicycle::Command;
@@ -33,12 +33,7 @@ fn table2() -> Scenario {
 pub fn info() -> ModelInfo {
     let defaults = table2();
     let mut variables = vec![Variable::independent_time()];
-    variables.extend(
-        SCENARIO_KEYS
-            .iter()
-            .zip(1..)
-            .map(|(key, vr)| parameter(&defaults, key, vr)),
-    );
+    variables.extend(parameters(&defaults, SCENARIO_KEYS, 1));
     let next = variables.len() as u32;
     variables.extend([
         Variable::input(

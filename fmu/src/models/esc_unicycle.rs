@@ -4,7 +4,7 @@
 //! communication step, is the measurement: the controller samples it every control period
 //! (`1/control.rate_hz` sampled, the internal step continuous) and the robot moves by exact arcs.
 
-use super::scenario_parameters::{gains, parameter, scenario};
+use super::scenario_parameters::{gains, parameters, scenario};
 use crate::model::{DefaultExperiment, Kind, ModelInfo, Running, StepEnd, Value, Values, Variable};
 use esc_core::objective::Field;
 use esc_core::scenario::ControlMode;
@@ -49,17 +49,13 @@ const SCENARIO_KEYS: &[&str] = &[
     "control.rate_hz",
     "sim.step",
     "sim.divergence_distance",
+    "sim.divergence_factor",
 ];
 
 pub fn info() -> ModelInfo {
     let table1 = Scenario::default();
     let mut variables = vec![Variable::independent_time()];
-    variables.extend(
-        SCENARIO_KEYS
-            .iter()
-            .zip(1..)
-            .map(|(key, vr)| parameter(&table1, key, vr)),
-    );
+    variables.extend(parameters(&table1, SCENARIO_KEYS, 1));
     let next = variables.len() as u32;
     variables.extend([
         Variable::parameter(
@@ -241,7 +237,7 @@ impl ExternalLoop {
                 ControlMode::Continuous => s.step(),
             },
             target,
-            max_distance: s.sim.divergence_distance,
+            max_distance: s.divergence_bound(),
         })
     }
 
@@ -251,7 +247,7 @@ impl ExternalLoop {
         let far = distance(pose.x, pose.y, self.target);
         if far.is_nan() || far > self.max_distance {
             return Some(format!(
-                "the loop diverged at t = {t}: {far} m from the target (sim.divergence_distance = {})",
+                "the loop diverged at t = {t}: {far} m from the target (the bound is {} m)",
                 self.max_distance
             ));
         }

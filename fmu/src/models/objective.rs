@@ -1,7 +1,7 @@
 //! `Objective`: the field J(x, y) the robot minimises (the paper's quartic, a quadratic, an even
 //! power or a light sensor's reading), evaluated at the inputs of the same instant.
 
-use super::scenario_parameters::{parameter, scenario};
+use super::scenario_parameters::{parameters, scenario};
 use crate::model::{DefaultExperiment, ModelInfo, Running, StepEnd, Values, Variable};
 use esc_core::objective::{Field, Objective};
 use esc_core::Scenario;
@@ -23,12 +23,7 @@ const SCENARIO_KEYS: &[&str] = &[
 pub fn info() -> ModelInfo {
     let defaults = Scenario::default();
     let mut variables = vec![Variable::independent_time()];
-    variables.extend(
-        SCENARIO_KEYS
-            .iter()
-            .zip(1..)
-            .map(|(key, vr)| parameter(&defaults, key, vr)),
-    );
+    variables.extend(parameters(&defaults, SCENARIO_KEYS, 1));
     let next = variables.len() as u32;
     variables.extend([
         Variable::input("x", next, Some("m"), defaults.robot.x0, "Position x"),

@@ -113,20 +113,31 @@ fn describe(key: &str) -> (Kind, &'static str) {
             real("m"),
             "A run farther than this from the target stops as diverged",
         ),
+        "sim.divergence_factor" => (
+            REAL,
+            "... or farther than this many times the initial distance (never less than 0.5 m)",
+        ),
         other => panic!("no FMU parameter for scenario key `{other}`"),
     }
 }
 
-fn scenario_value(s: &Scenario, key: &str) -> Option<toml::Value> {
-    let doc = toml::Table::try_from(s).expect("a scenario always serialises");
+fn scenario_value(doc: &toml::Table, key: &str) -> Option<toml::Value> {
     let (section, field) = key.split_once('.')?;
     doc.get(section)?.as_table()?.get(field).cloned()
 }
 
-/// The parameter for scenario key `key`, starting at the scenario's value.
-pub fn parameter(s: &Scenario, key: &'static str, vr: u32) -> Variable {
+/// The parameters for scenario keys `keys`, numbered from `first_vr`, starting at the values of `s`.
+pub fn parameters(s: &Scenario, keys: &[&'static str], first_vr: u32) -> Vec<Variable> {
+    let doc = toml::Table::try_from(s).expect("a scenario always serialises");
+    keys.iter()
+        .zip(first_vr..)
+        .map(|(key, vr)| parameter(&doc, key, vr))
+        .collect()
+}
+
+fn parameter(doc: &toml::Table, key: &'static str, vr: u32) -> Variable {
     let (kind, description) = describe(key);
-    let value = scenario_value(s, key);
+    let value = scenario_value(doc, key);
     let start = match (kind, value) {
         (Kind::Real { .. }, None) => Value::Real(0.0),
         (Kind::Real { .. }, Some(v)) => {
@@ -180,7 +191,18 @@ pub fn scenario(base: &Scenario, values: &Values) -> Result<Scenario, String> {
         };
         overrides.push((variable.name.to_string(), toml_value));
     }
-    base.with_overrides(overrides).map_err(|e| e.to_string())
+    // One deserialisation when the values are right; `with_overrides` names the first bad key.
+    let mut doc = toml::Table::try_from(base).expect("a scenario always serialises");
+    for (key, value) in &overrides {
+        let (section, field) = key.split_once('.').expect("scenario keys have a section");
+        if let Some(table) = doc.get_mut(section).and_then(|t| t.as_table_mut()) {
+            table.insert(field.to_string(), value.clone());
+        }
+    }
+    match doc.try_into::<Scenario>() {
+        Ok(s) if s.validate().is_ok() => Ok(s),
+        _ => base.with_overrides(overrides).map_err(|e| e.to_string()),
+    }
 }
 
 /// The tunable gains `law.a`, `law.c` of `values`, checked as the scenario checks them.

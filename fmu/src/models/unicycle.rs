@@ -2,7 +2,7 @@
 //! `omega` are held over the communication step, saturated and truncated by the robot's limits,
 //! and the pose moves along the exact arc.
 
-use super::scenario_parameters::{parameter, scenario};
+use super::scenario_parameters::{parameters, scenario};
 use crate::model::{DefaultExperiment, ModelInfo, Running, StepEnd, Values, Variable};
 use esc_core::unicycle::{Command, Limits, Pose};
 use esc_core::Scenario;
@@ -20,12 +20,7 @@ const SCENARIO_KEYS: &[&str] = &[
 pub fn info() -> ModelInfo {
     let defaults = Scenario::default();
     let mut variables = vec![Variable::independent_time()];
-    variables.extend(
-        SCENARIO_KEYS
-            .iter()
-            .zip(1..)
-            .map(|(key, vr)| parameter(&defaults, key, vr)),
-    );
+    variables.extend(parameters(&defaults, SCENARIO_KEYS, 1));
     let next = variables.len() as u32;
     variables.extend([
         Variable::input(
