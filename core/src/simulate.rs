@@ -859,7 +859,15 @@ pub fn run(s: &Scenario, mut on_row: impl FnMut(&Sample)) -> Result<Summary, Sce
 pub fn output_times(t_end: f64, interval: f64) -> impl Iterator<Item = f64> {
     let plan = StepPlan::new(0.0, t_end, interval);
     let last = plan.steps();
-    (0..=last).map(move |k| if k == last { t_end } else { k as f64 * interval })
+    // For intervals like 0.01 (a whole number of rows per second) k / 100 is the double
+    // nearest to the decimal time, where k · 0.01 would print as 7.6000000000000005.
+    let per_second = 1.0 / interval;
+    let whole_per_second = (per_second - per_second.round()).abs() < 1e-9 * per_second;
+    (0..=last).map(move |k| match k {
+        _ if k == last => t_end,
+        _ if whole_per_second => k as f64 / per_second.round(),
+        _ => k as f64 * interval,
+    })
 }
 
 #[cfg(test)]
