@@ -1,0 +1,227 @@
+"""Acceptance 5: every illegal call sequence, a wrong GUID, a wrong communication point, a bad
+step size, a NaN input and an unknown log category return fmi2Error and log the reason under
+logStatusError; a rejected call changes nothing; nothing crashes; valgrind finds no error and no
+definitely lost bytes over 1000 instantiate/step/free cycles of a C importer."""
+
+import shutil
+import subprocess
+from ctypes import byref, c_double, c_int, c_uint
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Terminated, fmi2LastSuccessfulTime
+
+from fmu_helpers import MESSAGES, MODELS, ROOT, Slave, _log
+
+ILLEGAL = "Illegal call sequence"
+
+
+def rejected(slave, call, *args, reason=ILLEGAL):
+    """`call` returns fmi2Error and logs `reason` under logStatusError."""
+    count = len(slave.errors())
+    with pytest.raises(FMICallException) as e:
+        call(*args)
+    assert "status 3" in str(e.value)
+    new = slave.errors()[count:]
+    assert any(reason in m for m in new), f"{reason!r} not in {new}"
+
+
+def fresh(unpacked, model="EscUnicycle", name="bad"):
+    return Slave(unpacked[model], name)
+
+
+def test_illegal_call_sequences(unpacked):
+    s = fresh(unpacked)
+    f = s.fmu
+    # Instantiated
+    rejected(s, f.doStep, 0.0, 0.01)
+    rejected(s, f.exitInitializationMode)
+    rejected(s, f.terminate)
+    rejected(s, f.getReal, [s.vr("x")])
+    rejected(s, f.getRealStatus, fmi2LastSuccessfulTime)
+    f.setupExperiment(startTime=0.0, stopTime=1.0)
+    f.enterInitializationMode()
+    # InitializationMode
+    rejected(s, f.enterInitializationMode)
+    rejected(s, f.setupExperiment, None, 0.0, None)
+    rejected(s, f.doStep, 0.0, 0.01)
+    rejected(s, f.terminate)
+    f.exitInitializationMode()
+    # StepComplete
+    rejected(s, f.exitInitializationMode)
+    rejected(s, f.enterInitializationMode)
+    rejected(s, f.setupExperiment, None, 0.0, None)
+    rejected(s, f.fmi2CancelStep, f.component)
+    f.doStep(0.0, 0.01)
+    f.terminate()
+    # Terminated
+    rejected(s, f.doStep, 0.01, 0.01)
+    rejected(s, f.terminate)
+    rejected(s, f.setReal, [s.vr("J_external")], [1.0])
+    rejected(s, f.exitInitializationMode)
+    assert f.getReal([s.vr("time")]) == [0.01]
+    f.reset()
+    # Instantiated again: the instance is usable
+    s.start(stop_time=1.0)
+    f.doStep(0.0, 0.5)
+    s.free()
+
+
+def test_step_arguments_are_checked_and_leave_the_instance_usable(unpacked):
+    s = fresh(unpacked)
+    s.start(stop_time=1.0)
+    f = s.fmu
+    f.doStep(0.0, 0.01)
+    rejected(s, f.doStep, 0.5, 0.01, reason="currentCommunicationPoint = 0.5")
+    rejected(s, f.doStep, 0.0, 0.01, reason="currentCommunicationPoint = 0")
+    rejected(s, f.doStep, 0.01, -0.01, reason="communicationStepSize = -0.01")
+    rejected(s, f.doStep, 0.01, 0.0, reason="communicationStepSize = 0")
+    rejected(s, f.doStep, 0.01, float("nan"), reason="communicationStepSize = NaN")
+    rejected(s, f.doStep, 0.01, 2.0, reason="past the stop time")
+    f.doStep(0.01, 0.99)
+    assert f.getReal([s.vr("time")]) == [1.0]
+    s.free()
+
+
+def test_values_are_checked_and_a_rejected_set_writes_nothing(unpacked):
+    s = fresh(unpacked)
+    f = s.fmu
+    vr_j, vr_eps = s.vr("J_external"), s.vr("law.epsilon")
+    rejected(s, f.setReal, [vr_j, vr_eps], [5.0, float("nan")], reason="`law.epsilon` = NaN: not a finite number")
+    rejected(s, f.setReal, [vr_j], [float("inf")], reason="not a finite number")
+    rejected(s, f.setReal, [s.vr("x")], [1.0], reason="`x` is not settable")
+    rejected(s, f.setReal, [999], [1.0], reason="no Real variable has value reference 999")
+    rejected(s, f.setInteger, [s.vr("law.order")], [7], reason="not an item of LawOrder")
+    rejected(s, f.setBoolean, [s.vr("law.a")], [True], reason="no Boolean variable")
+    s.start()
+    assert f.getReal([vr_j, vr_eps]) == [0.0, 0.001]
+    rejected(s, f.setReal, [vr_eps], [0.002], reason="`law.epsilon` is a fixed parameter")
+    rejected(s, f.setReal, [s.vr("law.a")], [-1.0], reason="`law.a` = -1: must be a finite number > 0")
+    rejected(s, f.setReal, [vr_j], [float("nan")], reason="not a finite number")
+    assert f.getReal([vr_j, vr_eps, s.vr("law.a")]) == [0.0, 0.001, 0.5]
+    f.setReal([s.vr("law.a")], [0.25])
+    f.doStep(0.0, 0.01)
+    s.free()
+
+
+def test_invalid_parameters_are_named_at_exit_of_initialization(unpacked):
+    s = fresh(unpacked)
+    f = s.fmu
+    f.setupExperiment(startTime=0.0)
+    f.setReal([s.vr("law.epsilon")], [-1.0])
+    f.enterInitializationMode()
+    rejected(s, f.exitInitializationMode, reason="`law.epsilon` = -1")
+    rejected(s, f.getReal, [s.vr("x")], reason="`law.epsilon` = -1")
+    f.setReal([s.vr("law.epsilon")], [0.001])
+    assert f.getReal([s.vr("v")])[0] == pytest.approx(705.724, abs=1e-3)
+    f.exitInitializationMode()
+    f.doStep(0.0, 0.01)
+    s.free()
+
+
+def test_log_categories(unpacked):
+    s = fresh(unpacked)
+    f = s.fmu
+    rejected(s, f.setDebugLogging, True, ["logEvents", "%s%n%x"], reason="unknown log category `%s%n%x`")
+    f.setDebugLogging(True, ["logEvents", "logStatusWarning", "logStatusError", "logAll"])
+    f.setDebugLogging(False, [])
+    count = len(s.messages)
+    with pytest.raises(FMICallException):
+        f.doStep(0.0, 0.01)
+    assert len(s.messages) == count
+    f.setDebugLogging(True, ["logStatusError"])
+    rejected(s, f.doStep, 0.0, 0.01)
+    f.setupExperiment(startTime=0.0)
+    assert not any(c == "logEvents" for _, c, _ in s.messages[count:])
+    s.free()
+
+
+def test_divergence_ends_the_step_with_discard_and_the_last_successful_time(fmus, unpacked):
+    s = fresh(unpacked)
+    s.start(**{"sim.divergence_distance": 0.86})
+    f = s.fmu
+    with pytest.raises(FMICallException) as e:
+        f.doStep(0.0, 1.0)
+    assert "status 2" in str(e.value)
+    assert f.getBooleanStatus(fmi2Terminated)
+    stopped = f.getRealStatus(fmi2LastSuccessfulTime)
+    assert 0.0 < stopped < 1.0
+    x, y = s.get("x", "y")
+    assert np.isfinite([x, y]).all() and np.hypot(x - 1, y + 2) <= 0.86
+    rejected(s, f.doStep, stopped, 0.01)
+    f.terminate()
+    s.free()
+    result = simulate_fmu(str(fmus["EscUnicycle"]), stop_time=10.0, output_interval=0.01,
+                          start_values={"sim.divergence_distance": 0.86})
+    assert result["time"][-1] == stopped
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_instantiate_returns_null_on_wrong_arguments(unpacked, model):
+    u = unpacked[model]
+    fmu = FMU2Slave(guid=u.md.guid, unzipDirectory=u.dir, modelIdentifier=model, instanceName="x")
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(_log)
+    from fmpy.logging import addLoggerProxy
+
+    addLoggerProxy(byref(callbacks))
+    guid = u.md.guid.encode()
+    for name, kind, g, reason in [
+        (b"wrong-guid", 1, b"{01234567-89ab-cdef-0123-456789abcdef}", "is not that of any model"),
+        (b"", 1, guid, "instance name is missing or empty"),
+        (b"model-exchange", 0, guid, "model exchange is not supported"),
+        (b"kind-7", 7, guid, "fmuType 7 is not supported"),
+    ]:
+        MESSAGES.pop(name.decode(), None)
+        assert fmu.fmi2Instantiate(name, kind, g, b"file:///", byref(callbacks), 0, 0) is None
+        assert any(reason in m for _, c, m in MESSAGES[name.decode()] if c == "logStatusError"), name
+    assert fmu.fmi2Instantiate(b"no-callbacks", 1, guid, b"file:///", None, 0, 0) is None
+    assert fmu.fmi2Instantiate(b"no-logger", 1, guid, b"file:///", byref(fmi2CallbackFunctions()), 0, 0) is None
+    assert fmu.fmi2Instantiate(b"no-guid", 1, None, b"file:///", byref(callbacks), 0, 0) is None
+
+
+def test_null_arguments_and_unsupported_functions_are_errors(unpacked):
+    s = fresh(unpacked, "Unicycle")
+    s.start()
+    f = s.fmu
+    c = f.component
+    vr = (c_uint * 1)(s.vr("x"))
+    assert f.dll.fmi2GetReal(c, None, 1, (c_double * 1)()) == 3
+    assert f.dll.fmi2GetReal(c, vr, 1, None) == 3
+    assert f.dll.fmi2GetReal(c, None, 0, None) == 0
+    assert f.dll.fmi2GetReal(None, vr, 1, (c_double * 1)()) == 3
+    assert f.dll.fmi2GetDirectionalDerivative(c, vr, 1, vr, 1, None, None) == 3
+    assert f.dll.fmi2SetRealInputDerivatives(c, vr, 1, None, None) == 3
+    assert f.dll.fmi2GetRealOutputDerivatives(c, vr, 1, None, None) == 3
+    assert f.dll.fmi2GetString(c, vr, 1, None) == 3
+    assert f.dll.fmi2GetStatus(c, 0, byref(c_int())) == 2
+    assert f.dll.fmi2GetFMUstate(c, None) == 3
+    assert f.dll.fmi2SetFMUstate(c, None) == 3
+    f.dll.fmi2FreeInstance(None)
+    s.free()
+
+
+def test_valgrind_finds_no_error_over_1000_lifecycles(tmp_path, fmus, unpacked):
+    if shutil.which("valgrind") is None:
+        pytest.skip("valgrind is not installed (apt-get install valgrind): the memory check did not run")
+    compiler = shutil.which("cc") or shutil.which("gcc")
+    if compiler is None:
+        pytest.skip("no C compiler (cc or gcc) to build the lifecycle driver: the memory check did not run")
+    driver = tmp_path / "lifecycle"
+    subprocess.run([compiler, "-O1", "-g", "-o", str(driver), str(ROOT / "tests/fmu/lifecycle.c"), "-ldl"], check=True)
+    specs = []
+    for model, step in [("EscUnicycle", 0.001), ("EscController", 0.01), ("Unicycle", 0.01), ("Objective", 0.01)]:
+        md = unpacked[model].md
+        vrs = ",".join(str(v.valueReference) for v in md.modelVariables if v.type == "Real")
+        specs.append(f"{md.guid}:{step}:{vrs}")
+    library = f"{unpacked['EscUnicycle'].dir}/binaries/linux64/EscUnicycle.so"
+    run = subprocess.run(
+        ["valgrind", "--error-exitcode=1", "--leak-check=full", "--errors-for-leak-kinds=definite", "-q",
+         str(driver), library, "1000", *specs],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert run.returncode == 0, run.stderr[-4000:]
+    assert "1000 cycles" in run.stdout
+    assert "definitely lost" not in run.stderr and "Invalid" not in run.stderr
