@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from rosbags.typesys import Stores, get_typestore
 
-from conftest import binary
+from zenoh_helpers import binary
 
 TS = get_typestore(Stores.ROS2_JAZZY)
 T = TS.types

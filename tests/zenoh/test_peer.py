@@ -12,7 +12,7 @@ import pytest
 import zenoh
 from rosbags.typesys import Stores, get_typestore
 
-from conftest import binary, free_port, net_flags, wait_for, zenoh_peer_config
+from zenoh_helpers import binary, free_port, net_flags, wait_for, zenoh_peer_config
 
 TS = get_typestore(Stores.ROS2_JAZZY)
 T = TS.types

@@ -1,0 +1,196 @@
+"""Acceptance 4: the node fails safe. Odometry that stops → zero within timeout + one period;
+10,000 malformed payloads → alive, counted, no non-zero command; a NaN pose → zero; SIGTERM →
+the peer sees a zero command; a restarted virtual robot → control resumes."""
+
+import math
+import queue
+import random
+import signal
+import threading
+import time
+
+import cbor2
+import numpy as np
+import zenoh
+from rosbags.typesys import Stores, get_typestore
+
+from zenoh_helpers import binary, free_port, net_flags, wait_for, zenoh_peer_config
+
+TS = get_typestore(Stores.ROS2_JAZZY)
+T = TS.types
+TIMEOUT, PERIOD = 0.5, 0.02
+
+NODE = """
+[[robots]]
+namespace = "tb3_0"
+model = "burger"
+measurement = "known"
+rate_hz = 50.0
+stale_timeout = 0.5
+preset = "table2"
+"""
+
+
+def odometry(x, y):
+    z = np.zeros(36)
+    v = lambda: T["geometry_msgs/msg/Vector3"](x=0.0, y=0.0, z=0.0)
+    return bytes(
+        TS.serialize_cdr(
+            T["nav_msgs/msg/Odometry"](
+                header=T["std_msgs/msg/Header"](stamp=T["builtin_interfaces/msg/Time"](sec=0, nanosec=0), frame_id="odom"),
+                child_frame_id="base_footprint",
+                pose=T["geometry_msgs/msg/PoseWithCovariance"](
+                    pose=T["geometry_msgs/msg/Pose"](
+                        position=T["geometry_msgs/msg/Point"](x=x, y=y, z=0.0),
+                        orientation=T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0),
+                    ),
+                    covariance=z,
+                ),
+                twist=T["geometry_msgs/msg/TwistWithCovariance"](twist=T["geometry_msgs/msg/Twist"](linear=v(), angular=v()), covariance=z),
+            ),
+            "nav_msgs/msg/Odometry",
+        )
+    )
+
+
+class Robot:
+    """The peer playing the robot: odom out, cmd_vel and telemetry in (with arrival times)."""
+
+    def __init__(self, endpoint):
+        self.session = zenoh.open(zenoh_peer_config(listen=[endpoint]))
+        self.commands = queue.Queue()
+        self.telemetry = []
+        self.odom = self.session.declare_publisher("tb3_0/odom")
+        self.subs = [
+            self.session.declare_subscriber("tb3_0/cmd_vel", self._cmd),
+            self.session.declare_subscriber("tb3_0/esc/telemetry", lambda s: self.telemetry.append(cbor2.loads(bytes(s.payload.to_bytes())))),
+        ]
+
+    def _cmd(self, sample):
+        m = TS.deserialize_cdr(bytes(sample.payload.to_bytes()), "geometry_msgs/msg/Twist")
+        self.commands.put((time.monotonic(), m.linear.x, m.angular.z))
+
+    def drain(self):
+        out = []
+        while not self.commands.empty():
+            out.append(self.commands.get())
+        return out
+
+    def stream(self, seconds, x=1.6, y=-1.4):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.odom.put(odometry(x, y))
+            time.sleep(0.02)
+
+    def close(self):
+        self.session.close()
+
+
+def start(tmp_path, processes):
+    port = free_port()
+    endpoint = f"tcp/127.0.0.1:{port}"
+    robot = Robot(endpoint)
+    cfg = tmp_path / "node.toml"
+    cfg.write_text(NODE)
+    node = processes([binary("esc-node"), "--config", str(cfg), *net_flags(connect=[endpoint])])
+    wait_for(lambda: not robot.commands.empty(), 20, "the first cmd_vel")
+    return robot, node
+
+
+def test_stale_odom_malformed_flood_and_nan(tmp_path, processes):
+    robot, node = start(tmp_path, processes)
+    try:
+        robot.stream(1.5)
+        moving = [c for c in robot.drain() if c[1] != 0.0]
+        assert len(moving) > 20, "the law should drive the robot while odom flows"
+        stopped_at = time.monotonic()
+        time.sleep(TIMEOUT + 0.5)
+        late = [c for c in robot.drain() if c[0] > stopped_at + TIMEOUT + PERIOD + 0.03]
+        assert late and all(c[1] == 0.0 and c[2] == 0.0 for c in late)
+        # 10,000 malformed samples while nothing valid arrives: counted, never a command.
+        r = random.Random(4)
+        good = odometry(1.6, -1.4)
+        before = robot.telemetry[-1]["rejected"]
+        for k in range(10_000):
+            kind = k % 4
+            if kind == 0:
+                bad = bytes(r.getrandbits(8) for _ in range(r.randint(0, 40)))
+                bad = b"\x00\x00" + bad  # big-endian header or too short
+            elif kind == 1:
+                bad = good[: r.randint(0, len(good) - 1)]
+            elif kind == 2:
+                bad = bytearray(good)
+                bad[12:16] = (0xFFFFFF00 + r.getrandbits(8)).to_bytes(4, "little")  # frame_id length
+            else:
+                bad = b"\x00\x01\x00\x00" + bytes(r.getrandbits(8) for _ in range(r.randint(0, 700)))
+            robot.odom.put(bytes(bad))
+            if k % 500 == 0:
+                time.sleep(0.005)
+        time.sleep(1.0)
+        assert node.proc.poll() is None, "esc-node died on malformed input"
+        last = robot.telemetry[-1]
+        assert last["rejected"] - before == 10_000, last
+        assert last["state"] == "stale"
+        assert all(c[1] == 0.0 and c[2] == 0.0 for c in robot.drain())
+        # A NaN pose: zero from the next step on.
+        robot.stream(0.5)
+        robot.drain()
+        robot.odom.put(odometry(float("nan"), -1.4))
+        t_nan = time.monotonic()
+        time.sleep(0.3)
+        after = [c for c in robot.drain() if c[0] > t_nan + PERIOD + 0.03]
+        assert after and all(c[1] == 0.0 and c[2] == 0.0 for c in after)
+        assert robot.telemetry[-1]["state"] == "fault"
+    finally:
+        robot.close()
+
+
+def test_sigterm_sends_zero(tmp_path, processes):
+    robot, node = start(tmp_path, processes)
+    try:
+        feeder = threading.Thread(target=robot.stream, args=(2.0,))
+        feeder.start()
+        time.sleep(1.0)
+        assert any(c[1] != 0.0 for c in robot.drain())
+        node.proc.send_signal(signal.SIGTERM)
+        code, _, err = node.stop(timeout=10)
+        feeder.join()
+        time.sleep(0.2)
+        seen = robot.drain()
+        assert code == 0, err
+        assert seen and seen[-1][1] == 0.0 and seen[-1][2] == 0.0
+    finally:
+        robot.close()
+
+
+SIM = """
+flavour = "ros2dds"
+speedup = 5.0
+[[robots]]
+namespace = "tb3_0"
+odom_rate_hz = 20.0
+preset = "table2"
+"""
+
+
+def test_robot_sim_restart_resumes_control(tmp_path, processes):
+    port = free_port()
+    endpoint = f"tcp/127.0.0.1:{port}"
+    (tmp_path / "sim.toml").write_text(SIM)
+    (tmp_path / "node.toml").write_text(NODE.replace("[[robots]]", "use_sim_time = true\n\n[[robots]]"))
+    watcher = zenoh.open(zenoh_peer_config(connect=[endpoint]))
+    states = []
+    sub = watcher.declare_subscriber("tb3_0/esc/telemetry", lambda s: states.append(cbor2.loads(bytes(s.payload.to_bytes()))))
+    node = processes([binary("esc-node"), "--config", str(tmp_path / "node.toml"), *net_flags(listen=[endpoint])])
+    try:
+        for attempt in range(2):
+            sim = processes([binary("esc-robot-sim"), "--config", str(tmp_path / "sim.toml"), *net_flags(connect=[endpoint])])
+            mark = len(states)
+            wait_for(lambda: any(s["state"] == "running" and s["v"] != 0.0 for s in states[mark:]), 20, f"control (run {attempt})")
+            sim.proc.kill()
+            sim.stop()
+            time.sleep(0.3)
+        assert node.proc.poll() is None
+    finally:
+        sub.undeclare()
+        watcher.close()
