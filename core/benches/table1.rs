@@ -3,12 +3,13 @@
 //! that calls sin/cos at every stage.
 
 use esc_core::integrate::rk4_integrate;
-use esc_core::objective::Field;
 use esc_core::{preset, Simulation};
 use nalgebra::Vector2;
-use std::f64::consts::PI;
 use std::hint::black_box;
 use std::time::Instant;
+
+#[path = "../tests/reference/mod.rs"]
+mod reference;
 
 fn time<F: FnMut()>(runs: usize, mut f: F) -> (f64, f64) {
     let mut times: Vec<f64> = (0..runs)
@@ -38,18 +39,10 @@ fn main() {
         best / steps as f64 * 1e9
     );
 
-    let field = s.objective();
-    let (a, c, eps, omega) = (s.law.a, s.law.c, s.law.epsilon, s.law.omega);
-    let paper = |t: f64, z: &Vector2<f64>| {
-        let j = field.value(z[0], z[1]);
-        let v = 2.0
-            * (2.0 * PI / eps).powf(0.75)
-            * (3.0 * c * j * (6.0 * PI * t / eps).sin() + a * (2.0 * PI * t / eps).cos());
-        Vector2::new(v * (omega * t).cos(), v * (omega * t).sin())
-    };
+    let paper = reference::paper_third_order(&s);
     let (plain, _) = time(3, || {
         let z0 = Vector2::new(s.robot.x0, s.robot.y0);
-        black_box(rk4_integrate(paper, 0.0, z0, 10.0, s.step()));
+        black_box(rk4_integrate(&paper, 0.0, z0, 10.0, s.step()));
     });
     println!(
         "plain RK4 with sin/cos per stage, 10 s (10^6 steps): {plain:.3} s ({:.1} ns/step, {:.1}x slower)",

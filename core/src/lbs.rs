@@ -137,15 +137,18 @@ pub fn floquet_rate(c1: f64, c2: f64, omega: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::objective::Quartic;
+    use crate::objective::PAPER;
 
-    const PAPER: Quartic = EvenPower {
-        c1: 1.0,
-        c2: 1.0,
-        xd: 1.0,
-        yd: -2.0,
-        offset: 0.0,
-    };
+    fn table1_model() -> AveragedModel<crate::objective::Quartic> {
+        AveragedModel {
+            order: Order::Third,
+            a: 0.5,
+            c: 0.5,
+            turn_rate: 1.4,
+            theta0: 0.0,
+            field: PAPER,
+        }
+    }
 
     #[test]
     fn table1_satisfies_theorem1_with_bound_one_half() {
@@ -161,14 +164,7 @@ mod tests {
 
     #[test]
     fn quartic_lbs_is_the_papers_linear_form() {
-        let m = AveragedModel {
-            order: Order::Third,
-            a: 0.5,
-            c: 0.5,
-            turn_rate: 1.4,
-            theta0: 0.0,
-            field: PAPER,
-        };
+        let m = table1_model();
         let (t, z) = (0.7, Vector2::new(1.6, -1.4));
         let (s, c) = (1.4f64 * t).sin_cos();
         let inner = 1.5 * 0.6 * c.powi(3) + 1.5 * 0.6 * s.powi(3);
@@ -181,14 +177,7 @@ mod tests {
         let rate = floquet_rate(1.5, 1.5, 1.4);
         assert!(rate > 0.0, "{rate}");
         // The averaged trajectory decays at that rate: distance ratio over 10 periods.
-        let m = AveragedModel {
-            order: Order::Third,
-            a: 0.5,
-            c: 0.5,
-            turn_rate: 1.4,
-            theta0: 0.0,
-            field: PAPER,
-        };
+        let m = table1_model();
         let traj = m.trajectory(
             (1.6, -1.4),
             10.0 * std::f64::consts::PI / 1.4,

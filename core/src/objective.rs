@@ -185,17 +185,19 @@ impl Field for Objective {
     }
 }
 
+/// The paper's objective `(x − 1)^4 + (y + 2)^4`, for tests.
+#[cfg(test)]
+pub(crate) const PAPER: Quartic = EvenPower {
+    c1: 1.0,
+    c2: 1.0,
+    xd: 1.0,
+    yd: -2.0,
+    offset: 0.0,
+};
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    const PAPER: Quartic = EvenPower {
-        c1: 1.0,
-        c2: 1.0,
-        xd: 1.0,
-        yd: -2.0,
-        offset: 0.0,
-    };
 
     #[test]
     fn quartic_is_the_papers() {

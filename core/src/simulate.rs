@@ -49,14 +49,20 @@ pub enum DivergenceReason {
     TooFar,
 }
 
+/// Where a run is: its time, the steps taken, the largest |v| commanded, and how it stopped.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+struct Progress {
+    t: f64,
+    steps: u64,
+    max_abs_v: f64,
+    divergence: Option<Divergence>,
+}
+
 /// What every closed-loop engine offers; one per control mode, chosen once per run.
 trait Engine: Send {
     fn advance_to(&mut self, t: f64);
     fn sample(&mut self) -> Sample;
-    fn time(&self) -> f64;
-    fn steps(&self) -> u64;
-    fn max_abs_v(&self) -> f64;
-    fn divergence(&self) -> Option<Divergence>;
+    fn progress(&self) -> &Progress;
     fn boxed_clone(&self) -> Box<dyn Engine>;
     /// Gains a and c, which may change between steps.
     fn set_gains(&mut self, a: f64, c: f64);
@@ -161,14 +167,11 @@ struct Continuous<F: Field, M: Measure, const FILTER: bool, const LIMITED: bool>
     e: f64,
     guard: Guard,
     h: f64,
-    t: f64,
+    run: Progress,
     grid_index: u64,
     state: Vector3<f64>,
     dither: Phasor,
     heading: Phasor,
-    steps: u64,
-    max_abs_v: f64,
-    divergence: Option<Divergence>,
 }
 
 /// Cosine and sine of the dither phase and of the heading at one stage point.
@@ -200,7 +203,7 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
             e: s.filter.e,
             guard,
             h,
-            t: 0.0,
+            run: Progress::default(),
             grid_index: 0,
             state: Vector3::new(
                 s.robot.x0 - s.objective.xd,
@@ -209,9 +212,6 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
             ),
             dither: Phasor::new(law.dither_frequency, 0.0, 0.5 * h),
             heading: Phasor::new(turn_rate, s.robot.theta0, 0.5 * h),
-            steps: 0,
-            max_abs_v: 0.0,
-            divergence: None,
         }
     }
 
@@ -245,12 +245,12 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
         (v, if M::IDEAL { j_tilde + offset } else { j_tilde })
     }
 
-    /// One RK4 step of length `dt` from `self.t`, given sin/cos at its start, middle and end.
+    /// One RK4 step of length `dt` from `self.run.t`, given sin/cos at its start, middle and end.
     /// Written out for this system so that each stage's chain is position → J → v → position,
     /// every product of time-only factors computed beside it.
     #[inline(always)]
     fn step(&mut self, dt: f64, trig: [StageTrig; 3]) -> bool {
-        let t = self.t;
+        let t = self.run.t;
         let offset = self.field.offset();
         let law = self.law;
         let coefficients = trig.map(|p| {
@@ -298,32 +298,32 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
         } else {
             h0
         };
-        self.max_abs_v = self.max_abs_v.max(v1.abs());
+        self.run.max_abs_v = self.run.max_abs_v.max(v1.abs());
         let t_next = t + dt;
         if let Some(reason) = self.guard.check(x, y, h) {
-            self.divergence = Some(Divergence { time: t_next, reason });
+            self.run.divergence = Some(Divergence { time: t_next, reason });
             return false;
         }
         self.state = Vector3::new(x, y, h);
         if !M::IDEAL {
             self.measure.record(t_next, self.field.shape(x, y) + offset);
         }
-        self.steps += 1;
+        self.run.steps += 1;
         true
     }
 
-    /// A step of its own length from `self.t` to `stop`, sin/cos evaluated directly.
+    /// A step of its own length from `self.run.t` to `stop`, sin/cos evaluated directly.
     fn partial_step(&mut self, stop: f64) -> bool {
-        let dt = stop - self.t;
+        let dt = stop - self.run.t;
         let trig = [
-            self.trig_at(self.t),
-            self.trig_at(self.t + 0.5 * dt),
+            self.trig_at(self.run.t),
+            self.trig_at(self.run.t + 0.5 * dt),
             self.trig_at(stop),
         ];
         if !self.step(dt, trig) {
             return false;
         }
-        self.t = stop;
+        self.run.t = stop;
         true
     }
 
@@ -342,12 +342,12 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
 {
     fn advance_to(&mut self, t_target: f64) {
         let snap = GRID_SNAP * self.h;
-        if self.divergence.is_some() || t_target <= self.t + snap {
+        if self.run.divergence.is_some() || t_target <= self.run.t + snap {
             return;
         }
         // Off the grid after a split step: first back onto it (or to the target).
         let next_grid = (self.grid_index + 1) as f64 * self.h;
-        if self.t > self.grid_index as f64 * self.h + snap {
+        if self.run.t > self.grid_index as f64 * self.h + snap {
             let stop = if next_grid <= t_target + snap {
                 next_grid
             } else {
@@ -395,15 +395,15 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
                     return;
                 }
                 self.grid_index += 1;
-                self.t = self.grid_index as f64 * self.h;
+                self.run.t = self.grid_index as f64 * self.h;
                 (dc, ds, hc, hs) = (dec, des, hec, hes);
             }
         }
         // A target between grid points: a split step onto it.
-        if t_target > self.t + snap {
+        if t_target > self.run.t + snap {
             self.partial_step(t_target);
-        } else if self.divergence.is_none() {
-            self.t = t_target;
+        } else if self.run.divergence.is_none() {
+            self.run.t = t_target;
         }
     }
 
@@ -411,18 +411,18 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
         let s = self.state;
         let (xd, yd) = self.field.target();
         let j = self.field.shape(s[0], s[1]) + self.field.offset();
-        let j_measured = self.measure.measure(self.t, j);
+        let j_measured = self.measure.measure(self.run.t, j);
         let j_tilde = if FILTER {
             HighPass::output(self.e, s[2], j_measured)
         } else {
             j_measured
         };
-        let dither = self.trig_at(self.t).dither;
+        let dither = self.trig_at(self.run.t).dither;
         Sample {
-            time: self.t,
+            time: self.run.t,
             x: s[0] + xd,
             y: s[1] + yd,
-            theta: self.heading.phase0 + self.heading.frequency * self.t,
+            theta: self.heading.phase0 + self.heading.frequency * self.run.t,
             j,
             j_measured,
             v: Self::speed(&self.limits, self.law.velocity(j_tilde, &dither)),
@@ -430,17 +430,8 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
         }
     }
 
-    fn time(&self) -> f64 {
-        self.t
-    }
-    fn steps(&self) -> u64 {
-        self.steps
-    }
-    fn max_abs_v(&self) -> f64 {
-        self.max_abs_v
-    }
-    fn divergence(&self) -> Option<Divergence> {
-        self.divergence
+    fn progress(&self) -> &Progress {
+        &self.run
     }
     fn boxed_clone(&self) -> Box<dyn Engine> {
         Box::new(self.clone())
@@ -451,32 +442,25 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
     }
     fn save(&self) -> serde_json::Value {
         serde_json::json!({
-            "t": self.t, "grid_index": self.grid_index, "state": [self.state[0], self.state[1], self.state[2]],
-            "measure": self.measure, "steps": self.steps, "max_abs_v": self.max_abs_v,
-            "divergence": self.divergence, "a": self.law.a, "c": self.law.c,
+            "run": self.run, "grid_index": self.grid_index, "state": [self.state[0], self.state[1], self.state[2]],
+            "measure": self.measure, "a": self.law.a, "c": self.law.c,
         })
     }
     fn load(&mut self, v: serde_json::Value) -> Result<(), serde_json::Error> {
         #[derive(serde::Deserialize)]
         struct Saved<M> {
-            t: f64,
+            run: Progress,
             grid_index: u64,
             state: [f64; 3],
             measure: M,
-            steps: u64,
-            max_abs_v: f64,
-            divergence: Option<Divergence>,
             a: f64,
             c: f64,
         }
         let saved: Saved<M> = serde_json::from_value(v)?;
-        self.t = saved.t;
+        self.run = saved.run;
         self.grid_index = saved.grid_index;
         self.state = Vector3::from(saved.state);
         self.measure = saved.measure;
-        self.steps = saved.steps;
-        self.max_abs_v = saved.max_abs_v;
-        self.divergence = saved.divergence;
         self.set_gains(saved.a, saved.c);
         Ok(())
     }
@@ -492,14 +476,11 @@ struct Sampled {
     guard: Guard,
     pose: Pose,
     command: Command,
-    t: f64,
+    run: Progress,
     grid_step: f64,
     grid_per_sample: u64,
     next_grid: u64,
-    steps: u64,
-    max_abs_v: f64,
     last_measured: f64,
-    divergence: Option<Divergence>,
 }
 
 impl Sampled {
@@ -519,14 +500,11 @@ impl Sampled {
             guard,
             pose,
             command: Command::STOP,
-            t: 0.0,
+            run: Progress::default(),
             grid_step: period / grid_per_sample as f64,
             grid_per_sample,
             next_grid: 0,
-            steps: 0,
-            max_abs_v: 0.0,
             last_measured: j0,
-            divergence: None,
         };
         this.grid_event();
         this
@@ -536,53 +514,53 @@ impl Sampled {
     fn grid_event(&mut self) {
         let j = self.objective.value(self.pose.x, self.pose.y);
         if self.next_grid > 0 {
-            self.measure.record(self.t, j);
+            self.measure.record(self.run.t, j);
         }
         if self.next_grid.is_multiple_of(self.grid_per_sample) {
-            self.last_measured = self.measure.measure(self.t, j);
+            self.last_measured = self.measure.measure(self.run.t, j);
             self.command = self
                 .controller
-                .update(self.t, self.last_measured)
+                .update(self.run.t, self.last_measured)
                 .unwrap_or(Command::STOP);
-            self.max_abs_v = self.max_abs_v.max(self.command.v.abs());
+            self.run.max_abs_v = self.run.max_abs_v.max(self.command.v.abs());
         }
         self.next_grid += 1;
     }
 
     fn move_to(&mut self, t: f64) -> bool {
-        let pose = self.pose.advanced(self.command, t - self.t);
+        let pose = self.pose.advanced(self.command, t - self.run.t);
         if let Some(reason) = self.guard.check(pose.x, pose.y, self.controller.filter_state()) {
-            self.divergence = Some(Divergence { time: t, reason });
+            self.run.divergence = Some(Divergence { time: t, reason });
             return false;
         }
         self.pose = pose;
-        self.t = t;
+        self.run.t = t;
         true
     }
 }
 
 impl Engine for Sampled {
     fn advance_to(&mut self, t_target: f64) {
-        while self.divergence.is_none() && self.t < t_target {
+        while self.run.divergence.is_none() && self.run.t < t_target {
             let grid_time = self.next_grid as f64 * self.grid_step;
             if grid_time <= t_target + 1e-9 * self.grid_step {
                 if !self.move_to(grid_time) {
                     return;
                 }
-                self.steps += 1;
+                self.run.steps += 1;
                 self.grid_event();
             } else {
                 self.move_to(t_target);
             }
         }
-        if self.divergence.is_none() {
-            self.t = t_target;
+        if self.run.divergence.is_none() {
+            self.run.t = t_target;
         }
     }
 
     fn sample(&mut self) -> Sample {
         Sample {
-            time: self.t,
+            time: self.run.t,
             x: self.pose.x,
             y: self.pose.y,
             theta: self.pose.theta,
@@ -593,17 +571,8 @@ impl Engine for Sampled {
         }
     }
 
-    fn time(&self) -> f64 {
-        self.t
-    }
-    fn steps(&self) -> u64 {
-        self.steps
-    }
-    fn max_abs_v(&self) -> f64 {
-        self.max_abs_v
-    }
-    fn divergence(&self) -> Option<Divergence> {
-        self.divergence
+    fn progress(&self) -> &Progress {
+        &self.run
     }
     fn boxed_clone(&self) -> Box<dyn Engine> {
         Box::new(self.clone())
@@ -614,39 +583,32 @@ impl Engine for Sampled {
     }
     fn save(&self) -> serde_json::Value {
         serde_json::json!({
-            "t": self.t, "pose": self.pose, "command": self.command, "next_grid": self.next_grid,
-            "controller": self.controller.state(), "measure": self.measure, "steps": self.steps,
-            "max_abs_v": self.max_abs_v, "last_measured": self.last_measured, "divergence": self.divergence,
+            "run": self.run, "pose": self.pose, "command": self.command, "next_grid": self.next_grid,
+            "controller": self.controller.state(), "measure": self.measure, "last_measured": self.last_measured,
             "a": self.controller.law.a, "c": self.controller.law.c,
         })
     }
     fn load(&mut self, v: serde_json::Value) -> Result<(), serde_json::Error> {
         #[derive(serde::Deserialize)]
         struct Saved {
-            t: f64,
+            run: Progress,
             pose: Pose,
             command: Command,
             next_grid: u64,
             controller: crate::controller::ControllerState,
             measure: MeasurementChain,
-            steps: u64,
-            max_abs_v: f64,
             last_measured: f64,
-            divergence: Option<Divergence>,
             a: f64,
             c: f64,
         }
         let saved: Saved = serde_json::from_value(v)?;
-        self.t = saved.t;
+        self.run = saved.run;
         self.pose = saved.pose;
         self.command = saved.command;
         self.next_grid = saved.next_grid;
         self.controller.set_state(saved.controller);
         self.measure = saved.measure;
-        self.steps = saved.steps;
-        self.max_abs_v = saved.max_abs_v;
         self.last_measured = saved.last_measured;
-        self.divergence = saved.divergence;
         self.set_gains(saved.a, saved.c);
         Ok(())
     }
@@ -717,21 +679,21 @@ impl Simulation {
     }
 
     pub fn time(&self) -> f64 {
-        self.engine.time()
+        self.engine.progress().t
     }
 
     /// Integrator steps taken (RK4 steps, or plant grid steps in sampled mode).
     pub fn steps(&self) -> u64 {
-        self.engine.steps()
+        self.engine.progress().steps
     }
 
     /// The largest |v| commanded at any step start.
     pub fn max_abs_v(&self) -> f64 {
-        self.engine.max_abs_v()
+        self.engine.progress().max_abs_v
     }
 
     pub fn divergence(&self) -> Option<Divergence> {
-        self.engine.divergence()
+        self.engine.progress().divergence
     }
 
     pub fn target(&self) -> (f64, f64) {

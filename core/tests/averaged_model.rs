@@ -3,10 +3,11 @@
 
 use esc_core::integrate::rk4_integrate;
 use esc_core::lbs::AveragedModel;
-use esc_core::objective::{Field, Objective};
+use esc_core::objective::Objective;
 use esc_core::{preset, Scenario, Simulation};
 use nalgebra::Vector2;
-use std::f64::consts::PI;
+
+mod reference;
 
 fn distance(s: &Scenario, x: f64, y: f64) -> f64 {
     (x - s.objective.xd).hypot(y - s.objective.yd)
@@ -62,21 +63,13 @@ fn first_order_tracks_gradient_descent_with_bracket_weight_one() {
 #[test]
 fn engine_matches_a_plain_rk4_of_the_papers_equation() {
     let s = preset("table1").unwrap();
-    let field = s.objective();
-    let (a, c, eps, omega) = (s.law.a, s.law.c, s.law.epsilon, s.law.omega);
-    let paper = |t: f64, z: &Vector2<f64>| {
-        let j = field.value(z[0], z[1]);
-        let v = 2.0
-            * (2.0 * PI / eps).powf(0.75)
-            * (3.0 * c * j * (6.0 * PI * t / eps).sin() + a * (2.0 * PI * t / eps).cos());
-        Vector2::new(v * (omega * t).cos(), v * (omega * t).sin())
-    };
+    let paper = reference::paper_third_order(&s);
     let mut sim = Simulation::new(&s).unwrap();
     let mut z = Vector2::new(s.robot.x0, s.robot.y0);
     let mut t = 0.0;
     for k in 1..=100 {
         let next = 0.01 * f64::from(k);
-        z = rk4_integrate(paper, t, z, next, s.step()).0;
+        z = rk4_integrate(&paper, t, z, next, s.step()).0;
         t = next;
         sim.advance_to(t);
         let row = sim.sample();
