@@ -3,12 +3,13 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: esc-fmu-build [--out DIR] [--library PATH] [--descriptions DIR]
+const USAGE: &str = "usage: esc-fmu-build [--out DIR] [--library PATH] [--descriptions DIR] | --tables
 
 Packages EscUnicycle.fmu, EscController.fmu, Unicycle.fmu and Objective.fmu.
   --out DIR           where the .fmu files go (default: target/fmu)
   --library PATH      the FMU library (default: libesc_fmu.so beside this program)
-  --descriptions DIR  also write <Model>.xml there (the repository's modelDescription/)";
+  --descriptions DIR  also write <Model>.xml there (the repository's modelDescription/)
+  --tables            print every model's variable table as Markdown instead";
 
 fn main() -> ExitCode {
     let program = std::env::current_exe().unwrap_or_else(|_| PathBuf::from("esc-fmu-build"));
@@ -16,6 +17,17 @@ fn main() -> ExitCode {
     let mut descriptions = None;
     let mut args = std::env::args().skip(1);
     while let Some(flag) = args.next() {
+        if flag == "--tables" {
+            for info in esc_fmu::models::all() {
+                println!(
+                    "### {}\n\n{}\n{}",
+                    info.identifier,
+                    info.description,
+                    esc_fmu::description::markdown_table(&info)
+                );
+            }
+            return ExitCode::SUCCESS;
+        }
         let mut value = || args.next().map(PathBuf::from);
         match (flag.as_str(), value()) {
             ("--out", Some(v)) => out = v,
