@@ -20,7 +20,7 @@ fn main() -> ExitCode {
         if flag == "--tables" {
             for info in esc_fmu::models::all() {
                 println!(
-                    "### {}\n\n{}\n{}",
+                    "### {}\n\n{}.\n\n{}",
                     info.identifier,
                     info.description,
                     esc_fmu::description::markdown_table(&info)
