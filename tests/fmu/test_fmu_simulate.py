@@ -11,8 +11,10 @@ COLUMNS = ("x", "y", "theta", "J", "J_measured", "v", "h")
 
 
 def assert_same_rows(fmu_result, cli_rows):
+    # fmpy steps to start + n * interval, esc prints its rows at n / 100 for 0.01 s: the times
+    # may differ by one unit in the last place, which moves theta and v by less than 1e-9.
     assert len(fmu_result) == len(cli_rows)
-    np.testing.assert_array_equal(fmu_result["time"], cli_rows["time"])
+    np.testing.assert_allclose(fmu_result["time"], cli_rows["time"], rtol=1e-15, atol=0)
     for c in COLUMNS:
         np.testing.assert_allclose(fmu_result[c], cli_rows[c], rtol=1e-12, atol=1e-9, err_msg=c)
 
@@ -40,12 +42,15 @@ def test_output_times_off_the_integration_grid(fmus, tmp_path):
 
 
 def test_sampled_table2_reproduces_esc_simulate(fmus, tmp_path):
+    """Output every 0.125 s, a time both sides write the same (k * 0.125 == k / 8): the sampled
+    loop moves the robot to each output time, and the saturated Table 2 loop amplifies a
+    one-ulp difference in that time to centimetres."""
     md = read_model_description(str(fmus["EscUnicycle"]))
-    cli = esc_simulate(tmp_path, "table2", "sim.t_end=100")
+    cli = esc_simulate(tmp_path, "table2", "sim.t_end=100", "sim.output_interval=0.125")
     result = simulate_fmu(
         str(fmus["EscUnicycle"]),
         stop_time=100.0,
-        output_interval=0.1,
+        output_interval=0.125,
         start_values=start_values(md, esc_scenario("table2")),
     )
     assert_same_rows(result, cli)

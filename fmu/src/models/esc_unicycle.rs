@@ -123,11 +123,7 @@ fn build(values: &Values) -> Result<Box<dyn Running>, String> {
     let omega = Limits::limit(s.law.omega, s.robot.omega_max, s.robot.omega_quantum);
     let target = s.objective().target();
     if values.boolean("use_external_objective") {
-        Ok(Box::new(ExternalLoop::new(
-            &s,
-            values.real("J_external"),
-            target,
-        )?))
+        Ok(Box::new(ExternalLoop::new(&s, values.real("J_external"), target)))
     } else {
         let simulation = Simulation::new(&s).map_err(|e| e.to_string())?;
         Ok(Box::new(Internal {
@@ -217,9 +213,9 @@ struct ExternalState {
 }
 
 impl ExternalLoop {
-    fn new(s: &Scenario, j0: f64, target: (f64, f64)) -> Result<Self, String> {
+    fn new(s: &Scenario, j0: f64, target: (f64, f64)) -> Self {
         let controller = Controller::from_scenario(s);
-        Ok(Self {
+        Self {
             dynamic: ExternalState {
                 pose: Pose {
                     x: s.robot.x0,
@@ -238,7 +234,7 @@ impl ExternalLoop {
             },
             target,
             max_distance: s.divergence_bound(),
-        })
+        }
     }
 
     fn move_to(&mut self, t: f64) -> Option<String> {
