@@ -4,12 +4,17 @@ use clap::{Parser, Subcommand};
 use std::io::{self, Write};
 use std::process::ExitCode;
 
+mod check;
 mod output;
 mod plot;
 mod presets;
 mod progress;
 mod scenario;
 mod simulate;
+mod source;
+mod sweep;
+mod sweep_plot;
+mod tune;
 
 #[derive(Parser)]
 #[command(
@@ -19,7 +24,8 @@ mod simulate;
     long_about = "Model-free source seeking for a unicycle robot by exponentially convergent \
                   extremum-seeking control.\n\nStart with `esc presets`, run one with \
                   `esc simulate --preset NAME`, and print one as an editable scenario file \
-                  with `esc scenario NAME`."
+                  with `esc scenario NAME`. Before a robot runs a design, `esc check` it; `esc tune` proposes \
+                  one for a robot and a loop delay; `esc sweep` runs many."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -31,6 +37,9 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     Presets(presets::PresetsArgs),
     Scenario(scenario::ScenarioArgs),
+    Check(check::CheckArgs),
+    Tune(tune::TuneArgs),
+    Sweep(sweep::SweepArgs),
 }
 
 fn main() -> ExitCode {
@@ -39,6 +48,9 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(args),
         Command::Presets(args) => presets::run(args),
         Command::Scenario(args) => scenario::run(args),
+        Command::Check(args) => check::run(args),
+        Command::Tune(args) => tune::run(args),
+        Command::Sweep(args) => sweep::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -203,7 +203,7 @@ fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, points: impl Iterator<Item = (f
 }
 
 /// The values' range with 5 % room on each side (and some room for a constant).
-fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
+pub(crate) fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
     let (low, high) = values
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {

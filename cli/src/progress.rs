@@ -40,6 +40,19 @@ impl Bars {
     }
 }
 
+impl Bars {
+    /// Progress over `total` runs of a sweep, drawn from the start (a sweep is never short).
+    pub fn count_progress(&self, label: &str, total: u64) -> ProgressBar {
+        let Some(multi) = &self.multi else {
+            return ProgressBar::hidden();
+        };
+        let style = ProgressStyle::with_template("{prefix:>20} [{bar:40}] {pos}/{len} runs, {elapsed} (eta {eta})")
+            .expect("the template is valid")
+            .progress_chars("=> ");
+        multi.add(ProgressBar::new(total).with_style(style).with_prefix(label.to_string()))
+    }
+}
+
 /// Output rows written by one run, shown once the run has lasted [`SHOW_AFTER`].
 pub struct RowProgress {
     multi: Option<MultiProgress>,

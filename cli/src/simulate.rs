@@ -10,12 +10,12 @@ use anyhow::{anyhow, Context, Result};
 use esc_core::law::Order;
 use esc_core::scenario::ControlMode;
 use esc_core::simulate::{output_times, DivergenceReason, SummaryBuilder, CONVERGENCE_TOLERANCE};
-use esc_core::{preset, Scenario, Simulation, Summary};
+use crate::source::ScenarioSource;
+use esc_core::{Scenario, Simulation, Summary};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-const DEFAULT_PRESET: &str = "table1";
 /// The SVG keeps at most about this many points per trace; the CSV keeps every row.
 const PLOT_POINTS: usize = 4000;
 
@@ -32,18 +32,8 @@ const PLOT_POINTS: usize = 4000;
 #[derive(clap::Args)]
 #[command(verbatim_doc_comment)]
 pub struct SimulateArgs {
-    /// Preset to start from; `esc presets` lists them [default: table1]
-    #[arg(long, value_name = "NAME")]
-    pub preset: Option<String>,
-
-    /// Scenario file (TOML); its keys override the preset's. `esc scenario NAME` prints one
-    #[arg(long, value_name = "FILE.toml")]
-    pub scenario: Option<PathBuf>,
-
-    /// Set one key after the preset and the file, e.g. `--set law.epsilon=0.002`; repeatable,
-    /// applied in order
-    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
-    pub set: Vec<String>,
+    #[command(flatten)]
+    pub source: ScenarioSource,
 
     /// Output directory [default: runs/<preset name, or the scenario file's stem>]
     #[arg(long, value_name = "DIR")]
@@ -84,27 +74,11 @@ pub fn run(args: SimulateArgs) -> Result<()> {
 }
 
 fn resolve(args: &SimulateArgs) -> Result<(Origin<'_>, Scenario)> {
-    let mut scenario = preset(args.preset.as_deref().unwrap_or(DEFAULT_PRESET))?;
-    if let Some(path) = &args.scenario {
-        let text = std::fs::read_to_string(path)
-            .with_context(|| format!("reading scenario file {}", path.display()))?;
-        scenario = Scenario::from_toml_over(&scenario, &text)
-            .with_context(|| format!("in scenario file {}", path.display()))?;
-    }
-    if !args.set.is_empty() {
-        scenario = scenario.with_assignments(&args.set).context("in --set")?;
-    }
-    let name = match (&args.preset, &args.scenario) {
-        (Some(name), _) => name.clone(),
-        (None, Some(path)) => path
-            .file_stem()
-            .map_or_else(|| "scenario".to_string(), |s| s.to_string_lossy().into_owned()),
-        (None, None) => DEFAULT_PRESET.to_string(),
-    };
+    let (name, scenario) = args.source.resolve()?;
     let origin = Origin {
         name,
-        file: args.scenario.as_deref(),
-        set: &args.set,
+        file: args.source.scenario.as_deref(),
+        set: &args.source.set,
     };
     Ok((origin, scenario))
 }

@@ -722,12 +722,11 @@ pub fn tune(base: &Scenario, request: &TuneRequest) -> Result<Proposal, TuneErro
         )));
     }
     let c = k / (24.0 * a.powi(3));
-    let mut omega = ratio * k;
-    if s.robot.omega_quantum > 0.0 {
-        omega = (omega / s.robot.omega_quantum).ceil() * s.robot.omega_quantum;
-        if omega > s.robot.omega_max {
-            omega -= s.robot.omega_quantum;
-        }
+    // Ω on the robot's quantum (else to 1 mrad/s), rounded up: away from Theorem 1's bound.
+    let omega_step = if s.robot.omega_quantum > 0.0 { s.robot.omega_quantum } else { 1e-3 };
+    let mut omega = (ratio * k / omega_step).ceil() * omega_step;
+    if omega > s.robot.omega_max {
+        omega -= omega_step;
     }
     let (c1, c2) = (k * q.c1, k * q.c2);
     let rate = floquet_rate(c1, c2, omega);
@@ -749,7 +748,7 @@ pub fn tune(base: &Scenario, request: &TuneRequest) -> Result<Proposal, TuneErro
     // Rows at whole dither periods see the average position, not the dither's excursion.
     s.sim.output_interval = epsilon * (CONVERGENCE_TOLERANCE / epsilon).round().max(1.0);
     let horizon = 2.0 * predicted.unwrap_or(request.convergence_time).max(request.convergence_time);
-    s.sim.t_end = s.sim.output_interval * (horizon / s.sim.output_interval).ceil();
+    s.sim.t_end = horizon.ceil();
     if limited_by.is_none() && predicted.is_some_and(|t| t > request.convergence_time * 1.05) {
         limited_by = Some("Theorem 1's ratio bound".to_string());
     }

@@ -1,0 +1,182 @@
+//! `esc tune`: a design for a robot, an objective and a wanted convergence time, verified by
+//! simulating it.
+
+use crate::check::{format_report, status_word};
+use crate::source::ScenarioSource;
+use anyhow::{bail, Context, Result};
+use esc_core::objective::Field;
+use esc_core::scenario::ControlMode;
+use esc_core::tuning::{self, TuneRequest};
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Propose a, c, ε, Ω (and the filter) for a robot, then verify them in simulation.
+///
+/// The robot, the objective and the control loop come from the scenario (table1 by default);
+/// the options below override them. The method:
+///   1. τ_eff = --delay (+ half a control period when sampled); ε_min = --epsilon, and at least
+///      10 samples per period of 3ω when sampled.
+///   2. ε = 12 τ_eff/(4k+1), the smallest such ε ≥ ε_min, and law.delay_compensation = τ_eff:
+///      the delay then sits at the centre of a convergence window.
+///   3. The averaged rate scales with k = 24 c a³: Ω/k is set where the averaged model's rate
+///      per unit k is largest (above Theorem 1's bound), and k so that the rate reaches
+///      ln(d0/0.01)/--time, reduced when Ω would exceed robot.omega_max or the peak speed
+///      2 ω^(3/4) (a + 3 c J(0)) would exceed 95% of robot.v_max.
+///   4. a⁴ = 3 J(0) k/8 (the smallest peak speed for that k), raised if the speed quantum would
+///      exceed a tenth of the dither; c = k/(24 a³).
+///   5. A constant offset in J gets the high-pass filter with e = ω/20, started at the first
+///      reading.
+/// Writes the design as a scenario file (--out), checks it, and simulates it (sampled,
+/// saturated and delayed as the scenario says) to report time_to_0.01. The exit status is 1
+/// when the verifying run does not converge.
+#[derive(clap::Args)]
+#[command(verbatim_doc_comment)]
+pub struct TuneArgs {
+    #[command(flatten)]
+    pub source: ScenarioSource,
+
+    /// Loop delay τ on the measurement, s [default: the scenario's measurement.delay]
+    #[arg(long, value_name = "SECONDS")]
+    pub delay: Option<f64>,
+
+    /// Wanted time to within 0.01 m of the target, s
+    #[arg(long, value_name = "SECONDS", default_value_t = 20.0)]
+    pub time: f64,
+
+    /// Smallest dither period ε the hardware admits, s [default: the scenario's law.epsilon
+    /// when continuous; 30/control.rate_hz when sampled]
+    #[arg(long, value_name = "SECONDS")]
+    pub epsilon: Option<f64>,
+
+    /// Speed limit of the robot, m/s (robot.v_max)
+    #[arg(long, value_name = "M/S")]
+    pub v_max: Option<f64>,
+
+    /// Turn-rate limit of the robot, rad/s (robot.omega_max)
+    #[arg(long, value_name = "RAD/S")]
+    pub omega_max: Option<f64>,
+
+    /// Control rate, Hz: the loop is then sampled (control.mode = sampled, control.rate_hz)
+    #[arg(long, value_name = "HZ")]
+    pub rate_hz: Option<f64>,
+
+    /// Speed-command quantum, m/s (robot.v_quantum)
+    #[arg(long, value_name = "M/S")]
+    pub v_quantum: Option<f64>,
+
+    /// J at the start: scales the quartic's coefficients so that J(x0, y0) is this
+    #[arg(long, value_name = "J")]
+    pub j0: Option<f64>,
+
+    /// Where to write the design as a scenario file
+    #[arg(long, value_name = "FILE.toml", default_value = "tuned.toml")]
+    pub out: PathBuf,
+
+    /// Do not simulate the design
+    #[arg(long)]
+    pub no_verify: bool,
+}
+
+pub fn run(args: TuneArgs) -> Result<()> {
+    let (name, scenario) = args.source.resolve()?;
+    let mut set = Vec::new();
+    let mut push = |key: &str, value: Option<f64>| {
+        if let Some(v) = value {
+            set.push(format!("{key}={v:?}"));
+        }
+    };
+    push("robot.v_max", args.v_max);
+    push("robot.omega_max", args.omega_max);
+    push("robot.v_quantum", args.v_quantum);
+    push("control.rate_hz", args.rate_hz);
+    if args.rate_hz.is_some() {
+        set.push("control.mode=\"sampled\"".to_string());
+    }
+    let mut base = scenario.with_assignments(&set).context("in the robot options")?;
+    if let Some(j0) = args.j0 {
+        let j = base.objective().value(base.robot.x0, base.robot.y0) - base.objective.offset;
+        if !(j0.is_finite() && j0 > 0.0 && j > 0.0) {
+            bail!("--j0 = {j0}: must be a finite number > 0, and the start must not be the target");
+        }
+        base.objective.c1 *= j0 / j;
+        base.objective.c2 *= j0 / j;
+    }
+    let request = TuneRequest {
+        delay: args.delay.unwrap_or(base.measurement.delay),
+        convergence_time: args.time,
+        epsilon_min: args.epsilon.unwrap_or(match base.control.mode {
+            ControlMode::Continuous => base.law.epsilon,
+            ControlMode::Sampled => f64::MIN_POSITIVE,
+        }),
+    };
+    let proposal = tuning::tune(&base, &request)?;
+    let s = &proposal.scenario;
+    std::fs::write(&args.out, s.to_toml()).with_context(|| format!("writing {}", args.out.display()))?;
+
+    let mut text = String::new();
+    add_line(&mut text, format!(
+        "{name}: design for τ = {} s (effective {:.6} s), wanted time to 0.01 m {} s",
+        request.delay, proposal.effective_delay, request.convergence_time
+    ));
+    add_line(&mut text, format!(
+        "  law.a = {:.6e}, law.c = {:.6e}, law.epsilon = {:.6e} s (ε_min {:.4e}), law.omega = {:.6} rad/s, \
+         law.delay_compensation = {:.6e} s",
+        proposal.a, proposal.c, proposal.epsilon, proposal.epsilon_min, proposal.omega, proposal.delay_compensation
+    ));
+    add_line(&mut text, match proposal.filter_e {
+        Some(e) => format!("  filter: on, e = {e:.4} rad/s (ω/20), h0 = J(x0, y0)/e"),
+        None => "  filter: off (J has no offset)".to_string(),
+    });
+    add_line(&mut text, format!(
+        "  averaged rate {:.4} /s (wanted {:.4} /s): predicted time to 0.01 m {}",
+        proposal.rate,
+        proposal.wanted_rate,
+        proposal.predicted_time.map_or("none".to_string(), |t| format!("{t:.2} s"))
+    ));
+    if let Some(why) = &proposal.limited_by {
+        add_line(&mut text, format!("  slower than wanted: limited by {why}"));
+    }
+    add_line(&mut text, format!("  wrote {}", args.out.display()));
+    let report = tuning::check(s);
+    text.push_str(&format_report("  check", &report));
+
+    let mut converged = true;
+    if !args.no_verify {
+        let started = Instant::now();
+        let summary = esc_core::run(s, |_| {})?;
+        let wall = started.elapsed().as_secs_f64();
+        converged = summary.time_to_tolerance.is_some();
+        add_line(&mut text, format!(
+            "  verified ({}, t_end = {} s, {:.2} s wall): time_to_0.01 = {}, final distance {:.3e} m, diverged: {}",
+            match s.control.mode {
+                ControlMode::Continuous => "continuous".to_string(),
+                ControlMode::Sampled => format!("sampled at {} Hz", s.control.rate_hz),
+            },
+            s.sim.t_end,
+            wall,
+            summary
+                .time_to_tolerance
+                .map_or("null".to_string(), |t| format!("{t} s")),
+            summary.final_distance,
+            summary.diverged
+        ));
+        add_line(&mut text, format!(
+            "  repeat: esc simulate --scenario {} (check status: {})",
+            args.out.display(),
+            status_word(report.status)
+        ));
+    }
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())?;
+    out.flush()?;
+    if !converged {
+        bail!("the verifying simulation did not converge within {} s", s.sim.t_end);
+    }
+    Ok(())
+}
+
+fn add_line(text: &mut String, line: String) {
+    text.push_str(&line);
+    text.push('\n');
+}
