@@ -11,12 +11,23 @@ use zip::CompressionMethod;
 /// The file name of the cdylib cargo builds for this crate.
 pub const LIBRARY_FILE: &str = "libesc_fmu.so";
 
-/// `target/<profile>/libesc_fmu.so` and `target/fmu/` for a program running from
-/// `target/<profile>/`.
+/// The FMU library and `target/fmu/` for a program running from `target/<profile>/`. cargo
+/// puts the cdylib in `target/<profile>/` when it builds this crate and in
+/// `target/<profile>/deps/` when it builds it as a dependency (of the CLI): the newer one counts.
 pub fn default_paths(program: &Path) -> (PathBuf, PathBuf) {
     let profile_dir = program.parent().unwrap_or(Path::new("."));
     let target_dir = profile_dir.parent().unwrap_or(Path::new("."));
-    (profile_dir.join(LIBRARY_FILE), target_dir.join("fmu"))
+    let candidates = [
+        profile_dir.join(LIBRARY_FILE),
+        profile_dir.join("deps").join(LIBRARY_FILE),
+    ];
+    let newest = candidates
+        .iter()
+        .filter_map(|p| Some((std::fs::metadata(p).ok()?.modified().ok()?, p)))
+        .max()
+        .map(|(_, p)| p.clone());
+    let library = newest.unwrap_or_else(|| candidates[0].clone());
+    (library, target_dir.join("fmu"))
 }
 
 /// Writes one `.fmu` archive for `info` into `out_dir`.
