@@ -67,7 +67,7 @@ pub struct SweepArgs {
     pub ic_ring: Vec<String>,
 
     /// Replace each run's ε and law.delay_compensation by `esc tune`'s delay rule for its
-    /// effective delay (ε = 12τ/(4k+1) ≥ the run's ε, τc = τ), keeping the gains
+    /// effective delay (ε = 2τ/k ≥ the run's ε, τc = τ), keeping the gains
     #[arg(long)]
     pub delay_aware: bool,
 
@@ -213,6 +213,8 @@ fn run_one(base: &Scenario, point: &Point, delay_aware: bool) -> Result<Record> 
         s.law.epsilon = epsilon;
         s.law.delay_compensation = tau_c;
         s.sim.output_interval = rows_per_period * epsilon;
+        // Rows, the last at t_end included, at whole dither periods see the average position.
+        s.sim.t_end = s.sim.output_interval * (s.sim.t_end / s.sim.output_interval).round().max(1.0);
     }
     let (xd, yd) = (s.objective.xd, s.objective.yd);
     let mut distances = Vec::new();

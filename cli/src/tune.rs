@@ -17,8 +17,9 @@ use std::time::Instant;
 /// the options below override them. The method:
 ///   1. τ_eff = --delay (+ half a control period when sampled); ε_min = --epsilon, and at least
 ///      10 samples per period of 3ω when sampled.
-///   2. ε = 12 τ_eff/(4k+1), the smallest such ε ≥ ε_min, and law.delay_compensation = τ_eff:
-///      the delay then sits at the centre of a convergence window.
+///   2. ε = 2 τ_eff/k, the smallest such ε ≥ ε_min (ε = 6 τ_eff when τ_eff < ε_min/2, ε_min
+///      when τ_eff ≤ ε_min/6), and law.delay_compensation = τ_eff: the averaged terms the delay
+///      adds (∝ sin 3ωτ and sin 2ωτ) vanish and the bracket's own term is restored.
 ///   3. The averaged rate scales with k = 24 c a³: Ω/k is set where the averaged model's rate
 ///      per unit k is largest (above Theorem 1's bound), and k so that the rate reaches
 ///      ln(d0/0.01)/--time, reduced when Ω would exceed robot.omega_max or the peak speed

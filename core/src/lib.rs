@@ -21,7 +21,7 @@
 //! * [`lbs`]: the Lie bracket systems (averaged models) of both laws, Theorem 1 and the
 //!   averaged model's exact exponential rate.
 //! * [`tuning`]: the design tools: every condition a scenario must meet (`esc check`), the
-//!   delay rule `ε = 12τ/(4k+1)` with compensation, and the method that proposes a, c, ε, Ω and
+//!   delay rule `ε = 2τ/k` with compensation τc = τ, and the method that proposes a, c, ε, Ω and
 //!   the filter for a robot and a wanted convergence time (`esc tune`).
 //! * [`scenario`]: a whole experiment as sections and keys, with validation that names the
 //!   key and the value, and the paper's scenarios as presets.

@@ -3,11 +3,13 @@
 //!
 //! The rules beyond the paper were measured on Table 1 (third-order law):
 //!
-//! * **Delay.** With delay compensation τc = τ the loop converges when `u = frac(3τ/ε)` lies in
-//!   about `[0, 1/2]` (except exactly at τ = ε/3 + kε) and diverges for `u` in `(1/2, 1)`: windows
-//!   centred at `τ/ε = 1/12 + k/3`. At a centre the design tolerates a true delay within ±ε/16 of
-//!   the compensated one. So for a loop delay τ the tuned design picks `ε = 12τ/(4k + 1)`, the
-//!   smallest such ε the hardware admits, and sets `law.delay_compensation = τ`.
+//! * **Delay.** A measurement τ late adds averaged terms the paper's analysis lacks. One,
+//!   `−6 c² √ω J ∇J sin 3ωτ` along the heading, comes from the J-term feeding on its own delayed
+//!   response: it grows with √ω, is a strong descent for `frac(3τ/ε) ∈ (0, 1/2)` and an ascent
+//!   (divergence) for `(1/2, 1)`, and, delayed by τ, makes a loop with a long τ oscillate. A
+//!   second one, measured to follow `sin 2ωτ`, reverses the drift at τ/ε = 1/3 and 5/6 even
+//!   with compensation. Compensation τc = τ restores the bracket's own term. So for a loop delay
+//!   τ the tuned design picks `ε = 2τ/k` (both sines vanish) and `law.delay_compensation = τ`.
 //! * **Sampling.** The zero-order hold of a sampled loop adds half a control period of delay.
 //! * **Speed budget.** With `k = 24 c a³` fixed by the wanted rate, the peak commanded speed
 //!   `2 ω^(3/4) (a + 3 c J̃(0))` is smallest at `a⁴ = 3 J̃(0) k / 8`, where the J-term is a third
@@ -193,17 +195,17 @@ pub fn delay_phase(s: &Scenario) -> DelayPhase {
 }
 
 /// The delay rule of the tuned design: `(ε, τc)` for an effective loop delay τ and the smallest
-/// admissible ε. `ε = 12τ/(4k + 1)` puts τ at the centre of a convergence window.
+/// admissible ε: `ε = 2τ/k` (the smallest such ε ≥ ε_min) and τc = τ, which zeroes both
+/// `sin 3ωτ` and `sin 2ωτ`; for τ < ε_min/2, `ε = 6τ` (τ/ε = 1/6), or ε_min when τ ≤ ε_min/6.
 pub fn delay_design(tau: f64, epsilon_min: f64) -> (f64, f64) {
     if tau <= 0.0 {
-        return (epsilon_min, 0.0);
-    }
-    let k = ((12.0 * tau / epsilon_min - 1.0) / 4.0).floor();
-    if k < 0.0 {
-        // τ < ε_min/12: τ/ε lies in the first window's lower half, inside it.
-        (epsilon_min, tau)
+        (epsilon_min, 0.0)
+    } else if 2.0 * tau >= epsilon_min {
+        (2.0 * tau / (2.0 * tau / epsilon_min).floor(), tau)
+    } else if 6.0 * tau >= epsilon_min {
+        (6.0 * tau, tau)
     } else {
-        (12.0 * tau / (4.0 * k + 1.0), tau)
+        (epsilon_min, tau)
     }
 }
 
@@ -490,7 +492,7 @@ fn delay_condition(s: &Scenario) -> Condition {
         p.phase_error_degrees
     );
     let advice = format!(
-        "`esc tune --delay {}` picks ε = 12τ/(4k+1) with law.delay_compensation = τ",
+        "`esc tune --delay {}` picks ε = 2τ/k with law.delay_compensation = τ",
         s.measurement.delay
     );
     if tau == 0.0 {
@@ -499,12 +501,17 @@ fn delay_condition(s: &Scenario) -> Condition {
     let status = match s.law.order {
         Order::Third => {
             let (u, m) = (p.window_position, p.compensation_error.abs());
-            if (0.03..=0.45).contains(&u) && m <= 1.0 / 24.0 {
-                Status::Pass
-            } else if u <= 0.5 && m <= 1.0 / 12.0 {
-                Status::Warn
-            } else {
+            let near = |x: f64, y: f64| (x - y).abs() <= 0.01;
+            // The strong term ∝ sin 3ωτ vanishes, and the one ∝ sin 2ωτ does not reverse the drift.
+            let balanced = (near(u, 0.0) || near(u, 1.0) || near(u, 0.5))
+                && (4.0 * PI * p.fraction).sin() >= -0.05;
+            let short_and_descending = u > 0.0 && u < 0.49 && p.fraction <= 1.0 / 6.0;
+            if m > 1.0 / 12.0 || (u > 0.51 && u < 0.99) {
                 Status::Fail
+            } else if (balanced && m <= 1.0 / 48.0) || (short_and_descending && m <= 1.0 / 24.0) {
+                Status::Pass
+            } else {
+                Status::Warn
             }
         }
         Order::First => match p.phase_error_degrees.abs() {
@@ -748,7 +755,8 @@ pub fn tune(base: &Scenario, request: &TuneRequest) -> Result<Proposal, TuneErro
     // Rows at whole dither periods see the average position, not the dither's excursion.
     s.sim.output_interval = epsilon * (CONVERGENCE_TOLERANCE / epsilon).round().max(1.0);
     let horizon = 2.0 * predicted.unwrap_or(request.convergence_time).max(request.convergence_time);
-    s.sim.t_end = horizon.ceil();
+    // So is the last row (at t_end).
+    s.sim.t_end = s.sim.output_interval * (horizon / s.sim.output_interval).ceil();
     if limited_by.is_none() && predicted.is_some_and(|t| t > request.convergence_time * 1.05) {
         limited_by = Some("Theorem 1's ratio bound".to_string());
     }
@@ -811,8 +819,8 @@ mod tests {
             epsilon_min: 0.001,
         };
         let p = tune(&preset("table1").unwrap(), &request).unwrap();
-        // 12τ/ε_min = 6 → k = 1, ε = 12τ/5.
-        assert!((p.epsilon - 0.0012).abs() < 1e-15 && p.delay_compensation == 0.0005);
+        // 2τ/ε_min = 1: ε = 2τ, the delay is half a period and compensated.
+        assert!((p.epsilon - 0.001).abs() < 1e-15 && p.delay_compensation == 0.0005);
         assert_eq!(check(&p.scenario).condition("delay").unwrap().status, Status::Pass);
         assert_eq!(check(&p.scenario).status, Status::Pass, "{:#?}", check(&p.scenario));
     }
@@ -835,13 +843,15 @@ mod tests {
     }
 
     #[test]
-    fn delay_design_centres_the_window() {
+    fn delay_design_zeroes_the_delay_terms() {
         for tau in [0.0003, 0.0005, 0.0137, 0.2] {
             let (eps, tc) = delay_design(tau, 0.001);
-            assert!(eps >= 0.001 && tc == tau);
-            let u = (3.0 * tau / eps).rem_euclid(1.0);
-            assert!((u - 0.25).abs() < 1e-9, "τ = {tau}: u = {u}");
+            assert!(eps >= 0.001 && tc == tau, "τ = {tau}: ε = {eps}");
+            let w = 2.0 * PI / eps;
+            assert!((3.0 * w * tau).sin().abs() < 1e-9, "τ = {tau}: sin 3ωτ");
+            assert!((2.0 * w * tau).sin() > -1e-9, "τ = {tau}: sin 2ωτ");
         }
+        assert_eq!(delay_design(0.0005, 0.001), (0.001, 0.0005));
         assert_eq!(delay_design(0.00005, 0.001), (0.001, 0.00005));
         assert_eq!(delay_design(0.0, 0.001), (0.001, 0.0));
     }
