@@ -510,61 +510,72 @@ impl Sampled {
         this
     }
 
+    fn grid_time(&self, n: u64) -> f64 {
+        n as f64 * self.grid_step
+    }
+
     /// At a grid point: record J for the delay line and, every `n`-th point, sample.
     fn grid_event(&mut self) {
+        let t = self.grid_time(self.next_grid);
         let j = self.objective.value(self.pose.x, self.pose.y);
         if self.next_grid > 0 {
-            self.measure.record(self.run.t, j);
+            self.measure.record(t, j);
         }
         if self.next_grid.is_multiple_of(self.grid_per_sample) {
-            self.last_measured = self.measure.measure(self.run.t, j);
+            self.last_measured = self.measure.measure(t, j);
             self.command = self
                 .controller
-                .update(self.run.t, self.last_measured)
+                .update(t, self.last_measured)
                 .unwrap_or(Command::STOP);
             self.run.max_abs_v = self.run.max_abs_v.max(self.command.v.abs());
         }
         self.next_grid += 1;
     }
 
-    fn move_to(&mut self, t: f64) -> bool {
-        let pose = self.pose.advanced(self.command, t - self.run.t);
-        if let Some(reason) = self.guard.check(pose.x, pose.y, self.controller.filter_state()) {
-            self.run.divergence = Some(Divergence { time: t, reason });
-            return false;
+    /// The pose now: the last grid point's pose carried along the held command's arc. The
+    /// state itself only ever moves from grid point to grid point, so the trajectory does not
+    /// depend on when it is sampled.
+    fn pose_now(&self) -> Pose {
+        let since = self.run.t - self.grid_time(self.next_grid - 1);
+        if since > 0.0 {
+            self.pose.advanced(self.command, since)
+        } else {
+            self.pose
         }
-        self.pose = pose;
-        self.run.t = t;
-        true
     }
 }
 
 impl Engine for Sampled {
     fn advance_to(&mut self, t_target: f64) {
-        while self.run.divergence.is_none() && self.run.t < t_target {
-            let grid_time = self.next_grid as f64 * self.grid_step;
-            if grid_time <= t_target + 1e-9 * self.grid_step {
-                if !self.move_to(grid_time) {
-                    return;
-                }
-                self.run.steps += 1;
-                self.grid_event();
-            } else {
-                self.move_to(t_target);
+        let snap = GRID_SNAP * self.grid_step;
+        while self.run.divergence.is_none() {
+            let next = self.grid_time(self.next_grid);
+            if next > t_target + snap {
+                break;
             }
+            let pose = self.pose.advanced(self.command, self.grid_step);
+            if let Some(reason) = self.guard.check(pose.x, pose.y, self.controller.filter_state()) {
+                self.run.divergence = Some(Divergence { time: next, reason });
+                return;
+            }
+            self.pose = pose;
+            self.run.t = next;
+            self.run.steps += 1;
+            self.grid_event();
         }
-        if self.run.divergence.is_none() {
+        if self.run.divergence.is_none() && t_target > self.run.t - snap {
             self.run.t = t_target;
         }
     }
 
     fn sample(&mut self) -> Sample {
+        let pose = self.pose_now();
         Sample {
             time: self.run.t,
-            x: self.pose.x,
-            y: self.pose.y,
-            theta: self.pose.theta,
-            j: self.objective.value(self.pose.x, self.pose.y),
+            x: pose.x,
+            y: pose.y,
+            theta: pose.theta,
+            j: self.objective.value(pose.x, pose.y),
             j_measured: self.last_measured,
             v: self.command.v,
             h: self.controller.filter_state(),
@@ -893,6 +904,20 @@ mod tests {
             (sa.x - sb.x).abs() < 1e-9 && (sa.y - sb.y).abs() < 1e-9,
             "{sa:?} {sb:?}"
         );
+    }
+
+    #[test]
+    fn sampled_trajectory_does_not_depend_on_the_output_times() {
+        let s = scenario("table2", &["measurement.delay=0.031"]);
+        let mut a = Simulation::new(&s).unwrap();
+        let mut b = Simulation::new(&s).unwrap();
+        for t in output_times(30.0, 0.013) {
+            a.advance_to(t);
+            a.sample();
+        }
+        b.advance_to(30.0);
+        let (sa, sb) = (a.sample(), b.sample());
+        assert_eq!((sa.x, sa.y, sa.v, sa.h), (sb.x, sb.y, sb.v, sb.h));
     }
 
     #[test]
