@@ -50,7 +50,12 @@ pub fn run(args: CheckArgs) -> Result<()> {
 pub fn format_report(name: &str, report: &CheckReport) -> String {
     let mut text = format!("{name}: {}\n", status_word(report.status));
     for c in &report.conditions {
-        text.push_str(&format!("  {:<4} {:<16} {}\n", status_word(c.status), c.name, c.message));
+        text.push_str(&format!(
+            "  {:<4} {:<16} {}\n",
+            status_word(c.status),
+            c.name,
+            c.message
+        ));
     }
     text
 }

@@ -6,11 +6,11 @@ use crate::output::{
 };
 use crate::plot::{self, Figure, Trace};
 use crate::progress::Bars;
+use crate::source::ScenarioSource;
 use anyhow::{anyhow, Context, Result};
 use esc_core::law::Order;
 use esc_core::scenario::ControlMode;
 use esc_core::simulate::{output_times, DivergenceReason, SummaryBuilder, CONVERGENCE_TOLERANCE};
-use crate::source::ScenarioSource;
 use esc_core::{Scenario, Simulation, Summary};
 use std::io::Write;
 use std::path::{Path, PathBuf};

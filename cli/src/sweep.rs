@@ -5,8 +5,8 @@ use crate::progress::Bars;
 use crate::source::ScenarioSource;
 use crate::sweep_plot;
 use anyhow::{anyhow, bail, Context, Result};
-use esc_core::lbs::{floquet_rate, quartic_gains};
 use esc_core::law::Order;
+use esc_core::lbs::{floquet_rate, quartic_gains};
 use esc_core::measurement::NoiseSource;
 use esc_core::objective::EvenPower;
 use esc_core::scenario::ObjectiveKind;
@@ -120,7 +120,10 @@ pub const SWEEP_CSV: &str = "sweep.csv";
 pub fn run(args: SweepArgs) -> Result<()> {
     let (name, base) = args.source.resolve()?;
     let plan = plan(&args, &base)?;
-    let dir = args.out.clone().unwrap_or_else(|| Path::new("sweeps").join(&name));
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("sweeps").join(&name));
     std::fs::create_dir_all(&dir).with_context(|| format!("creating output directory {}", dir.display()))?;
     let threads = args.threads.unwrap_or_else(num_threads);
     if threads == 0 {
@@ -153,7 +156,10 @@ pub fn run(args: SweepArgs) -> Result<()> {
             bail!("the sweep's results differ between 1 and {threads} threads");
         }
     }
-    let converged = records.iter().filter(|r| r.summary.time_to_tolerance.is_some()).count();
+    let converged = records
+        .iter()
+        .filter(|r| r.summary.time_to_tolerance.is_some())
+        .count();
     let diverged = records.iter().filter(|r| r.summary.diverged).count();
     writeln!(
         text,
@@ -162,8 +168,20 @@ pub fn run(args: SweepArgs) -> Result<()> {
         n = records.len()
     )?;
     write_csv(&dir.join(SWEEP_CSV), &plan.columns, &records)?;
-    let plots = sweep_plot::write_all(&dir, &name, &plan.columns, &records, !args.ic_ring.is_empty(), &base)?;
-    writeln!(text, "  wrote {}: {SWEEP_CSV}, {}", dir.display(), plots.join(", "))?;
+    let plots = sweep_plot::write_all(
+        &dir,
+        &name,
+        &plan.columns,
+        &records,
+        !args.ic_ring.is_empty(),
+        &base,
+    )?;
+    writeln!(
+        text,
+        "  wrote {}: {SWEEP_CSV}, {}",
+        dir.display(),
+        plots.join(", ")
+    )?;
     let mut out = std::io::stdout().lock();
     out.write_all(text.as_bytes())?;
     out.flush()?;
@@ -218,7 +236,9 @@ fn run_one(base: &Scenario, point: &Point, delay_aware: bool) -> Result<Record> 
     }
     let (xd, yd) = (s.objective.xd, s.objective.yd);
     let mut distances = Vec::new();
-    let summary = esc_core::run(&s, |row| distances.push((row.time, (row.x - xd).hypot(row.y - yd))))?;
+    let summary = esc_core::run(&s, |row| {
+        distances.push((row.time, (row.x - xd).hypot(row.y - yd)))
+    })?;
     let d0 = distances.first().map_or(0.0, |d| d.1);
     let measured_rate = fitted_rate(&distances, 0.3f64.min(0.5 * d0), 1e-3);
     let quartic = s.objective.kind == ObjectiveKind::Quartic
@@ -286,7 +306,11 @@ fn plan(args: &SweepArgs, base: &Scenario) -> Result<Plan> {
     for text in &args.range {
         let (key, spec) = key_of("--range", text)?;
         let parts: Vec<&str> = spec.split(':').collect();
-        let bad = || anyhow!("--range {text}: expected {key}=START:STOP:N with finite START, STOP and an integer N ≥ 1");
+        let bad = || {
+            anyhow!(
+                "--range {text}: expected {key}=START:STOP:N with finite START, STOP and an integer N ≥ 1"
+            )
+        };
         let [start, stop, n] = parts[..] else {
             return Err(bad());
         };
@@ -334,7 +358,10 @@ fn plan(args: &SweepArgs, base: &Scenario) -> Result<Plan> {
                     .collect();
                 Point {
                     labels: values.iter().map(|(_, v)| format!("{v}")).collect(),
-                    assignments: values.iter().map(|(k, v)| (k.clone(), value_for(base, k, *v))).collect(),
+                    assignments: values
+                        .iter()
+                        .map(|(k, v)| (k.clone(), value_for(base, k, *v)))
+                        .collect(),
                 }
             })
             .collect();
@@ -446,16 +473,33 @@ fn ring(text: &str) -> Result<(f64, usize)> {
     let bad = |why: &str| anyhow!("--ic-ring {text}: {why}; expected radius=R,n=N, e.g. radius=0.85,n=16");
     let (mut radius, mut n) = (None, None);
     for part in text.split(',') {
-        let (k, v) = part.split_once('=').ok_or_else(|| bad("each part is name=value"))?;
+        let (k, v) = part
+            .split_once('=')
+            .ok_or_else(|| bad("each part is name=value"))?;
         match k.trim() {
-            "radius" => radius = Some(number(v).filter(|r| *r > 0.0).ok_or_else(|| bad("radius must be > 0"))?),
+            "radius" => {
+                radius = Some(
+                    number(v)
+                        .filter(|r| *r > 0.0)
+                        .ok_or_else(|| bad("radius must be > 0"))?,
+                )
+            }
             "n" => {
-                n = Some(v.trim().parse::<usize>().ok().filter(|n| *n >= 1).ok_or_else(|| bad("n must be an integer ≥ 1"))?)
+                n = Some(
+                    v.trim()
+                        .parse::<usize>()
+                        .ok()
+                        .filter(|n| *n >= 1)
+                        .ok_or_else(|| bad("n must be an integer ≥ 1"))?,
+                )
             }
             other => return Err(bad(&format!("unknown part `{other}`"))),
         }
     }
-    Ok((radius.ok_or_else(|| bad("radius is missing"))?, n.ok_or_else(|| bad("n is missing"))?))
+    Ok((
+        radius.ok_or_else(|| bad("radius is missing"))?,
+        n.ok_or_else(|| bad("n is missing"))?,
+    ))
 }
 
 fn write_csv(path: &Path, columns: &[String], records: &[Record]) -> Result<()> {

@@ -54,7 +54,9 @@ pub fn write_all(
         radii
             .into_iter()
             .map(|radius| {
-                let members = (0..records.len()).filter(|&i| records[i].labels[ri] == radius).collect();
+                let members = (0..records.len())
+                    .filter(|&i| records[i].labels[ri] == radius)
+                    .collect();
                 (format!("r = {radius} m"), members)
             })
             .collect()
@@ -67,7 +69,11 @@ pub fn write_all(
         .iter()
         .enumerate()
         .map(|(g, (label, members))| Series {
-            label: if label.is_empty() { "time_to_0.01 (converged runs)".to_string() } else { label.clone() },
+            label: if label.is_empty() {
+                "time_to_0.01 (converged runs)".to_string()
+            } else {
+                label.clone()
+            },
             color: palette[g % palette.len()],
             points: members
                 .iter()
@@ -76,7 +82,15 @@ pub fn write_all(
             line: false,
         })
         .collect();
-    plot(dir, "time_to_0.01.svg", &format!("{name}: time to 0.01 m"), x_desc, "time_to_0.01 [s]", &time_series, false)?;
+    plot(
+        dir,
+        "time_to_0.01.svg",
+        &format!("{name}: time to 0.01 m"),
+        x_desc,
+        "time_to_0.01 [s]",
+        &time_series,
+        false,
+    )?;
     written.push("time_to_0.01.svg".to_string());
 
     let outcome_series = |pick: fn(&Record) -> bool, label: &str, color: RGBColor| Series {
@@ -97,27 +111,55 @@ pub fn write_all(
         ),
         outcome_series(|r| r.summary.diverged, "diverged (last distance)", DIVERGED),
     ];
-    plot(dir, "final_distance.svg", &format!("{name}: final distance"), x_desc, "final distance [m] (log)", &distance, true)?;
+    plot(
+        dir,
+        "final_distance.svg",
+        &format!("{name}: final distance"),
+        x_desc,
+        "final distance [m] (log)",
+        &distance,
+        true,
+    )?;
     written.push("final_distance.svg".to_string());
 
     let success: Vec<Series> = groups
         .iter()
         .enumerate()
         .map(|(g, (label, members))| Series {
-            label: if label.is_empty() { "converged fraction".to_string() } else { label.clone() },
+            label: if label.is_empty() {
+                "converged fraction".to_string()
+            } else {
+                label.clone()
+            },
             color: palette[g % palette.len()],
-            points: success_rate(members.iter().map(|&i| (xs[i], records[i].summary.time_to_tolerance.is_some()))),
+            points: success_rate(
+                members
+                    .iter()
+                    .map(|&i| (xs[i], records[i].summary.time_to_tolerance.is_some())),
+            ),
             line: true,
         })
         .collect();
-    plot(dir, "success_rate.svg", &format!("{name}: success rate"), x_desc, "converged fraction", &success, false)?;
+    plot(
+        dir,
+        "success_rate.svg",
+        &format!("{name}: success rate"),
+        x_desc,
+        "converged fraction",
+        &success,
+        false,
+    )?;
     written.push("success_rate.svg".to_string());
 
     if records.iter().any(|r| r.measured_rate.is_some()) {
         let rate = |label: &str, color, line, pick: fn(&Record) -> Option<f64>| Series {
             label: label.to_string(),
             color,
-            points: sorted((0..records.len()).filter_map(|i| pick(&records[i]).map(|v| (xs[i], v))).collect()),
+            points: sorted(
+                (0..records.len())
+                    .filter_map(|i| pick(&records[i]).map(|v| (xs[i], v)))
+                    .collect(),
+            ),
             line,
         };
         let rates = [
@@ -125,7 +167,15 @@ pub fn write_all(
             rate("averaged model (Floquet)", AVERAGED, true, |r| r.averaged_rate),
             rate("Theorem 1's proof", THEOREM, true, |r| r.theorem1_rate),
         ];
-        plot(dir, "rate.svg", &format!("{name}: exponential rate of the distance"), x_desc, "rate [1/s]", &rates, false)?;
+        plot(
+            dir,
+            "rate.svg",
+            &format!("{name}: exponential rate of the distance"),
+            x_desc,
+            "rate [1/s]",
+            &rates,
+            false,
+        )?;
         written.push("rate.svg".to_string());
     }
     if rings {
@@ -137,7 +187,10 @@ pub fn write_all(
 
 /// The column's values as numbers, if all of them are.
 fn numeric(records: &[Record], column: usize) -> Option<Vec<f64>> {
-    records.iter().map(|r| r.labels.get(column)?.parse::<f64>().ok()).collect()
+    records
+        .iter()
+        .map(|r| r.labels.get(column)?.parse::<f64>().ok())
+        .collect()
 }
 
 fn sorted(mut points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
@@ -169,7 +222,11 @@ fn success_rate(points: impl Iterator<Item = (f64, bool)>) -> Vec<(f64, f64)> {
             None => bins.push((k, usize::from(ok), 1)),
         }
     }
-    sorted(bins.into_iter().map(|(x, ok, n)| (x, ok as f64 / n as f64)).collect())
+    sorted(
+        bins.into_iter()
+            .map(|(x, ok, n)| (x, ok as f64 / n as f64))
+            .collect(),
+    )
 }
 
 fn plot(
@@ -205,7 +262,13 @@ fn plot(
             .y_desc(y_desc)
             .axis_desc_style((FONT, 15))
             .label_style((FONT, 12))
-            .y_label_formatter(&|v| if log_y { format!("1e{v:.1}") } else { format!("{v:.3}") })
+            .y_label_formatter(&|v| {
+                if log_y {
+                    format!("1e{v:.1}")
+                } else {
+                    format!("{v:.3}")
+                }
+            })
             .light_line_style(WHITE.mix(0.0))
             .draw()?;
         for s in series {
@@ -254,7 +317,10 @@ fn ic_map(dir: &Path, name: &str, records: &[Record], base: &Scenario) -> Result
             .margin(14)
             .x_label_area_size(44)
             .y_label_area_size(60)
-            .build_cartesian_2d(target.0 - reach..target.0 + reach, target.1 - reach..target.1 + reach)?;
+            .build_cartesian_2d(
+                target.0 - reach..target.0 + reach,
+                target.1 - reach..target.1 + reach,
+            )?;
         chart
             .configure_mesh()
             .x_desc("x0 [m]")

@@ -116,25 +116,36 @@ pub fn run(args: TuneArgs) -> Result<()> {
     std::fs::write(&args.out, s.to_toml()).with_context(|| format!("writing {}", args.out.display()))?;
 
     let mut text = String::new();
-    add_line(&mut text, format!(
-        "{name}: design for τ = {} s (effective {:.6} s), wanted time to 0.01 m {} s",
-        request.delay, proposal.effective_delay, request.convergence_time
-    ));
+    add_line(
+        &mut text,
+        format!(
+            "{name}: design for τ = {} s (effective {:.6} s), wanted time to 0.01 m {} s",
+            request.delay, proposal.effective_delay, request.convergence_time
+        ),
+    );
     add_line(&mut text, format!(
         "  law.a = {:.6e}, law.c = {:.6e}, law.epsilon = {:.6e} s (ε_min {:.4e}), law.omega = {:.6} rad/s, \
          law.delay_compensation = {:.6e} s",
         proposal.a, proposal.c, proposal.epsilon, proposal.epsilon_min, proposal.omega, proposal.delay_compensation
     ));
-    add_line(&mut text, match proposal.filter_e {
-        Some(e) => format!("  filter: on, e = {e:.4} rad/s (ω/20), h0 = J(x0, y0)/e"),
-        None => "  filter: off (J has no offset)".to_string(),
-    });
-    add_line(&mut text, format!(
-        "  averaged rate {:.4} /s (wanted {:.4} /s): predicted time to 0.01 m {}",
-        proposal.rate,
-        proposal.wanted_rate,
-        proposal.predicted_time.map_or("none".to_string(), |t| format!("{t:.2} s"))
-    ));
+    add_line(
+        &mut text,
+        match proposal.filter_e {
+            Some(e) => format!("  filter: on, e = {e:.4} rad/s (ω/20), h0 = J(x0, y0)/e"),
+            None => "  filter: off (J has no offset)".to_string(),
+        },
+    );
+    add_line(
+        &mut text,
+        format!(
+            "  averaged rate {:.4} /s (wanted {:.4} /s): predicted time to 0.01 m {}",
+            proposal.rate,
+            proposal.wanted_rate,
+            proposal
+                .predicted_time
+                .map_or("none".to_string(), |t| format!("{t:.2} s"))
+        ),
+    );
     if let Some(why) = &proposal.limited_by {
         add_line(&mut text, format!("  slower than wanted: limited by {why}"));
     }
@@ -162,17 +173,23 @@ pub fn run(args: TuneArgs) -> Result<()> {
             summary.final_distance,
             summary.diverged
         ));
-        add_line(&mut text, format!(
-            "  repeat: esc simulate --scenario {} (check status: {})",
-            args.out.display(),
-            status_word(report.status)
-        ));
+        add_line(
+            &mut text,
+            format!(
+                "  repeat: esc simulate --scenario {} (check status: {})",
+                args.out.display(),
+                status_word(report.status)
+            ),
+        );
     }
     let mut out = std::io::stdout().lock();
     out.write_all(text.as_bytes())?;
     out.flush()?;
     if !converged {
-        bail!("the verifying simulation did not converge within {} s", s.sim.t_end);
+        bail!(
+            "the verifying simulation did not converge within {} s",
+            s.sim.t_end
+        );
     }
     Ok(())
 }

@@ -91,8 +91,7 @@ pub fn executed_turn_rate(s: &Scenario) -> f64 {
 /// The quartic's coefficients when the objective is one (`quartic`, or `power` with m = 4).
 fn quartic(s: &Scenario) -> Option<EvenPower<4>> {
     let o = &s.objective;
-    let is_quartic =
-        o.kind == ObjectiveKind::Quartic || (o.kind == ObjectiveKind::Power && o.power == 4);
+    let is_quartic = o.kind == ObjectiveKind::Quartic || (o.kind == ObjectiveKind::Power && o.power == 4);
     is_quartic.then_some(EvenPower {
         c1: o.c1,
         c2: o.c2,
@@ -485,7 +484,11 @@ fn delay_condition(s: &Scenario) -> Condition {
     let describe = format!(
         "effective delay {tau:.4e} s{} = {:.4} dither periods ({:.1}° of dither phase); \
          law.delay_compensation = {} s leaves a feedback-harmonic phase error of {:.1}°",
-        if s.control.mode == ControlMode::Sampled { " (with half a control period)" } else { "" },
+        if s.control.mode == ControlMode::Sampled {
+            " (with half a control period)"
+        } else {
+            ""
+        },
         p.fraction,
         360.0 * p.fraction.rem_euclid(1.0),
         s.law.delay_compensation,
@@ -503,8 +506,8 @@ fn delay_condition(s: &Scenario) -> Condition {
             let (u, m) = (p.window_position, p.compensation_error.abs());
             let near = |x: f64, y: f64| (x - y).abs() <= 0.01;
             // The strong term ∝ sin 3ωτ vanishes, and the one ∝ sin 2ωτ does not reverse the drift.
-            let balanced = (near(u, 0.0) || near(u, 1.0) || near(u, 0.5))
-                && (4.0 * PI * p.fraction).sin() >= -0.05;
+            let balanced =
+                (near(u, 0.0) || near(u, 1.0) || near(u, 0.5)) && (4.0 * PI * p.fraction).sin() >= -0.05;
             let short_and_descending = u > 0.0 && u < 0.49 && p.fraction <= 1.0 / 6.0;
             if m > 1.0 / 12.0 || (u > 0.51 && u < 0.99) {
                 Status::Fail
@@ -544,7 +547,11 @@ fn filter_condition(s: &Scenario, dither_frequency: f64) -> Condition {
             "filter.e = {} rad/s is {ratio:.3} of ω = {dither_frequency:.4} rad/s: {lead:.1}° of phase \
              lead at ω{}",
             s.filter.e,
-            if status == Status::Pass { "" } else { "; keep filter.e below ω/5" }
+            if status == Status::Pass {
+                ""
+            } else {
+                "; keep filter.e below ω/5"
+            }
         ),
         values,
     )
@@ -702,11 +709,7 @@ pub fn tune(base: &Scenario, request: &TuneRequest) -> Result<Proposal, TuneErro
             s.robot.v_max
         ));
     }
-    let mut a = if j0 > 0.0 {
-        best_a(k)
-    } else {
-        (k / 24.0).cbrt()
-    };
+    let mut a = if j0 > 0.0 { best_a(k) } else { (k / 24.0).cbrt() };
     // Keep the speed quantum below a tenth of the dither amplitude.
     let a_for_quantum = 10.0 * s.robot.v_quantum / amplitude;
     if a < a_for_quantum {
@@ -730,7 +733,11 @@ pub fn tune(base: &Scenario, request: &TuneRequest) -> Result<Proposal, TuneErro
     }
     let c = k / (24.0 * a.powi(3));
     // Ω on the robot's quantum (else to 1 mrad/s), rounded up: away from Theorem 1's bound.
-    let omega_step = if s.robot.omega_quantum > 0.0 { s.robot.omega_quantum } else { 1e-3 };
+    let omega_step = if s.robot.omega_quantum > 0.0 {
+        s.robot.omega_quantum
+    } else {
+        1e-3
+    };
     let mut omega = (ratio * k / omega_step).ceil() * omega_step;
     if omega > s.robot.omega_max {
         omega -= omega_step;
@@ -754,7 +761,8 @@ pub fn tune(base: &Scenario, request: &TuneRequest) -> Result<Proposal, TuneErro
     }
     // Rows at whole dither periods see the average position, not the dither's excursion.
     s.sim.output_interval = epsilon * (CONVERGENCE_TOLERANCE / epsilon).round().max(1.0);
-    let horizon = 2.0 * predicted.unwrap_or(request.convergence_time).max(request.convergence_time);
+    let wanted = request.convergence_time;
+    let horizon = 2.0 * predicted.unwrap_or(wanted).clamp(wanted, 10.0 * wanted);
     // So is the last row (at t_end).
     s.sim.t_end = s.sim.output_interval * (horizon / s.sim.output_interval).ceil();
     if limited_by.is_none() && predicted.is_some_and(|t| t > request.convergence_time * 1.05) {
@@ -787,7 +795,10 @@ mod tests {
         let r = check(&preset("table1").unwrap());
         let t = r.condition("theorem1").unwrap();
         assert_eq!(t.status, Status::Pass);
-        assert_eq!((t.values["c1"].as_f64(), t.values["c2"].as_f64()), (Some(1.5), Some(1.5)));
+        assert_eq!(
+            (t.values["c1"].as_f64(), t.values["c2"].as_f64()),
+            (Some(1.5), Some(1.5))
+        );
         // c1 = c2 = c: the bound is c/3.
         assert!((t.values["omega_bound"].as_f64().unwrap() - 0.5).abs() < 1e-12);
         assert_eq!(r.status, Status::Pass, "{r:#?}");
@@ -805,13 +816,21 @@ mod tests {
         assert_eq!(d.status, Status::Pass);
         assert!((d.values["amplitude"].as_f64().unwrap() - 0.2199).abs() < 1e-4);
         assert_eq!(r.condition("sampling").unwrap().status, Status::Pass);
-        let at_50 = check(&preset("table2").unwrap().with_assignments(&["control.rate_hz=50"]).unwrap());
+        let at_50 = check(
+            &preset("table2")
+                .unwrap()
+                .with_assignments(&["control.rate_hz=50"])
+                .unwrap(),
+        );
         assert_eq!(at_50.condition("sampling").unwrap().status, Status::Warn);
     }
 
     #[test]
     fn half_period_delay_fails_and_the_tuned_delay_passes() {
-        let plain = preset("table1").unwrap().with_assignments(&["measurement.delay=0.0005"]).unwrap();
+        let plain = preset("table1")
+            .unwrap()
+            .with_assignments(&["measurement.delay=0.0005"])
+            .unwrap();
         assert_eq!(check(&plain).condition("delay").unwrap().status, Status::Fail);
         let request = TuneRequest {
             delay: 0.0005,
@@ -821,8 +840,16 @@ mod tests {
         let p = tune(&preset("table1").unwrap(), &request).unwrap();
         // 2τ/ε_min = 1: ε = 2τ, the delay is half a period and compensated.
         assert!((p.epsilon - 0.001).abs() < 1e-15 && p.delay_compensation == 0.0005);
-        assert_eq!(check(&p.scenario).condition("delay").unwrap().status, Status::Pass);
-        assert_eq!(check(&p.scenario).status, Status::Pass, "{:#?}", check(&p.scenario));
+        assert_eq!(
+            check(&p.scenario).condition("delay").unwrap().status,
+            Status::Pass
+        );
+        assert_eq!(
+            check(&p.scenario).status,
+            Status::Pass,
+            "{:#?}",
+            check(&p.scenario)
+        );
     }
 
     #[test]
@@ -864,7 +891,9 @@ mod tests {
 
     #[test]
     fn fitted_rate_recovers_an_exponential() {
-        let rows: Vec<(f64, f64)> = (0..1000).map(|i| (0.01 * i as f64, 2.0 * (-0.7 * 0.01 * i as f64).exp())).collect();
+        let rows: Vec<(f64, f64)> = (0..1000)
+            .map(|i| (0.01 * i as f64, 2.0 * (-0.7 * 0.01 * i as f64).exp()))
+            .collect();
         assert!((fitted_rate(&rows, 1.0, 1e-3).unwrap() - 0.7).abs() < 1e-9);
     }
 }

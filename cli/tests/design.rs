@@ -1,0 +1,297 @@
+//! `esc check`, `esc tune` and `esc sweep` against the paper's numbers and independent formulas.
+
+mod common;
+
+use common::*;
+use std::f64::consts::PI;
+use std::path::Path;
+
+fn check_json(args: &[&str], dir: &Path) -> (bool, serde_json::Value) {
+    let output = esc(&[&["check", "--json"], args].concat(), dir);
+    let report =
+        serde_json::from_str(&stdout(&output)).unwrap_or_else(|e| panic!("{e}: {}", stdout(&output)));
+    (output.status.success(), report)
+}
+
+fn condition<'a>(report: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
+    report["conditions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == name)
+        .unwrap_or_else(|| panic!("no condition {name} in {report}"))
+}
+
+#[test]
+fn check_table1_passes_theorem1_with_bound_c_over_3() {
+    let dir = tempfile::tempdir().unwrap();
+    let (ok, report) = check_json(&["--preset", "table1"], dir.path());
+    assert!(ok, "{report}");
+    let t = condition(&report, "theorem1");
+    assert_eq!(t["status"], "pass");
+    // c1 = c2 = 24 c a³ = 24 · 0.5 · 0.125 = 1.5; for c1 = c2 the bound is c1/3 = 0.5.
+    assert_eq!(t["values"]["c1"].as_f64(), Some(1.5));
+    assert_eq!(t["values"]["c2"].as_f64(), Some(1.5));
+    assert!((t["values"]["omega_bound"].as_f64().unwrap() - 0.5).abs() < 1e-12);
+    let text = stdout(&esc(&["check", "--preset", "table1"], dir.path()));
+    assert!(text.contains("c1 = 1.5") && text.contains("> 0.5"), "{text}");
+}
+
+#[test]
+fn check_table2_warns_that_the_j_term_saturates_burger() {
+    let dir = tempfile::tempdir().unwrap();
+    let (ok, report) = check_json(&["--preset", "table2"], dir.path());
+    assert!(ok, "a warning is not a failure: {report}");
+    assert_eq!(report["status"], "warn");
+    let f = condition(&report, "feedback_speed");
+    assert_eq!(f["status"], "warn");
+    let expected = 3.0 * 10.0 * 0.2592 * 2.0 * (2.0 * PI / 0.2992).powf(0.75);
+    assert!((f["values"]["amplitude"].as_f64().unwrap() - expected).abs() < 1e-6 * expected);
+    assert_eq!(f["values"]["v_max"].as_f64(), Some(0.22));
+    // The paper's dither: 2 (2π/ε)^(3/4) a = 0.2199 m/s, inside Burger's 0.22.
+    let d = condition(&report, "dither_speed");
+    assert_eq!(d["status"], "pass");
+    assert!((d["values"]["amplitude"].as_f64().unwrap() - 0.2199).abs() < 1e-4);
+}
+
+#[test]
+fn check_fails_with_non_zero_exit_on_a_half_period_delay_and_a_slow_control_rate() {
+    let dir = tempfile::tempdir().unwrap();
+    let (ok, report) = check_json(
+        &["--preset", "table1", "--set", "measurement.delay=0.0005"],
+        dir.path(),
+    );
+    assert!(!ok);
+    assert_eq!(condition(&report, "delay")["status"], "fail");
+    // Table 2 at 20 Hz: 0.2992/3 s × 20 Hz ≈ 2 samples per period of 3ω, at Nyquist.
+    let (ok, report) = check_json(&["--preset", "table2", "--set", "control.rate_hz=20"], dir.path());
+    assert!(!ok);
+    assert_eq!(condition(&report, "sampling")["status"], "fail");
+    // Theorem 1 for c1 = c2 = 1.5 needs Ω > 0.5.
+    let (ok, report) = check_json(&["--preset", "table1", "--set", "law.omega=0.4"], dir.path());
+    assert!(!ok);
+    assert_eq!(condition(&report, "theorem1")["status"], "fail");
+}
+
+/// Tunes table1 for a delay, then runs the written scenario through `esc simulate`.
+fn tuned_run(delay: f64, dir: &Path) -> serde_json::Value {
+    let file = dir.join(format!("tuned-{delay}.toml"));
+    let delay_text = delay.to_string();
+    let output = esc(
+        &[
+            "tune",
+            "--preset",
+            "table1",
+            "--delay",
+            &delay_text,
+            "--out",
+            file.to_str().unwrap(),
+        ],
+        dir,
+    );
+    assert!(
+        output.status.success(),
+        "tune τ = {delay}: {}{}",
+        stdout(&output),
+        stderr(&output)
+    );
+    assert!(stdout(&output).contains("time_to_0.01 = "), "{}", stdout(&output));
+    let out = dir.join(format!("run-{delay}"));
+    simulate(
+        &[
+            "--scenario",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        dir,
+    );
+    summary(&out.join("summary.json"))
+}
+
+#[test]
+fn tuned_design_converges_where_the_plain_design_diverges() {
+    let dir = tempfile::tempdir().unwrap();
+    let plain = dir.path().join("plain");
+    simulate(
+        &[
+            "--preset",
+            "table1",
+            "--set",
+            "measurement.delay=0.0005",
+            "--set",
+            "sim.t_end=40",
+            "--out",
+            plain.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    let plain = summary(&plain.join("summary.json"));
+    assert_eq!(plain["diverged"], true);
+    let tuned = tuned_run(0.0005, dir.path());
+    assert_eq!(tuned["diverged"], false);
+    assert!(tuned["time_to_0.01"].is_number(), "{tuned}");
+}
+
+#[test]
+fn tuned_designs_converge_for_three_other_delays() {
+    // 0.37 ms (< ε/2: ε = 6τ), 13.7 ms (not a multiple of ε/2), 0.1234 s (a long delay).
+    let dir = tempfile::tempdir().unwrap();
+    for delay in [0.00037, 0.0137, 0.1234] {
+        let s = tuned_run(delay, dir.path());
+        assert_eq!(s["diverged"], false, "τ = {delay}: {s}");
+        let t = s["time_to_0.01"]
+            .as_f64()
+            .unwrap_or_else(|| panic!("τ = {delay}: {s}"));
+        assert!(t < 40.0, "τ = {delay}: {t}");
+    }
+}
+
+#[test]
+fn tuned_sampled_design_compensates_the_hold_and_closes_in() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("sampled.toml");
+    let output = esc(
+        &[
+            "tune",
+            "--preset",
+            "table1",
+            "--rate-hz",
+            "10000",
+            "--delay",
+            "0.0021",
+            "--no-verify",
+            "--out",
+            file.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(output.status.success(), "{}{}", stdout(&output), stderr(&output));
+    let text = std::fs::read_to_string(&file).unwrap();
+    let s: toml::Table = text.parse().unwrap();
+    // τ_eff = τ + T/2 = 0.0021 + 0.00005; ε = 2 τ_eff ≥ 30 / 10 kHz.
+    let tau_c = s["law"]["delay_compensation"].as_float().unwrap();
+    assert!((tau_c - 0.00215).abs() < 1e-12, "{tau_c}");
+    assert!((s["law"]["epsilon"].as_float().unwrap() - 0.0043).abs() < 1e-12);
+    assert_eq!(s["control"]["mode"].as_str(), Some("sampled"));
+    let out = dir.path().join("run");
+    simulate(
+        &[
+            "--scenario",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    let summary = summary(&out.join("summary.json"));
+    assert_eq!(summary["diverged"], false);
+    assert!(number(&summary, "final_distance") < 0.02, "{summary}");
+}
+
+fn sweep(args: &[&str], dir: &Path) -> std::process::Output {
+    esc(&[&["sweep"], args].concat(), dir)
+}
+
+#[test]
+fn sweep_results_are_identical_on_one_and_two_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    let common = [
+        "--preset",
+        "noise-high",
+        "--set",
+        "sim.t_end=4",
+        "--seeds",
+        "6",
+        "--grid",
+        "law.omega=1.4,2",
+    ];
+    for threads in ["1", "2"] {
+        let out = dir.path().join(threads);
+        let output = sweep(
+            &[
+                &common[..],
+                &["--threads", threads, "--out", out.to_str().unwrap()],
+            ]
+            .concat(),
+            dir.path(),
+        );
+        assert!(output.status.success(), "{}", stderr(&output));
+        assert!(stdout(&output).contains("runs/s"), "{}", stdout(&output));
+    }
+    let one = std::fs::read_to_string(dir.path().join("1/sweep.csv")).unwrap();
+    let two = std::fs::read_to_string(dir.path().join("2/sweep.csv")).unwrap();
+    assert_eq!(one, two);
+    assert_eq!(one.lines().count(), 1 + 12);
+    // Different seeds see different noise.
+    let finals: Vec<&str> = one
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(9).unwrap())
+        .collect();
+    assert_ne!(finals[0], finals[1]);
+    for plot in ["time_to_0.01.svg", "final_distance.svg", "success_rate.svg"] {
+        assert!(dir.path().join("2").join(plot).exists(), "{plot}");
+    }
+}
+
+#[test]
+fn sweep_compare_threads_prints_the_speed_up() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    let output = sweep(
+        &[
+            "--preset",
+            "table1",
+            "--set",
+            "sim.t_end=2",
+            "--ic-ring",
+            "radius=0.85,n=4",
+            "--threads",
+            "2",
+            "--compare-threads",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(
+        text.contains("× the 1-thread throughput") && text.contains("identical"),
+        "{text}"
+    );
+    assert!(out.join("ic_map.svg").exists());
+    // Ring starts are 0.85 m from the target (1, −2), the first along +x.
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let first: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+    assert_eq!(
+        (first[3].parse::<f64>().unwrap(), first[4].parse::<f64>().unwrap()),
+        (1.85, -2.0)
+    );
+}
+
+#[test]
+fn sweep_names_bad_keys_and_ranges() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&[&str], &str); 6] = [
+        (&["--grid", "law.foo=1,2"], "law.foo"),
+        (
+            &["--range", "measurement.delay=0:0.25"],
+            "--range measurement.delay=0:0.25",
+        ),
+        (&["--range", "measurement.delay=0:x:5"], "--range"),
+        (&["--range", "law.epsilon=-1:1:3"], "law.epsilon"),
+        (&["--ic-ring", "radius=0.85"], "--ic-ring"),
+        (&["--uniform", "measurement.delay=1:0"], "--uniform"),
+    ];
+    for (args, named) in cases {
+        let output = sweep(&[&["--preset", "table1"], args].concat(), dir.path());
+        assert!(!output.status.success(), "{args:?}");
+        let err = stderr(&output);
+        assert!(
+            err.contains(named) && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+}
