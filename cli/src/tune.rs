@@ -28,6 +28,7 @@ use std::time::Instant;
 ///      exceed a tenth of the dither; c = k/(24 a³).
 ///   5. A constant offset in J gets the high-pass filter with e = ω/20, started at the first
 ///      reading.
+///
 /// Writes the design as a scenario file (--out), checks it, and simulates it (sampled,
 /// saturated and delayed as the scenario says) to report time_to_0.01. The exit status is 1
 /// when the verifying run does not converge.
