@@ -554,7 +554,9 @@ impl Engine for Sampled {
                 break;
             }
             // The arc spans t(n) − t(n−1), as a master stepping from t_k to t_k+1 computes it.
-            let pose = self.pose.advanced(self.command, next - self.grid_time(self.next_grid - 1));
+            let pose = self
+                .pose
+                .advanced(self.command, next - self.grid_time(self.next_grid - 1));
             if let Some(reason) = self.guard.check(pose.x, pose.y, self.controller.filter_state()) {
                 self.run.divergence = Some(Divergence { time: next, reason });
                 return;
