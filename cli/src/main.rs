@@ -5,6 +5,7 @@ use std::io::{self, Write};
 use std::process::ExitCode;
 
 mod check;
+mod fmu;
 mod output;
 mod plot;
 mod presets;
@@ -40,6 +41,8 @@ enum Command {
     Check(check::CheckArgs),
     Tune(tune::TuneArgs),
     Sweep(sweep::SweepArgs),
+    /// Build the FMI 2.0 co-simulation FMUs
+    Fmu(fmu::FmuArgs),
 }
 
 fn main() -> ExitCode {
@@ -51,6 +54,7 @@ fn main() -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::Tune(args) => tune::run(args),
         Command::Sweep(args) => sweep::run(args),
+        Command::Fmu(args) => fmu::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
