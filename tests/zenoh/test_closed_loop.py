@@ -14,17 +14,22 @@ from rosbags.typesys import Stores, get_typestore
 from zenoh_helpers import binary, free_port, net_flags, zenoh_peer_config
 
 TS = get_typestore(Stores.ROS2_JAZZY)
-# Table 2's c: larger gains (20-90) wander away under saturation and the loop's one-step lag
-# (see docs/zenoh.md); neither robot reaches 0.05 m within 900 s at this rate.
-C_TUNED = 10.0
+# The tuned gain: c = 20 ends ~0.15 m from (1, -2) at 900 s (the core's sampled simulation
+# at the same settings: 0.149 m); Table 2's c = 10 stalls ~0.19 m out, c >= 22 wanders away
+# under saturation. No c reaches 0.05 m within 900 s under Burger limits (see docs/zenoh.md).
+C_TUNED = 20.0
+# The simulator steps in lockstep with the 100 Hz node (lockstep_hz), so no lead is needed.
+LEAD = 0.0
+STEP = 0.01
 START_DISTANCE = math.hypot(1.6 - 1.0, -1.4 + 2.0)
 T_END = 900.0
 
 SIM = """
 flavour = "ros2dds"
 speedup = 20.0
-step = 0.01
+step = {step}
 t_end = {t_end}
+lockstep_hz = 100.0
 
 [[robots]]
 namespace = "tb3_0"
@@ -54,6 +59,7 @@ pose_source = "pose"
 pose_topic = "mocap"
 measurement = "known"
 rate_hz = 100.0
+loop_delay = {lead}
 preset = "table2"
 [robots.scenario.law]
 c = {c}
@@ -71,8 +77,8 @@ preset = "table4-light"
 def test_both_robots_reach_their_targets(tmp_path, processes):
     port = free_port()
     endpoint = f"tcp/127.0.0.1:{port}"
-    (tmp_path / "sim.toml").write_text(SIM.format(t_end=T_END))
-    (tmp_path / "node.toml").write_text(NODE.format(c=C_TUNED))
+    (tmp_path / "sim.toml").write_text(SIM.format(t_end=T_END, step=STEP))
+    (tmp_path / "node.toml").write_text(NODE.format(c=C_TUNED, lead=LEAD))
     last = {}
     lock = threading.Lock()
 
@@ -102,8 +108,8 @@ def test_both_robots_reach_their_targets(tmp_path, processes):
             t1, x1, y1 = last["tb3_1/odom"]
         print(f"quartic: t = {t0:.2f}, ({x0:.4f}, {y0:.4f}); light: t = {t1:.2f}, ({x1:.4f}, {y1:.4f})")
         assert t0 > T_END - 1 and t1 > T_END - 1
-        # Closer than a third of the start distance (0.85 m): a run that wanders ends far out.
-        assert math.hypot(x0 - 1.0, y0 + 2.0) < 0.3, (x0, y0, err)
+        # From 0.85 m to within 0.2 m: a run that wanders ends far out.
+        assert math.hypot(x0 - 1.0, y0 + 2.0) < 0.2, (x0, y0, err)
         # The light robot circles the lamp at about 0.15 m (Table 4's design, flat-top field).
         assert math.hypot(x1 - 0.8035, y1 + 2.202) < 0.3, (x1, y1, err)
         for s in subs:

@@ -205,6 +205,9 @@ pub struct RobotConfig {
     pub stale_timeout: f64,
     /// Start enabled (`<ns>/esc/enable` switches it).
     pub enabled: bool,
+    /// The loop's known delay from pose to executed command, s: the law is evaluated this far
+    /// ahead so that the dither phase the robot executes is the one the law meant.
+    pub loop_delay: f64,
     /// The core preset the scenario starts from.
     pub preset: String,
     /// Core scenario keys by section over the preset.
@@ -225,6 +228,7 @@ impl Default for RobotConfig {
             rate_hz: 50.0,
             stale_timeout: 0.5,
             enabled: true,
+            loop_delay: 0.0,
             preset: "table2".into(),
             scenario: ScenarioOverrides::new(),
         }
@@ -251,6 +255,9 @@ impl RobotConfig {
                 self.stale_timeout,
                 "must be a finite number > 0 s",
             ));
+        }
+        if !(self.loop_delay.is_finite() && (0.0..=1.0).contains(&self.loop_delay)) {
+            return Err(invalid(f("loop_delay"), self.loop_delay, "must be in [0, 1] s"));
         }
         check_name(&f("namespace"), &self.namespace, true)?;
         check_name(&f("cmd_vel_topic"), &self.cmd_vel_topic, false)?;

@@ -70,6 +70,8 @@ pub struct RobotControl {
     pub source: MeasurementSource,
     pub watchdog: Watchdog,
     pub enabled: bool,
+    /// The law is evaluated at `t + lead` (the loop's known delay, s).
+    pub lead: f64,
     pub pose: Option<Latest<Pose>>,
     pub measurement: Option<Latest<f64>>,
     pub counters: Counters,
@@ -85,6 +87,7 @@ impl RobotControl {
             source,
             watchdog: Watchdog { timeout },
             enabled,
+            lead: 0.0,
             pose: None,
             measurement: None,
             counters: Counters::default(),
@@ -157,11 +160,11 @@ impl RobotControl {
                 (State::Stale, Command::STOP, f64::NAN)
             }
             Some(j) if !j.is_finite() || !pose_ok => (State::Fault, Command::STOP, j),
-            Some(j) => match self.controller.update(t, j) {
+            Some(j) => match self.controller.update(t + self.lead, j) {
                 Ok(c) => (State::Running, c, j),
                 Err(ControllerError::TimeWentBack { .. }) => {
                     self.controller.reset();
-                    match self.controller.update(t, j) {
+                    match self.controller.update(t + self.lead, j) {
                         Ok(c) => (State::Running, c, j),
                         Err(_) => (State::Fault, Command::STOP, j),
                     }

@@ -107,12 +107,9 @@ impl RobotNode {
     ) -> Result<Self, SessionError> {
         let cfg = &robot.config;
         let ns = cfg.namespace.trim_matches('/').to_string();
-        let control = Arc::new(Mutex::new(RobotControl::new(
-            &robot.scenario,
-            cfg.measurement,
-            cfg.stale_timeout,
-            cfg.enabled,
-        )));
+        let mut state = RobotControl::new(&robot.scenario, cfg.measurement, cfg.stale_timeout, cfg.enabled);
+        state.lead = cfg.loop_delay;
+        let control = Arc::new(Mutex::new(state));
         let cmd_name = topic_name(&ns, &cfg.cmd_vel_topic);
         let cmd_vel = match cfg.cmd_vel_type {
             CmdVelType::Twist => RosPublisher::declare::<Twist>(session, flavour, &cmd_name, true).await?,

@@ -95,6 +95,10 @@ pub struct SimConfig {
     pub publish_clock: bool,
     /// Stop after this much simulated time, s.
     pub t_end: Option<f64>,
+    /// At this rate (the controller's), wait after the clock for each robot's command before
+    /// stepping on (at most 0.1 s of wall time): a command then acts from the step it answers,
+    /// whatever the machine's load, like a sampled-data loop without transport delay.
+    pub lockstep_hz: Option<f64>,
     pub robots: Vec<SimRobotConfig>,
 }
 
@@ -106,6 +110,7 @@ impl Default for SimConfig {
             step: 0.01,
             publish_clock: true,
             t_end: None,
+            lockstep_hz: None,
             robots: vec![SimRobotConfig::default()],
         }
     }
@@ -133,6 +138,9 @@ impl SimConfig {
         positive("step".into(), self.step)?;
         if let Some(t) = self.t_end {
             positive("t_end".into(), t)?;
+        }
+        if let Some(hz) = self.lockstep_hz {
+            positive("lockstep_hz".into(), hz)?;
         }
         if self.robots.is_empty() {
             return Err(invalid("robots", "[]", "list at least one robot"));
@@ -331,8 +339,8 @@ impl SimRobot {
         j + self.noise.as_mut().map_or(0.0, |n| n.at(t))
     }
 
-    /// Publishes what is due at `t`, then integrates to `t + dt`.
-    pub fn step(&mut self, t: f64, dt: f64) {
+    /// Takes the commands that have arrived and are due at `t` (after the command delay).
+    fn take_commands(&mut self, t: f64) {
         let arrived = std::mem::take(&mut lock(&self.inbox).pending);
         self.queue
             .extend(arrived.into_iter().map(|(at, c)| (at + self.delay, c)));
@@ -344,6 +352,11 @@ impl SimRobot {
         if t - self.last_command > self.timeout {
             self.executed = Command::STOP;
         }
+    }
+
+    /// Publishes what is due at `t` (odom, pose, sensor).
+    pub fn publish(&mut self, t: f64) {
+        self.take_commands(t);
         let stamp = Time::from_seconds(t);
         let ros_pose = RosPose {
             position: Vector3 {
@@ -383,7 +396,26 @@ impl SimRobot {
                 _ => publisher.put(Float64 { data: j }.to_cdr()),
             }
         }
+    }
+
+    /// Takes the commands due at `t` and integrates to `t + dt`.
+    pub fn advance(&mut self, t: f64, dt: f64) {
+        self.take_commands(t);
         self.pose = self.pose.advanced(self.executed, dt);
+    }
+}
+
+/// How long a lockstep simulator waits for a command before it steps on without one.
+const LOCKSTEP_WAIT: Duration = Duration::from_millis(100);
+
+/// Waits until every robot has received a command since `before` (or `limit` passes).
+fn await_commands(robots: &[SimRobot], before: &[u64], limit: Duration) {
+    let end = Instant::now() + limit;
+    while Instant::now() < end {
+        if robots.iter().zip(before).all(|(r, b)| r.counters().0 > *b) {
+            return;
+        }
+        std::thread::sleep(Duration::from_micros(20));
     }
 }
 
@@ -398,6 +430,7 @@ pub fn run(
 ) -> f64 {
     let start = Instant::now();
     let mut k: u64 = 0;
+    let mut last_lockstep = None;
     loop {
         let t = k as f64 * config.step;
         sim_time.store(t.to_bits(), Ordering::Release);
@@ -405,8 +438,9 @@ pub fn run(
             return t;
         }
         for r in robots.iter_mut() {
-            r.step(t, config.step);
+            r.publish(t);
         }
+        let before: Vec<u64> = robots.iter().map(|r| r.counters().0).collect();
         // The clock last, so that a node stepping on it sees this step's odom and readings.
         if let Some(c) = clock {
             c.put(
@@ -415,6 +449,16 @@ pub fn run(
                 }
                 .to_cdr(),
             );
+        }
+        if let Some(hz) = config.lockstep_hz {
+            let index = (t * hz + 1e-6).floor() as i64;
+            if last_lockstep != Some(index) {
+                last_lockstep = Some(index);
+                await_commands(robots, &before, LOCKSTEP_WAIT);
+            }
+        }
+        for r in robots.iter_mut() {
+            r.advance(t, config.step);
         }
         k += 1;
         let deadline = start + Duration::from_secs_f64(k as f64 * config.step / config.speedup);

@@ -1,0 +1,196 @@
+//! `esc-node-bench`: latency from a measurement's arrival to the cmd_vel publish, loop period
+//! jitter at 50 Hz, and the CPU time of 100 robots in one process, all on loopback.
+//!
+//! `cargo run --release -p esc-zenoh-node --bin esc-node-bench`
+
+use esc_zenoh_node::cdr::{Clock, Float64, Message, Time};
+use esc_zenoh_node::clock::{NodeClock, SimClock};
+use esc_zenoh_node::config::{MeasurementSource, NodeConfig, RobotConfig};
+use esc_zenoh_node::keys::Flavour;
+use esc_zenoh_node::node::{self, RobotNode};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{mpsc, Arc};
+use std::time::{Duration, Instant};
+use zenoh::Wait;
+
+fn peer(listen: Option<&str>, connect: Option<&str>) -> zenoh::Config {
+    let mut c = zenoh::Config::default();
+    c.insert_json5("mode", "\"peer\"").unwrap();
+    c.insert_json5("scouting/multicast/enabled", "false").unwrap();
+    if let Some(l) = listen {
+        c.insert_json5("listen/endpoints", &format!("[\"{l}\"]")).unwrap();
+    }
+    if let Some(e) = connect {
+        c.insert_json5("connect/endpoints", &format!("[\"{e}\"]"))
+            .unwrap();
+    }
+    c
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    sorted[((sorted.len() - 1) as f64 * p).round() as usize]
+}
+
+fn robots(n: usize, measurement: MeasurementSource) -> Vec<esc_zenoh_node::config::ValidRobot> {
+    let config = NodeConfig {
+        robots: (0..n)
+            .map(|i| RobotConfig {
+                namespace: format!("r{i}"),
+                measurement,
+                ..RobotConfig::default()
+            })
+            .collect(),
+        ..NodeConfig::default()
+    };
+    config.validate().expect("a valid configuration").1
+}
+
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let fields: Vec<&str> = stat.rsplit(')').next().unwrap_or("").split_whitespace().collect();
+    let ticks = |i: usize| fields.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    (ticks(11) + ticks(12)) / 100.0
+}
+
+#[tokio::main]
+async fn main() {
+    let endpoint = "tcp/127.0.0.1:17471";
+    let node_session = zenoh::open(peer(Some(endpoint), None)).await.unwrap();
+    let bench = zenoh::open(peer(None, Some(endpoint))).await.unwrap();
+    tokio::time::sleep(Duration::from_millis(500)).await;
+
+    // 1. Latency: a reading and a clock sample arrive; the node steps and publishes.
+    let sim = SimClock::subscribe(&node_session, Flavour::Ros2dds, "/clock")
+        .await
+        .unwrap();
+    let one = robots(1, MeasurementSource::Float64);
+    let nodes = vec![
+        RobotNode::declare(&node_session, Flavour::Ros2dds, &one[0], sim.clock.clone())
+            .await
+            .unwrap(),
+    ];
+    let (tx, rx) = mpsc::channel::<Instant>();
+    let _cmd = bench
+        .declare_subscriber("r0/cmd_vel")
+        .callback(move |_| {
+            let _ = tx.send(Instant::now());
+        })
+        .await
+        .unwrap();
+    let reading = bench.declare_publisher("r0/light").await.unwrap();
+    let clock = bench.declare_publisher("clock").express(true).await.unwrap();
+    let stop = Arc::new(AtomicBool::new(false));
+    let (clock_view, stop_view) = (sim.clock.clone(), stop.clone());
+    let looper = std::thread::spawn(move || {
+        node::run(&nodes, &clock_view, Some(&sim.samples), &stop_view);
+        drop(sim);
+    });
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    let mut latency = Vec::new();
+    for k in 0..3000u32 {
+        let t = f64::from(k) * 0.02;
+        reading.put(Float64 { data: 0.3 }.to_cdr()).wait().unwrap();
+        let sent = Instant::now();
+        clock
+            .put(
+                Clock {
+                    clock: Time::from_seconds(t),
+                }
+                .to_cdr(),
+            )
+            .wait()
+            .unwrap();
+        if let Ok(at) = rx.recv_timeout(Duration::from_secs(1)) {
+            if k >= 100 {
+                latency.push((at - sent).as_secs_f64() * 1e6);
+            }
+        }
+        while rx.try_recv().is_ok() {}
+    }
+    stop.store(true, Ordering::Relaxed);
+    looper.join().unwrap();
+    latency.sort_by(f64::total_cmp);
+    println!(
+        "latency clock/measurement put -> cmd_vel received (loopback round trip, upper bound of arrival -> publish), {} samples: p50 {:.1} us, p99 {:.1} us",
+        latency.len(),
+        percentile(&latency, 0.5),
+        percentile(&latency, 0.99)
+    );
+
+    // 2. Jitter of the 50 Hz wall-clock loop, from the telemetry's node times.
+    let (ttx, trx) = mpsc::channel::<f64>();
+    let _tele = bench
+        .declare_subscriber("j0/esc/telemetry")
+        .callback(move |s| {
+            if let Ok(t) = esc_zenoh_node::telemetry::Telemetry::from_cbor(&s.payload().to_bytes()) {
+                let _ = ttx.send(t.t);
+            }
+        })
+        .await
+        .unwrap();
+    let mut cfg = robots(1, MeasurementSource::Known);
+    cfg[0].config.namespace = "j0".into();
+    let wall = NodeClock::Wall(Instant::now());
+    let nodes = vec![
+        RobotNode::declare(&node_session, Flavour::Ros2dds, &cfg[0], wall.clone())
+            .await
+            .unwrap(),
+    ];
+    let stop = Arc::new(AtomicBool::new(false));
+    let stop_view = stop.clone();
+    let looper = std::thread::spawn(move || node::run(&nodes, &wall, None, &stop_view));
+    tokio::time::sleep(Duration::from_secs(10)).await;
+    stop.store(true, Ordering::Relaxed);
+    looper.join().unwrap();
+    let times: Vec<f64> = trx.try_iter().collect();
+    let mut jitter: Vec<f64> = times
+        .windows(2)
+        .map(|w| ((w[1] - w[0]) - 0.02).abs() * 1e6)
+        .collect();
+    jitter.sort_by(f64::total_cmp);
+    println!(
+        "50 Hz loop period jitter |dt - 20 ms| over {} periods: p50 {:.1} us, p99 {:.1} us, max {:.1} us",
+        jitter.len(),
+        percentile(&jitter, 0.5),
+        percentile(&jitter, 0.99),
+        jitter.last().copied().unwrap_or(0.0)
+    );
+
+    // 3. CPU time of 100 robots at 50 Hz (readings at 50 Hz each), 10 s.
+    let many = robots(100, MeasurementSource::Float64);
+    let wall = NodeClock::Wall(Instant::now());
+    let mut nodes = Vec::new();
+    for r in &many {
+        nodes.push(
+            RobotNode::declare(&node_session, Flavour::Ros2dds, r, wall.clone())
+                .await
+                .unwrap(),
+        );
+    }
+    let pubs: Vec<_> = (0..100)
+        .map(|i| bench.declare_publisher(format!("r{i}/light")).wait().unwrap())
+        .collect();
+    let stop = Arc::new(AtomicBool::new(false));
+    let stop_view = stop.clone();
+    let cpu0 = cpu_seconds();
+    let looper = std::thread::spawn(move || node::run(&nodes, &wall, None, &stop_view));
+    let start = Instant::now();
+    let mut k = 0u32;
+    while start.elapsed() < Duration::from_secs(10) {
+        for p in &pubs {
+            p.put(Float64 { data: 0.3 }.to_cdr()).wait().unwrap();
+        }
+        k += 1;
+        let next = start + Duration::from_millis(20 * u64::from(k));
+        tokio::time::sleep_until(next.into()).await;
+    }
+    stop.store(true, Ordering::Relaxed);
+    looper.join().unwrap();
+    let cpu = cpu_seconds() - cpu0;
+    println!(
+        "100 robots at 50 Hz for 10 s: {cpu:.2} s CPU ({:.1}% of one core; includes the bench's own publisher session)",
+        cpu / 10.0 * 100.0
+    );
+    let _ = bench.close().await;
+    let _ = node_session.close().await;
+}
