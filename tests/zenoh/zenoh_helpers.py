@@ -10,7 +10,8 @@ import time
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-BIN_DIR = pathlib.Path(os.environ.get("ESC_BIN_DIR", ROOT / "target" / "release"))
+_TARGET = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+BIN_DIR = pathlib.Path(os.environ.get("ESC_BIN_DIR", _TARGET / "release"))
 
 
 def binary(name):

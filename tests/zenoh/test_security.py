@@ -1,0 +1,202 @@
+"""Acceptance 5: security is zenoh configuration passed through untouched. With user/password
+and with TLS (certificates made by openssl during the test), a session without the credentials
+gets no cmd_vel and cannot inject odom; an access-control configuration that allows only the
+robot's keys blocks a put on another key (`tb3_0/esc/enable`)."""
+
+import json
+import subprocess
+import time
+
+import cbor2
+import pytest
+import zenoh
+
+from test_faults import odometry
+from zenoh_helpers import binary, free_port, wait_for, zenoh_peer_config
+
+NODE = """
+[[robots]]
+namespace = "tb3_0"
+measurement = "known"
+rate_hz = 50.0
+preset = "table2"
+"""
+
+
+def node_zenoh_config(path, listen, extra):
+    conf = {
+        "mode": "peer",
+        "listen": {"endpoints": [listen]},
+        "scouting": {"multicast": {"enabled": False}, "gossip": {"enabled": False}},
+    }
+    conf.update(extra)
+    path.write_text(json.dumps(conf))
+    return path
+
+
+class Peer:
+    def __init__(self, connect, extra=None):
+        self.commands, self.telemetry = [], []
+        self.session = zenoh.open(zenoh_peer_config(connect=[connect], extra=extra))
+        self.subs = [
+            self.session.declare_subscriber("tb3_0/cmd_vel", lambda s: self.commands.append(bytes(s.payload.to_bytes()))),
+            self.session.declare_subscriber(
+                "tb3_0/esc/telemetry", lambda s: self.telemetry.append(cbor2.loads(bytes(s.payload.to_bytes())))
+            ),
+        ]
+        self.odom = self.session.declare_publisher("tb3_0/odom")
+
+    def feed(self, seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.odom.put(odometry(1.6, -1.4))
+            time.sleep(0.02)
+
+    def close(self):
+        self.session.close()
+
+
+def start_node(tmp_path, processes, zenoh_extra, listen):
+    (tmp_path / "node.toml").write_text(NODE)
+    zconf = node_zenoh_config(tmp_path / "zenoh.json5", listen, zenoh_extra)
+    return processes([binary("esc-node"), "--config", str(tmp_path / "node.toml"), "--zenoh-config", str(zconf)])
+
+
+def check_intruder_is_shut_out(friend, intruder):
+    """The intruder's odom never reaches the node; it hears no command; the friend does."""
+    wait_for(lambda: friend.telemetry, 20, "telemetry at the trusted peer")
+    time.sleep(0.3)
+    received = friend.telemetry[-1]["received"]
+    intruder.feed(1.0)
+    assert friend.telemetry[-1]["received"] == received, "the intruder's odom reached the node"
+    assert friend.telemetry[-1]["state"] == "stale"
+    assert intruder.commands == [] and intruder.telemetry == []
+    friend.feed(0.5)
+    assert friend.telemetry[-1]["received"] > received and friend.telemetry[-1]["state"] == "running"
+    assert len(friend.commands) > 20
+
+
+def test_user_password(tmp_path, processes):
+    port = free_port()
+    creds = tmp_path / "credentials.txt"
+    creds.write_text("esc:node-secret\nrobot:robot-secret\n")
+    usrpwd = {"user": "esc", "password": "node-secret", "dictionary_file": str(creds)}
+    start_node(tmp_path, processes, {"transport": {"auth": {"usrpwd": usrpwd}}}, f"tcp/127.0.0.1:{port}")
+    time.sleep(1.0)
+    endpoint = f"tcp/127.0.0.1:{port}"
+    friend = Peer(endpoint, {"transport/auth/usrpwd/user": "robot", "transport/auth/usrpwd/password": "robot-secret"})
+    wrong = Peer(endpoint, {"transport/auth/usrpwd/user": "robot", "transport/auth/usrpwd/password": "guess"})
+    anonymous = Peer(endpoint)
+    try:
+        check_intruder_is_shut_out(friend, anonymous)
+        assert wrong.commands == [] and wrong.telemetry == []
+    finally:
+        for p in (friend, wrong, anonymous):
+            p.close()
+
+
+def openssl(*args, cwd):
+    subprocess.run(["openssl", *args], cwd=cwd, check=True, capture_output=True)
+
+
+def make_certificates(d):
+    openssl("req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", "ca-key.pem", "-out", "ca.pem",
+            "-days", "2", "-subj", "/CN=esc test CA", cwd=d)
+    for name in ("node", "robot"):
+        openssl("req", "-newkey", "rsa:2048", "-nodes", "-keyout", f"{name}-key.pem", "-out", f"{name}.csr",
+                "-subj", f"/CN={name}", cwd=d)
+        (d / f"{name}.ext").write_text("subjectAltName=DNS:localhost,IP:127.0.0.1\n")
+        openssl("x509", "-req", "-in", f"{name}.csr", "-CA", "ca.pem", "-CAkey", "ca-key.pem", "-CAcreateserial",
+                "-out", f"{name}.pem", "-days", "2", "-extfile", f"{name}.ext", cwd=d)
+
+
+def test_mutual_tls(tmp_path, processes):
+    d = tmp_path / "certs"
+    d.mkdir()
+    make_certificates(d)
+    port = free_port()
+    tls = {
+        "root_ca_certificate": str(d / "ca.pem"),
+        "listen_private_key": str(d / "node-key.pem"),
+        "listen_certificate": str(d / "node.pem"),
+        "enable_mtls": True,
+    }
+    start_node(tmp_path, processes, {"transport": {"link": {"tls": tls}}}, f"tls/localhost:{port}")
+    time.sleep(1.0)
+    endpoint = f"tls/localhost:{port}"
+    friend = Peer(
+        endpoint,
+        {
+            "transport/link/tls/root_ca_certificate": str(d / "ca.pem"),
+            "transport/link/tls/enable_mtls": True,
+            "transport/link/tls/connect_private_key": str(d / "robot-key.pem"),
+            "transport/link/tls/connect_certificate": str(d / "robot.pem"),
+        },
+    )
+    # Trusts the node's CA but has no client certificate; and one on plain TCP.
+    no_cert = Peer(endpoint, {"transport/link/tls/root_ca_certificate": str(d / "ca.pem")})
+    plain = Peer(f"tcp/127.0.0.1:{port}")
+    try:
+        check_intruder_is_shut_out(friend, no_cert)
+        assert plain.commands == [] and plain.telemetry == []
+    finally:
+        for p in (friend, no_cert, plain):
+            p.close()
+
+
+def test_access_control_blocks_other_keys(tmp_path, processes):
+    port = free_port()
+    acl = {
+        "access_control": {
+            "enabled": True,
+            "default_permission": "deny",
+            "rules": [
+                {
+                    "id": "robot",
+                    "messages": ["put", "declare_subscriber"],
+                    "flows": ["ingress", "egress"],
+                    "permission": "allow",
+                    "key_exprs": ["tb3_0/odom", "tb3_0/cmd_vel", "tb3_0/esc/telemetry"],
+                }
+            ],
+            "subjects": [{"id": "anyone"}],
+            "policies": [{"rules": ["robot"], "subjects": ["anyone"]}],
+        }
+    }
+    start_node(tmp_path, processes, acl, f"tcp/127.0.0.1:{port}")
+    time.sleep(1.0)
+    peer = Peer(f"tcp/127.0.0.1:{port}")
+    try:
+        wait_for(lambda: peer.telemetry, 20, "telemetry through the ACL")
+        peer.feed(0.5)
+        assert peer.telemetry[-1]["state"] == "running" and peer.telemetry[-1]["enabled"]
+        # Not one of the robot's keys: the node never sees it and stays enabled.
+        for _ in range(5):
+            peer.session.put("tb3_0/esc/enable", "false")
+        peer.feed(0.5)
+        assert peer.telemetry[-1]["enabled"] and peer.telemetry[-1]["state"] == "running"
+        assert any(TSv != 0.0 for TSv in [decode_v(c) for c in peer.commands[-10:]])
+    finally:
+        peer.close()
+
+
+def decode_v(payload):
+    import struct
+
+    return struct.unpack_from("<d", payload, 4)[0]
+
+
+def test_enable_works_without_access_control(tmp_path, processes):
+    """The control for the test above: the same put disables the node when nothing blocks it."""
+    port = free_port()
+    start_node(tmp_path, processes, {}, f"tcp/127.0.0.1:{port}")
+    time.sleep(1.0)
+    peer = Peer(f"tcp/127.0.0.1:{port}")
+    try:
+        wait_for(lambda: peer.telemetry, 20, "telemetry")
+        peer.feed(0.3)
+        peer.session.put("tb3_0/esc/enable", "false")
+        peer.feed(0.3)
+        assert not peer.telemetry[-1]["enabled"] and peer.telemetry[-1]["state"] == "disabled"
+    finally:
+        peer.close()
