@@ -255,6 +255,9 @@ impl RobotNode {
     }
 }
 
+/// The last stretch before a deadline that the wall-clock loop yields instead of sleeping.
+const SPIN: Duration = Duration::from_micros(300);
+
 /// Runs every robot's loop on this thread until `shutdown`, then sends each zero velocity.
 ///
 /// Wall clock: each robot at its own rate, on deadlines (no drift; a late step is not
@@ -274,7 +277,14 @@ pub fn run(
                 let due = next.iter().map(|n| n.1).min().unwrap_or(start + poll);
                 let now = Instant::now();
                 if due > now {
-                    std::thread::sleep((due - now).min(poll));
+                    // Sleep to just before the deadline, then yield: the sleep's overshoot
+                    // (tens of µs, more under load) stays out of the period.
+                    let left = due - now;
+                    if left > SPIN {
+                        std::thread::sleep((left - SPIN).min(poll));
+                    } else {
+                        std::thread::yield_now();
+                    }
                     continue;
                 }
                 let t = clock.now();
