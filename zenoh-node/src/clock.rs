@@ -24,10 +24,17 @@ impl NodeClock {
     }
 }
 
+/// A clock sample and when it arrived.
+#[derive(Debug, Clone, Copy)]
+pub struct ClockSample {
+    pub t: f64,
+    pub arrived: Instant,
+}
+
 /// The clock topic: the time, and each new sample for the loop.
 pub struct SimClock {
     pub clock: NodeClock,
-    pub samples: mpsc::Receiver<f64>,
+    pub samples: mpsc::Receiver<ClockSample>,
     _subscriber: zenoh::pubsub::Subscriber<()>,
 }
 
@@ -48,7 +55,8 @@ impl SimClock {
                 if let Ok(c) = Clock::from_cdr(&sample.payload().to_bytes()) {
                     let t = c.clock.seconds();
                     shared.store(t.to_bits(), Ordering::Release);
-                    let _ = crate::node::lock(&tx).send(t);
+                    let arrived = Instant::now();
+                    let _ = crate::node::lock(&tx).send(ClockSample { t, arrived });
                 }
             })
             .await

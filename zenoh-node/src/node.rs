@@ -3,7 +3,7 @@
 //! the parameter queryable and the liveliness token.
 
 use crate::cdr::{Float32, Float64, Header, Message, Odometry, PoseStamped, Time, Twist, TwistStamped};
-use crate::clock::NodeClock;
+use crate::clock::{ClockSample, NodeClock};
 use crate::config::{CmdVelType, MeasurementSource, PoseSource, ValidRobot};
 use crate::control::{RobotControl, Step};
 use crate::keys::{esc_key, topic_key, topic_name, Flavour};
@@ -231,16 +231,18 @@ impl RobotNode {
         self.cmd_vel.put(self.command_payload(v, omega, t));
     }
 
-    /// One control step at node time `t`: command and telemetry.
-    pub fn tick(&self, t: f64) -> Step {
+    /// One control step at node time `t`: command, then telemetry. Returns the step and when
+    /// the command's put returned.
+    pub fn tick(&self, t: f64) -> (Step, Instant) {
         let (step, record) = {
             let mut c = lock(&self.control);
             let step = c.step(t);
             (step, Telemetry::new(&step, &c.counters, c.enabled))
         };
         self.publish_command(step.v, step.omega, t);
+        let commanded = Instant::now();
         let _ = self.telemetry.put(record.to_cbor()).wait();
-        step
+        (step, commanded)
     }
 
     /// Zero velocity, a few times (the robot keeps the last command it hears).
@@ -255,7 +257,16 @@ impl RobotNode {
     }
 }
 
-/// The last stretch before a deadline that the wall-clock loop yields instead of sleeping.
+/// What the loop measured: with the clock topic, the time from a clock sample's arrival to
+/// the return of the cmd_vel put it triggered (the first `LATENCY_SAMPLES` steps).
+#[derive(Debug, Clone, Default)]
+pub struct LoopStats {
+    pub latencies: Vec<Duration>,
+}
+
+const LATENCY_SAMPLES: usize = 1_000_000;
+
+/// The last stretch before a deadline that the wall-clock loop spins instead of sleeping.
 const SPIN: Duration = Duration::from_micros(300);
 
 /// Runs every robot's loop on this thread until `shutdown`, then sends each zero velocity.
@@ -265,10 +276,11 @@ const SPIN: Duration = Duration::from_micros(300);
 pub fn run(
     nodes: &[RobotNode],
     clock: &NodeClock,
-    samples: Option<&mpsc::Receiver<f64>>,
+    samples: Option<&mpsc::Receiver<ClockSample>>,
     shutdown: &AtomicBool,
-) {
+) -> LoopStats {
     let poll = Duration::from_millis(50);
+    let mut stats = LoopStats::default();
     match samples {
         None => {
             let start = Instant::now();
@@ -277,20 +289,20 @@ pub fn run(
                 let due = next.iter().map(|n| n.1).min().unwrap_or(start + poll);
                 let now = Instant::now();
                 if due > now {
-                    // Sleep to just before the deadline, then yield: the sleep's overshoot
+                    // Sleep to just before the deadline, then spin: the sleep's overshoot
                     // (tens of µs, more under load) stays out of the period.
                     let left = due - now;
                     if left > SPIN {
                         std::thread::sleep((left - SPIN).min(poll));
                     } else {
-                        std::thread::yield_now();
+                        std::hint::spin_loop();
                     }
                     continue;
                 }
                 let t = clock.now();
                 for (node, (k, at)) in nodes.iter().zip(next.iter_mut()) {
                     if *at <= now {
-                        node.tick(t);
+                        let _ = node.tick(t);
                         let period = Duration::from_secs_f64(node.period);
                         // Skip the periods already missed rather than bunching steps.
                         while *at <= Instant::now() {
@@ -304,13 +316,14 @@ pub fn run(
         Some(samples) => {
             let mut last: Vec<Option<i64>> = vec![None; nodes.len()];
             while !shutdown.load(Ordering::Relaxed) {
-                let Ok(mut t) = samples.recv_timeout(poll) else {
+                let Ok(mut sample) = samples.recv_timeout(poll) else {
                     continue;
                 };
                 // The latest sample only.
                 while let Ok(newer) = samples.try_recv() {
-                    t = newer;
+                    sample = newer;
                 }
+                let t = sample.t;
                 if !t.is_finite() {
                     continue;
                 }
@@ -319,7 +332,10 @@ pub fn run(
                     // A clock that went back (a restarted simulator) starts the count anew.
                     if last.is_none_or(|l| index > l || index < l - 1) {
                         *last = Some(index);
-                        node.tick(t);
+                        let (_, commanded) = node.tick(t);
+                        if stats.latencies.len() < LATENCY_SAMPLES {
+                            stats.latencies.push(commanded - sample.arrived);
+                        }
                     }
                 }
             }
@@ -329,6 +345,7 @@ pub fn run(
     for node in nodes {
         node.stop(t);
     }
+    stats
 }
 
 /// The keys a robot uses, one per line (`esc-node --check`).

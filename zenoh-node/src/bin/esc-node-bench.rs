@@ -82,8 +82,9 @@ async fn main() {
     let stop = Arc::new(AtomicBool::new(false));
     let (clock_view, stop_view) = (sim.clock.clone(), stop.clone());
     let looper = std::thread::spawn(move || {
-        node::run(&nodes, &clock_view, Some(&sim.samples), &stop_view);
+        let stats = node::run(&nodes, &clock_view, Some(&sim.samples), &stop_view);
         drop(sim);
+        stats
     });
     tokio::time::sleep(Duration::from_millis(300)).await;
     let mut latency = Vec::new();
@@ -108,10 +109,18 @@ async fn main() {
         while rx.try_recv().is_ok() {}
     }
     stop.store(true, Ordering::Relaxed);
-    looper.join().unwrap();
+    let stats = looper.join().unwrap();
+    let mut inside: Vec<f64> = stats.latencies.iter().skip(100).map(|d| d.as_secs_f64() * 1e6).collect();
+    inside.sort_by(f64::total_cmp);
+    println!(
+        "latency arrival of the clock sample (with the reading before it) -> cmd_vel put returned, {} steps: p50 {:.1} us, p99 {:.1} us",
+        inside.len(),
+        percentile(&inside, 0.5),
+        percentile(&inside, 0.99)
+    );
     latency.sort_by(f64::total_cmp);
     println!(
-        "latency clock/measurement put -> cmd_vel received (loopback round trip, upper bound of arrival -> publish), {} samples: p50 {:.1} us, p99 {:.1} us",
+        "round trip bench put -> esc-node -> cmd_vel back at the bench (two zenoh hops), {} samples: p50 {:.1} us, p99 {:.1} us",
         latency.len(),
         percentile(&latency, 0.5),
         percentile(&latency, 0.99)

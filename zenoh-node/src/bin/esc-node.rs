@@ -124,7 +124,7 @@ async fn serve(
     let shutdown = Arc::new(AtomicBool::new(false));
     let stop = shutdown.clone();
     let worker = std::thread::spawn(move || {
-        node::run(&nodes, &clock, sim.as_ref().map(|s| &s.samples), &stop);
+        let _ = node::run(&nodes, &clock, sim.as_ref().map(|s| &s.samples), &stop);
         drop(sim);
         nodes
     });
