@@ -110,7 +110,12 @@ async fn main() {
     }
     stop.store(true, Ordering::Relaxed);
     let stats = looper.join().unwrap();
-    let mut inside: Vec<f64> = stats.latencies.iter().skip(100).map(|d| d.as_secs_f64() * 1e6).collect();
+    let mut inside: Vec<f64> = stats
+        .latencies
+        .iter()
+        .skip(100)
+        .map(|d| d.as_secs_f64() * 1e6)
+        .collect();
     inside.sort_by(f64::total_cmp);
     println!(
         "latency arrival of the clock sample (with the reading before it) -> cmd_vel put returned, {} steps: p50 {:.1} us, p99 {:.1} us",
