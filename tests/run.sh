@@ -6,9 +6,10 @@ cd "$(dirname "$0")/.."
 
 cargo fmt --all -- --check
 cargo clippy --release --workspace --all-targets -- -D warnings
+# Every crate with binaries has integration tests, so this also builds the release binaries
+# the cross-language tests drive, with the same features (a separate `cargo build` resolves
+# features without the dev-dependencies and would compile zenoh a second time).
 cargo test --release --workspace
-# The cross-language tests drive the release binaries.
-cargo build --release --workspace --bins
 
 if [ -f tests/requirements.txt ]; then
   python3 -m venv .venv

@@ -22,10 +22,11 @@ def cargo(*args):
 
 
 def build_fmus():
-    cargo("run", "--quiet", "--release", "-p", "esc-fmu", "--bin", "esc-fmu-build")
+    """`esc fmu build` around the library `cargo test --release` built with the same features."""
+    subprocess.run([str(esc_binary()), "fmu", "build", "--out", str(ROOT / "target" / "fmu")], check=True)
     paths = {m: ROOT / "target" / "fmu" / f"{m}.fmu" for m in MODELS}
     missing = [str(p) for p in paths.values() if not p.is_file()]
-    assert not missing, f"esc-fmu-build did not write {missing}"
+    assert not missing, f"esc fmu build did not write {missing}"
     return paths
 
 

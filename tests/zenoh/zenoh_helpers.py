@@ -17,7 +17,7 @@ BIN_DIR = pathlib.Path(os.environ.get("ESC_BIN_DIR", _TARGET / "release"))
 def binary(name):
     path = BIN_DIR / name
     if not path.exists():
-        pytest.fail(f"{path} is missing: build it with `cargo build --release --workspace --bins`")
+        pytest.fail(f"{path} is missing: build it with `cargo test --release --workspace` (or tests/run.sh)")
     return str(path)
 
 
