@@ -16,7 +16,7 @@ from zenoh_helpers import binary, free_port, net_flags, zenoh_peer_config
 TS = get_typestore(Stores.ROS2_JAZZY)
 # The tuned gain: c = 20 ends ~0.15 m from (1, -2) at 900 s (the core's sampled simulation
 # at the same settings: 0.149 m); Table 2's c = 10 stalls ~0.19 m out, c >= 22 wanders away
-# under saturation. No c reaches 0.05 m within 900 s under Burger limits (see docs/zenoh.md).
+# under saturation. No c reaches 0.05 m within 900 s under Burger limits (see README.md, "The zenoh node").
 C_TUNED = 20.0
 # The simulator steps in lockstep with the 100 Hz node (lockstep_hz), so no lead is needed.
 LEAD = 0.0
