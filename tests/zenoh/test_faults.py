@@ -60,7 +60,8 @@ class Robot:
         self.session = zenoh.open(zenoh_peer_config(listen=[endpoint]))
         self.commands = queue.Queue()
         self.telemetry = []
-        self.odom = self.session.declare_publisher("tb3_0/odom")
+        # Blocking, not dropping, under congestion: the flood test counts every sample.
+        self.odom = self.session.declare_publisher("tb3_0/odom", congestion_control=zenoh.CongestionControl.BLOCK)
         self.subs = [
             self.session.declare_subscriber("tb3_0/cmd_vel", self._cmd),
             self.session.declare_subscriber("tb3_0/esc/telemetry", lambda s: self.telemetry.append(cbor2.loads(bytes(s.payload.to_bytes())))),
