@@ -5,7 +5,7 @@
 use crate::filter::HighPass;
 use crate::law::VelocityLaw;
 use crate::scenario::Scenario;
-use crate::unicycle::{Command, Limits};
+use crate::unicycle::{Command, Limits, Quantisation};
 
 /// Why an update produced no command (the caller must then send [`Command::STOP`]).
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -27,6 +27,9 @@ pub struct ControllerState {
     pub previous: Option<(f64, f64)>,
     pub j_tilde: f64,
     pub command: Command,
+    /// Error feedback's part of earlier commands not yet sent (zero when truncating).
+    #[serde(default)]
+    pub carried: Command,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -35,11 +38,13 @@ pub struct Controller {
     /// The constant turn rate Ω the law pairs with, rad/s.
     pub turn_rate: f64,
     pub limits: Limits,
+    pub quantisation: Quantisation,
     filter: Option<HighPass>,
     initial_filter_state: f64,
     previous: Option<(f64, f64)>,
     j_tilde: f64,
     command: Command,
+    carried: Command,
 }
 
 impl Controller {
@@ -48,17 +53,22 @@ impl Controller {
             law,
             turn_rate,
             limits,
+            quantisation: Quantisation::Truncate,
             initial_filter_state: filter.map_or(0.0, |f| f.h),
             filter,
             previous: None,
             j_tilde: 0.0,
             command: Command::STOP,
+            carried: Command::STOP,
         }
     }
 
     pub fn from_scenario(s: &Scenario) -> Self {
         let filter = s.filter.enabled.then(|| HighPass::new(s.filter.e, s.filter.h0));
-        Self::new(s.velocity_law(), s.law.omega, filter, s.limits())
+        Self {
+            quantisation: s.control.quantisation,
+            ..Self::new(s.velocity_law(), s.law.omega, filter, s.limits())
+        }
     }
 
     /// The command for measurement `j_measured` taken at `t`. Between updates the filter
@@ -88,10 +98,18 @@ impl Controller {
         }
         self.previous = Some((t, j_measured));
         self.j_tilde = j_tilde;
-        self.command = self.limits.apply(Command {
+        let wanted = Command {
             v,
             omega: self.turn_rate,
-        });
+        };
+        self.command = match self.quantisation {
+            Quantisation::Truncate => self.limits.apply(wanted),
+            Quantisation::ErrorFeedback => {
+                let (sent, carried) = self.limits.apply_with_feedback(wanted, self.carried);
+                self.carried = carried;
+                sent
+            }
+        };
         Ok(self.command)
     }
 
@@ -103,6 +121,7 @@ impl Controller {
         self.previous = None;
         self.j_tilde = 0.0;
         self.command = Command::STOP;
+        self.carried = Command::STOP;
     }
 
     pub fn state(&self) -> ControllerState {
@@ -111,6 +130,7 @@ impl Controller {
             previous: self.previous,
             j_tilde: self.j_tilde,
             command: self.command,
+            carried: self.carried,
         }
     }
 
@@ -121,6 +141,7 @@ impl Controller {
         self.previous = state.previous;
         self.j_tilde = state.j_tilde;
         self.command = state.command;
+        self.carried = state.carried;
     }
 
     /// The filter state h (0 without the filter).

@@ -4,7 +4,7 @@
 
 use crate::law::{Order, VelocityLaw};
 use crate::objective::{EvenPower, Light, LightProfile, Objective};
-use crate::unicycle::Limits;
+use crate::unicycle::{Limits, Quantisation};
 use serde::{Deserialize, Serialize};
 
 pub mod presets;
@@ -214,6 +214,8 @@ pub enum ControlMode {
 pub struct ControlSection {
     pub mode: ControlMode,
     pub rate_hz: f64,
+    /// How sampled commands meet the robot's quanta: `truncate` or `error-feedback`.
+    pub quantisation: Quantisation,
 }
 
 impl Default for ControlSection {
@@ -221,6 +223,7 @@ impl Default for ControlSection {
         Self {
             mode: ControlMode::Continuous,
             rate_hz: 50.0,
+            quantisation: Quantisation::Truncate,
         }
     }
 }
@@ -450,6 +453,15 @@ impl Scenario {
             "must be below robot.v_max",
         )?;
         positive("control.rate_hz", self.control.rate_hz)?;
+        if self.control.quantisation == Quantisation::ErrorFeedback
+            && self.control.mode != ControlMode::Sampled
+        {
+            return Err(invalid(
+                "control.quantisation",
+                "\"error-feedback\"",
+                "needs control.mode = \"sampled\" (it carries a remainder from sample to sample)",
+            ));
+        }
         let s = &self.sim;
         positive("sim.t_end", s.t_end)?;
         if let Some(h) = s.step {
@@ -667,6 +679,7 @@ mod tests {
             "robot.v_quantum",
             "control.mode",
             "control.rate_hz",
+            "control.quantisation",
             "sim.t_end",
             "sim.step",
             "sim.output_interval",

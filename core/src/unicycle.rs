@@ -52,6 +52,21 @@ impl Pose {
     }
 }
 
+/// How a controller puts its commands on the robot's quantisation grid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Quantisation {
+    /// Send what the robot would execute: the command truncated toward zero. Parts of the law
+    /// smaller than a quantum (the J-term near the target) are lost.
+    #[default]
+    Truncate,
+    /// Send the nearest multiple of the quantum to the command plus the part of earlier commands
+    /// not yet sent (first-order error feedback, as in a sigma-delta modulator): the executed
+    /// speed's running integral stays within a quantum-period of the wanted one, so parts of
+    /// the law below a quantum still move the robot on average.
+    ErrorFeedback,
+}
+
 /// Speed limits and command quantisation of a robot. A limit of +∞ and a quantum of 0 disable.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
@@ -89,6 +104,34 @@ impl Limits {
             saturated
         }
     }
+
+    /// [`Quantisation::ErrorFeedback`] of `command` with the part `carried` of earlier ones
+    /// not yet sent: the command to send (exact multiples of the quanta, which truncation
+    /// keeps) and what is carried on.
+    pub fn apply_with_feedback(&self, command: Command, carried: Command) -> (Command, Command) {
+        let (v, carried_v) = Self::feedback(command.v, self.v_max, self.v_quantum, carried.v);
+        let (omega, carried_omega) =
+            Self::feedback(command.omega, self.omega_max, self.omega_quantum, carried.omega);
+        (
+            Command { v, omega },
+            Command {
+                v: carried_v,
+                omega: carried_omega,
+            },
+        )
+    }
+
+    fn feedback(value: f64, max: f64, quantum: f64, carried: f64) -> (f64, f64) {
+        let saturated = value.clamp(-max, max);
+        if quantum <= 0.0 {
+            return (saturated, 0.0);
+        }
+        let top = ((max / quantum) * (1.0 + 1e-12)).floor();
+        let wanted = saturated + carried;
+        let sent = (wanted / quantum).round().clamp(-top, top) * quantum;
+        // At the limit the excess is not owed: carrying it would wind up.
+        (sent, (wanted - sent).clamp(-quantum, quantum))
+    }
 }
 
 #[cfg(test)]
@@ -117,6 +160,43 @@ mod tests {
         assert!((exact.x - p.x).abs() < 1e-9 && (exact.y - p.y).abs() < 1e-9);
         let straight = start.advanced(Command { v: 1.0, omega: 0.0 }, 1.0);
         assert!((straight.x - (1.0 + 0.3f64.cos())).abs() < 1e-15);
+    }
+
+    #[test]
+    fn error_feedback_sends_on_the_grid_and_keeps_the_mean() {
+        let burger = Limits {
+            v_max: 0.22,
+            omega_max: 2.84,
+            v_quantum: 0.01,
+            omega_quantum: 0.01,
+        };
+        // 0.0037 m/s is below the quantum: truncation sends nothing, error feedback sends
+        // 0.01 on 37 of every 100 steps.
+        let wanted = Command {
+            v: 0.0037,
+            omega: 1.405,
+        };
+        assert_eq!(burger.apply(wanted).v, 0.0);
+        let (mut carried, mut sum_v, mut sum_omega) = (Command::STOP, 0.0, 0.0);
+        for _ in 0..1000 {
+            let (sent, next) = burger.apply_with_feedback(wanted, carried);
+            assert_eq!(burger.apply(sent), sent, "{sent:?} is not on the grid");
+            assert!(next.v.abs() <= 0.005 + 1e-15 && next.omega.abs() <= 0.005 + 1e-15);
+            (carried, sum_v, sum_omega) = (next, sum_v + sent.v, sum_omega + sent.omega);
+        }
+        assert!((sum_v / 1000.0 - 0.0037).abs() < 1e-5, "{}", sum_v / 1000.0);
+        assert!(
+            (sum_omega / 1000.0 - 1.405).abs() < 1e-5,
+            "{}",
+            sum_omega / 1000.0
+        );
+        // Saturated: the limit is sent and nothing winds up.
+        let (sent, next) = burger.apply_with_feedback(Command { v: 5.0, omega: -9.0 }, carried);
+        assert_eq!((sent.v, sent.omega), (0.22, -2.84));
+        assert!(next.v.abs() <= 0.01 && next.omega.abs() <= 0.01);
+        // Without quanta it is saturation alone.
+        let (sent, next) = Limits::NONE.apply_with_feedback(wanted, Command::STOP);
+        assert_eq!((sent, next), (wanted, Command::STOP));
     }
 
     #[test]

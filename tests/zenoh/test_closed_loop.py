@@ -1,10 +1,14 @@
 """Acceptance 2: esc-node and esc-robot-sim at 20x real time, Burger limits and 0.01
-truncation, a sampled 100 Hz loop, Table 2's a, epsilon, Omega and e with a tuned c: a robot
-that knows the quartic objective from its (motion-capture) pose ends near (1, -2), and a robot
-with a light sensor topic ends near the lamp. Both run at once in one node and one simulator;
-the final poses are read from the simulator's odometry with rosbags."""
+truncation, a sampled 200 Hz loop, Table 2's a, epsilon, Omega and e with a tuned c: a robot
+that knows the quartic objective from its (motion-capture) pose ends within 0.05 m of (1, -2)
+at 900 s, and a robot with a light sensor topic ends near the lamp. Both run at once in one
+node and one simulator; the final poses are read from the simulator's odometry with rosbags.
+In lockstep the zenoh loop is the core's sampled-data loop, so the quartic robot must also end
+where `esc simulate` puts it at the same settings."""
 
+import json
 import math
+import subprocess
 import threading
 import time
 
@@ -14,37 +18,38 @@ from rosbags.typesys import Stores, get_typestore
 from zenoh_helpers import binary, free_port, net_flags, zenoh_peer_config
 
 TS = get_typestore(Stores.ROS2_JAZZY)
-# The tuned gain: c = 20 ends ~0.15 m from (1, -2) at 900 s (the core's sampled simulation
-# at the same settings: 0.149 m); Table 2's c = 10 stalls ~0.19 m out, c >= 22 wanders away
-# under saturation. No c reaches 0.05 m within 900 s under Burger limits (see README.md, "The zenoh node").
-C_TUNED = 20.0
-# The simulator steps in lockstep with the 100 Hz node (lockstep_hz), so no lead is needed.
-LEAD = 0.0
-STEP = 0.01
-START_DISTANCE = math.hypot(1.6 - 1.0, -1.4 + 2.0)
+# The tuned design (README.md, "The zenoh node"): error-feedback quantisation (the node's
+# default on a TurtleBot3) passes the J-term below the 0.01 m/s quantum, and 200 Hz with
+# c = 55 converges fastest without losing the saturated far field: 0.044 m at 900 s in the
+# core's sampled model, where Table 2's c = 10 ends 0.12 m out and c >= 72 stays ~0.8 m out.
+C_TUNED = 55.0
+RATE_HZ = 200.0
+STEP = 1.0 / RATE_HZ
 T_END = 900.0
+TARGET = (1.0, -2.0)
+LAMP = (0.8035, -2.202)
 
 SIM = """
 flavour = "ros2dds"
 speedup = 20.0
 step = {step}
 t_end = {t_end}
-lockstep_hz = 100.0
+lockstep_hz = {rate}
 
 [[robots]]
 namespace = "tb3_0"
 model = "burger"
-odom_rate_hz = 100.0
+odom_rate_hz = {rate}
 pose_topic = "mocap"
 preset = "table2"
 
 [[robots]]
 namespace = "tb3_1"
 model = "burger"
-odom_rate_hz = 100.0
+odom_rate_hz = {rate}
 sensor = "float32"
 sensor_topic = "light"
-sensor_rate_hz = 100.0
+sensor_rate_hz = {rate}
 preset = "table4-light"
 """
 
@@ -58,8 +63,7 @@ model = "burger"
 pose_source = "pose"
 pose_topic = "mocap"
 measurement = "known"
-rate_hz = 100.0
-loop_delay = {lead}
+rate_hz = {rate}
 preset = "table2"
 [robots.scenario.law]
 c = {c}
@@ -69,25 +73,49 @@ namespace = "tb3_1"
 model = "burger"
 measurement = "float32"
 measurement_topic = "light"
-rate_hz = 100.0
+rate_hz = {rate}
 preset = "table4-light"
 """
+
+
+def core_prediction(tmp_path):
+    """The core's sampled simulation of the quartic robot at the node's settings."""
+    out = tmp_path / "core"
+    assignments = [
+        f"law.c={C_TUNED}",
+        f"control.rate_hz={RATE_HZ}",
+        f"sim.step={STEP}",
+        f"sim.t_end={T_END}",
+        "robot.v_quantum=0.01",
+        "robot.omega_quantum=0.01",
+        "control.quantisation=error-feedback",
+    ]
+    cmd = [binary("esc"), "simulate", "--preset", "table2", "--out", str(out)]
+    for a in assignments:
+        cmd += ["--set", a]
+    subprocess.run(cmd, check=True, capture_output=True)
+    summary = json.loads((out / "summary.json").read_text())
+    return summary["final_x"], summary["final_y"]
 
 
 def test_both_robots_reach_their_targets(tmp_path, processes):
     port = free_port()
     endpoint = f"tcp/127.0.0.1:{port}"
-    (tmp_path / "sim.toml").write_text(SIM.format(t_end=T_END, step=STEP))
-    (tmp_path / "node.toml").write_text(NODE.format(c=C_TUNED, lead=LEAD))
+    (tmp_path / "sim.toml").write_text(SIM.format(t_end=T_END, step=STEP, rate=RATE_HZ))
+    (tmp_path / "node.toml").write_text(NODE.format(c=C_TUNED, rate=RATE_HZ))
+    expected = core_prediction(tmp_path)
     last = {}
     lock = threading.Lock()
 
     def odom(sample):
-        m = TS.deserialize_cdr(bytes(sample.payload.to_bytes()), "nav_msgs/msg/Odometry")
-        p = m.pose.pose.position
-        t = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+        # Keep the bytes only: decoding 8,000 samples a second here would slow the run.
         with lock:
-            last[str(sample.key_expr)] = (t, p.x, p.y)
+            last[str(sample.key_expr)] = bytes(sample.payload.to_bytes())
+
+    def final(key):
+        m = TS.deserialize_cdr(last[key], "nav_msgs/msg/Odometry")
+        p = m.pose.pose.position
+        return m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, p.x, p.y
 
     peer = zenoh.open(zenoh_peer_config(connect=[endpoint]))
     try:
@@ -95,23 +123,29 @@ def test_both_robots_reach_their_targets(tmp_path, processes):
         time.sleep(0.5)
         subs = [peer.declare_subscriber(k, odom) for k in ("tb3_0/odom", "tb3_1/odom")]
         node = processes([binary("esc-node"), "--config", str(tmp_path / "node.toml"), *net_flags(connect=[endpoint])])
-        code, _, err = None, "", ""
-        deadline = time.monotonic() + T_END / 20 * 3 + 30
+        started = time.monotonic()
+        deadline = started + T_END / 20 * 3 + 30
         while sim.proc.poll() is None:
             assert time.monotonic() < deadline, "the simulation did not finish in time"
             assert node.proc.poll() is None, node.stop()
             time.sleep(0.5)
+        wall = time.monotonic() - started
         code, _, err = sim.stop()
         assert code == 0, err
         with lock:
-            t0, x0, y0 = last["tb3_0/odom"]
-            t1, x1, y1 = last["tb3_1/odom"]
-        print(f"quartic: t = {t0:.2f}, ({x0:.4f}, {y0:.4f}); light: t = {t1:.2f}, ({x1:.4f}, {y1:.4f})")
-        assert t0 > T_END - 1 and t1 > T_END - 1
-        # From 0.85 m to within 0.2 m: a run that wanders ends far out.
-        assert math.hypot(x0 - 1.0, y0 + 2.0) < 0.2, (x0, y0, err)
-        # The light robot circles the lamp at about 0.15 m (Table 4's design, flat-top field).
-        assert math.hypot(x1 - 0.8035, y1 + 2.202) < 0.3, (x1, y1, err)
+            t0, x0, y0 = final("tb3_0/odom")
+            t1, x1, y1 = final("tb3_1/odom")
+        print(
+            f"{T_END:.0f} s in {wall:.1f} s of wall time; quartic: t = {t0:.3f}, ({x0:.6f}, {y0:.6f}), "
+            f"core ({expected[0]:.6f}, {expected[1]:.6f}); light: t = {t1:.3f}, ({x1:.4f}, {y1:.4f})"
+        )
+        assert abs(t0 - T_END) < 1e-6 and abs(t1 - T_END) < 1e-6, (t0, t1)
+        assert math.dist((x0, y0), TARGET) < 0.05, (x0, y0, err)
+        # Lockstep: the commands acted from the steps they answer, as in the core's model
+        # (a step lost or one period of delay moves the end by centimetres).
+        assert math.dist((x0, y0), expected) < 1e-3, (x0, y0, expected)
+        # The light robot circles the lamp at about 0.13 m (Table 4's design, flat-top field).
+        assert math.dist((x1, y1), LAMP) < 0.3, (x1, y1, err)
         for s in subs:
             s.undeclare()
     finally:

@@ -4,7 +4,7 @@ use crate::cdr::{Clock, Message};
 use crate::keys::{topic_key, topic_name, Flavour};
 use crate::session::{declare_error, SessionError};
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{mpsc, Arc, Mutex};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Where time comes from.
@@ -31,10 +31,16 @@ pub struct ClockSample {
     pub arrived: Instant,
 }
 
-/// The clock topic: the time, and each new sample for the loop.
+impl NodeClock {
+    /// A clock that follows the clock topic, NaN until [`SimClock::subscribe`] hears a sample.
+    pub fn sim() -> Self {
+        NodeClock::Sim(Arc::new(AtomicU64::new(f64::NAN.to_bits())))
+    }
+}
+
+/// The clock topic's subscriber: it sets the [`NodeClock::Sim`] time, then hands each sample
+/// to `on_sample` on zenoh's thread (so a step triggered by a sample waits for no other thread).
 pub struct SimClock {
-    pub clock: NodeClock,
-    pub samples: mpsc::Receiver<ClockSample>,
     _subscriber: zenoh::pubsub::Subscriber<()>,
 }
 
@@ -43,27 +49,28 @@ impl SimClock {
         session: &zenoh::Session,
         flavour: Flavour,
         topic: &str,
+        clock: &NodeClock,
+        on_sample: impl Fn(ClockSample) + Send + Sync + 'static,
     ) -> Result<Self, SessionError> {
         let key = topic_key::<Clock>(flavour, &topic_name("", topic));
-        let bits = Arc::new(AtomicU64::new(f64::NAN.to_bits()));
-        let (tx, samples) = mpsc::channel();
-        let tx = Mutex::new(tx);
-        let shared = bits.clone();
+        let NodeClock::Sim(bits) = clock.clone() else {
+            return Err(declare_error(&key, "the node's clock is the wall clock"));
+        };
         let subscriber = session
             .declare_subscriber(&key)
             .callback(move |sample| {
                 if let Ok(c) = Clock::from_cdr(&sample.payload().to_bytes()) {
                     let t = c.clock.seconds();
-                    shared.store(t.to_bits(), Ordering::Release);
-                    let arrived = Instant::now();
-                    let _ = crate::node::lock(&tx).send(ClockSample { t, arrived });
+                    bits.store(t.to_bits(), Ordering::Release);
+                    on_sample(ClockSample {
+                        t,
+                        arrived: Instant::now(),
+                    });
                 }
             })
             .await
             .map_err(|e| declare_error(&key, e))?;
         Ok(Self {
-            clock: NodeClock::Sim(bits),
-            samples,
             _subscriber: subscriber,
         })
     }

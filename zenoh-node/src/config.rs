@@ -120,6 +120,8 @@ pub struct TransportConfig {
     /// Follow the clock topic instead of the wall clock.
     pub use_sim_time: bool,
     pub clock_topic: String,
+    /// SCHED_FIFO priority of the wall-clock control loop (1..=99; 0: normal scheduling).
+    pub realtime_priority: u8,
 }
 
 impl Default for TransportConfig {
@@ -131,6 +133,7 @@ impl Default for TransportConfig {
             distro: Distro::Jazzy,
             use_sim_time: false,
             clock_topic: "/clock".into(),
+            realtime_priority: 10,
         }
     }
 }
@@ -151,12 +154,24 @@ impl TransportConfig {
             other => Err(invalid("flavour", other, "must be `ros2dds` or `rmw_zenoh`")),
         }
     }
+
+    pub fn check_priority(&self) -> Result<(), ConfigError> {
+        if self.realtime_priority > 99 {
+            return Err(invalid(
+                "realtime_priority",
+                self.realtime_priority,
+                "must be 0..=99",
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// Core scenario keys by section (`law = { c = 20.0 }`), applied over the preset.
 pub type ScenarioOverrides = BTreeMap<String, BTreeMap<String, toml::Value>>;
 
-/// The core scenario of robot `field`: the preset, the model's limits, then the overrides.
+/// The core scenario of robot `field`: the preset, the model's limits, sampled control at
+/// `rate_hz` (with error-feedback quantisation on a quantised robot), then the overrides.
 pub fn build_scenario(
     field: &str,
     preset_name: &str,
@@ -175,8 +190,15 @@ pub fn build_scenario(
         ("robot.omega_max".to_string(), toml::Value::Float(omega_max)),
         ("robot.v_quantum".to_string(), toml::Value::Float(quantum)),
         ("robot.omega_quantum".to_string(), toml::Value::Float(quantum)),
+        ("control.mode".to_string(), toml::Value::String("sampled".into())),
         ("control.rate_hz".to_string(), toml::Value::Float(rate_hz)),
     ];
+    if quantum > 0.0 {
+        assignments.push((
+            "control.quantisation".to_string(),
+            toml::Value::String("error-feedback".into()),
+        ));
+    }
     for (section, keys) in overrides {
         for (key, value) in keys {
             assignments.push((format!("{section}.{key}"), value.clone()));
@@ -326,6 +348,7 @@ impl NodeConfig {
     pub fn validate(&self) -> Result<(Flavour, Vec<ValidRobot>), ConfigError> {
         let flavour = self.transport.flavour()?;
         check_name("clock_topic", &self.transport.clock_topic, false)?;
+        self.transport.check_priority()?;
         if self.robots.is_empty() {
             return Err(invalid("robots", "[]", "list at least one robot"));
         }

@@ -121,6 +121,25 @@ impl RobotControl {
         });
     }
 
+    /// Inputs that arrived before the clock topic's first sample (stamped NaN) count as
+    /// arriving at `t`, the first clock time the loop sees.
+    pub fn clock_started(&mut self, t: f64) {
+        if let Some(p) = self.pose.as_mut().filter(|p| p.arrived.is_nan()) {
+            p.arrived = t;
+        }
+        if let Some(m) = self.measurement.as_mut().filter(|m| m.arrived.is_nan()) {
+            m.arrived = t;
+        }
+    }
+
+    /// Whether the input J comes from has ever arrived.
+    pub fn has_inputs(&self) -> bool {
+        match self.source {
+            MeasurementSource::Known => self.pose.is_some(),
+            MeasurementSource::Float32 | MeasurementSource::Float64 => self.measurement.is_some(),
+        }
+    }
+
     /// A sample that did not decode.
     pub fn rejected(&mut self) {
         self.counters.rejected += 1;

@@ -9,7 +9,8 @@
 //! * [`clock`]: wall time or the clock topic.
 //! * [`watchdog`], [`control`]: one robot's step, failing safe to zero velocity.
 //! * [`telemetry`], [`params`]: what the node tells and what it lets change.
-//! * [`node`]: the `esc-node` loop; [`robot_sim`]: the `esc-robot-sim` virtual robot.
+//! * [`node`]: the `esc-node` loops (wall clock, clock topic); [`realtime`]: SCHED_FIFO for
+//!   the wall-clock loop; [`robot_sim`]: the `esc-robot-sim` virtual robot.
 
 pub mod cdr;
 pub mod clock;
@@ -19,6 +20,7 @@ pub mod keys;
 pub mod node;
 pub mod params;
 pub mod publisher;
+pub mod realtime;
 pub mod robot_sim;
 pub mod session;
 pub mod telemetry;

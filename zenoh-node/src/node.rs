@@ -13,7 +13,7 @@ use crate::session::{declare_error, SessionError};
 use crate::telemetry::Telemetry;
 use esc_core::unicycle::Pose;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{mpsc, Arc, Mutex};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 use zenoh::liveliness::LivelinessToken;
 use zenoh::pubsub::{Publisher, Subscriber};
@@ -257,8 +257,8 @@ impl RobotNode {
     }
 }
 
-/// What the loop measured: with the clock topic, the time from a clock sample's arrival to
-/// the return of the cmd_vel put it triggered (the first `LATENCY_SAMPLES` steps).
+/// What a loop measured: with the clock topic, the time from a clock sample's arrival to the
+/// return of the cmd_vel put it triggered (the first `LATENCY_SAMPLES` steps).
 #[derive(Debug, Clone, Default)]
 pub struct LoopStats {
     pub latencies: Vec<Duration>,
@@ -266,86 +266,141 @@ pub struct LoopStats {
 
 const LATENCY_SAMPLES: usize = 1_000_000;
 
-/// The last stretch before a deadline that the wall-clock loop spins instead of sleeping.
-const SPIN: Duration = Duration::from_micros(300);
+/// The last stretch before a deadline that the wall-clock loop spins instead of sleeping: a
+/// sleeping thread (a halted vCPU on a VM) can wake a millisecond late.
+const SPIN: Duration = Duration::from_millis(1);
 
-/// Runs every robot's loop on this thread until `shutdown`, then sends each zero velocity.
-///
-/// Wall clock: each robot at its own rate, on deadlines (no drift; a late step is not
-/// repeated). Clock topic: a robot steps on the first clock sample of each of its periods.
-pub fn run(
-    nodes: &[RobotNode],
-    clock: &NodeClock,
-    samples: Option<&mpsc::Receiver<ClockSample>>,
-    shutdown: &AtomicBool,
-) -> LoopStats {
-    let poll = Duration::from_millis(50);
-    let mut stats = LoopStats::default();
-    match samples {
-        None => {
-            let start = Instant::now();
-            let mut next: Vec<(u64, Instant)> = nodes.iter().map(|_| (0, start)).collect();
-            while !shutdown.load(Ordering::Relaxed) {
-                let due = next.iter().map(|n| n.1).min().unwrap_or(start + poll);
-                let now = Instant::now();
-                if due > now {
-                    // Sleep to just before the deadline, then spin: the sleep's overshoot
-                    // (tens of µs, more under load) stays out of the period.
-                    let left = due - now;
-                    if left > SPIN {
-                        std::thread::sleep((left - SPIN).min(poll));
-                    } else {
-                        std::hint::spin_loop();
-                    }
-                    continue;
-                }
-                let t = clock.now();
-                for (node, (k, at)) in nodes.iter().zip(next.iter_mut()) {
-                    if *at <= now {
-                        let _ = node.tick(t);
-                        let period = Duration::from_secs_f64(node.period);
-                        // Skip the periods already missed rather than bunching steps.
-                        while *at <= Instant::now() {
-                            *k += 1;
-                            *at = start + period.mul_f64(*k as f64);
-                        }
-                    }
-                }
-            }
+/// Runs every robot's loop on this thread on the wall clock until `shutdown`, then sends each
+/// zero velocity. Each robot steps at its own rate, on deadlines (no drift; a late step is not
+/// repeated). With `priority` > 0 the thread first asks for SCHED_FIFO at that priority.
+pub fn run(nodes: &[RobotNode], clock: &NodeClock, shutdown: &AtomicBool, priority: u8) {
+    if priority > 0 {
+        if let Err(e) = crate::realtime::raise(priority) {
+            eprintln!("esc-node: control loop at normal priority ({e})");
         }
-        Some(samples) => {
-            let mut last: Vec<Option<i64>> = vec![None; nodes.len()];
-            while !shutdown.load(Ordering::Relaxed) {
-                let Ok(mut sample) = samples.recv_timeout(poll) else {
-                    continue;
-                };
-                // The latest sample only.
-                while let Ok(newer) = samples.try_recv() {
-                    sample = newer;
-                }
-                let t = sample.t;
-                if !t.is_finite() {
-                    continue;
-                }
-                for (node, last) in nodes.iter().zip(last.iter_mut()) {
-                    let index = (t / node.period + 1e-6).floor() as i64;
-                    // A clock that went back (a restarted simulator) starts the count anew.
-                    if last.is_none_or(|l| index > l || index < l - 1) {
-                        *last = Some(index);
-                        let (_, commanded) = node.tick(t);
-                        if stats.latencies.len() < LATENCY_SAMPLES {
-                            stats.latencies.push(commanded - sample.arrived);
-                        }
-                    }
+    }
+    let poll = Duration::from_millis(50);
+    let start = Instant::now();
+    let mut next: Vec<(u64, Instant)> = nodes.iter().map(|_| (0, start)).collect();
+    while !shutdown.load(Ordering::Relaxed) {
+        let due = next.iter().map(|n| n.1).min().unwrap_or(start + poll);
+        let now = Instant::now();
+        if due > now {
+            // Sleep to just before the deadline, then spin: the sleep's overshoot (tens of
+            // µs, more under load) stays out of the period.
+            let left = due - now;
+            if left > SPIN {
+                std::thread::sleep((left - SPIN).min(poll));
+            } else {
+                std::hint::spin_loop();
+            }
+            continue;
+        }
+        let t = clock.now();
+        for (node, (k, at)) in nodes.iter().zip(next.iter_mut()) {
+            if *at <= now {
+                let _ = node.tick(t);
+                let period = Duration::from_secs_f64(node.period);
+                // Skip the periods already missed rather than bunching steps.
+                while *at <= Instant::now() {
+                    *k += 1;
+                    *at = start + period.mul_f64(*k as f64);
                 }
             }
         }
     }
-    let t = clock.now();
+    stop_all(nodes, clock.now());
+}
+
+fn stop_all(nodes: &[RobotNode], t: f64) {
     for node in nodes {
         node.stop(t);
     }
-    stats
+}
+
+/// `use_sim_time`: robots step in the clock subscriber's callback, each on the first sample
+/// of each of its periods once its first input has arrived, so a step waits for no thread
+/// hand-over.
+pub struct ClockDriven {
+    nodes: Vec<RobotNode>,
+    steps: Mutex<ClockSteps>,
+}
+
+#[derive(Default)]
+struct ClockSteps {
+    last: Vec<Option<i64>>,
+    stats: LoopStats,
+    arrived: Option<Instant>,
+    stalled: bool,
+    /// Shut down: samples still in flight step nothing after the final zero.
+    closed: bool,
+}
+
+impl ClockDriven {
+    pub fn new(nodes: Vec<RobotNode>) -> Self {
+        let steps = ClockSteps {
+            last: vec![None; nodes.len()],
+            ..ClockSteps::default()
+        };
+        Self {
+            nodes,
+            steps: Mutex::new(steps),
+        }
+    }
+
+    pub fn on_sample(&self, sample: ClockSample) {
+        if !sample.t.is_finite() {
+            return;
+        }
+        let mut guard = lock(&self.steps);
+        let steps = &mut *guard;
+        if steps.closed {
+            return;
+        }
+        steps.arrived = Some(sample.arrived);
+        steps.stalled = false;
+        for (node, last) in self.nodes.iter().zip(steps.last.iter_mut()) {
+            let index = (sample.t / node.period + 1e-6).floor() as i64;
+            // A clock that went back (a restarted simulator) starts the count anew.
+            if last.is_none_or(|l| index > l || index < l - 1) {
+                {
+                    let mut control = lock(&node.control);
+                    // Before its first input a robot has had no command: it waits silently
+                    // (a lockstep simulator republishes the step) rather than take a zero.
+                    if !control.has_inputs() {
+                        continue;
+                    }
+                    control.clock_started(sample.t);
+                }
+                *last = Some(index);
+                let (_, commanded) = node.tick(sample.t);
+                if steps.stats.latencies.len() < LATENCY_SAMPLES {
+                    steps.stats.latencies.push(commanded - sample.arrived);
+                }
+            }
+        }
+    }
+
+    /// Until `shutdown`: whenever the clock topic falls silent for `stall` of wall time (a
+    /// simulator that died or froze), zero velocity once; at the end zero velocity.
+    pub fn supervise(&self, clock: &NodeClock, shutdown: &AtomicBool, stall: Duration) -> LoopStats {
+        while !shutdown.load(Ordering::Relaxed) {
+            std::thread::sleep(Duration::from_millis(20).min(stall));
+            let mut steps = lock(&self.steps);
+            if !steps.stalled && steps.arrived.is_some_and(|at| at.elapsed() > stall) {
+                steps.stalled = true;
+                stop_all(&self.nodes, clock.now());
+            }
+        }
+        let mut steps = lock(&self.steps);
+        steps.closed = true;
+        stop_all(&self.nodes, clock.now());
+        steps.stats.clone()
+    }
+
+    pub fn nodes(&self) -> &[RobotNode] {
+        &self.nodes
+    }
 }
 
 /// The keys a robot uses, one per line (`esc-node --check`).

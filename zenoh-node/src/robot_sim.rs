@@ -24,7 +24,7 @@ use serde::Deserialize;
 use std::collections::VecDeque;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 use zenoh::pubsub::Subscriber;
 
@@ -96,8 +96,10 @@ pub struct SimConfig {
     /// Stop after this much simulated time, s.
     pub t_end: Option<f64>,
     /// At this rate (the controller's), wait after the clock for each robot's command before
-    /// stepping on (at most 0.1 s of wall time): a command then acts from the step it answers,
-    /// whatever the machine's load, like a sampled-data loop without transport delay.
+    /// stepping on (at most 1 s of wall time): a command then acts from the step it answers,
+    /// whatever the machine's load, like a sampled-data loop without transport delay. Time
+    /// also holds at 0, republished every 50 ms, until every robot's first command (at most
+    /// 60 s), so that a run from a node started later is the core's sampled simulation.
     pub lockstep_hz: Option<f64>,
     pub robots: Vec<SimRobotConfig>,
 }
@@ -190,6 +192,8 @@ struct Inbox {
 struct Every {
     period: f64,
     next: f64,
+    /// The time it last fired: a step published again fires again.
+    fired: Option<f64>,
 }
 
 impl Every {
@@ -197,11 +201,16 @@ impl Every {
         Self {
             period: 1.0 / rate_hz,
             next: 0.0,
+            fired: None,
         }
     }
 
     fn due(&mut self, t: f64) -> bool {
+        if self.fired == Some(t) {
+            return true;
+        }
         if t + 1e-9 >= self.next {
+            self.fired = Some(t);
             self.next += self.period;
             if self.next <= t {
                 self.next = t + self.period;
@@ -225,6 +234,8 @@ pub struct SimRobot {
     queue: VecDeque<(f64, Command)>,
     last_command: f64,
     inbox: Arc<Mutex<Inbox>>,
+    /// Notified on each command (a lockstep simulator waits on it).
+    arrival: Arc<Condvar>,
     odom: RosPublisher,
     odom_every: Every,
     pose_out: Option<RosPublisher>,
@@ -251,6 +262,7 @@ impl SimRobot {
         cfg: &SimRobotConfig,
         scenario: &Scenario,
         sim_time: Arc<AtomicU64>,
+        express: bool,
     ) -> Result<Self, SessionError> {
         let ns = cfg.namespace.trim_matches('/');
         let inbox = Arc::new(Mutex::new(Inbox::default()));
@@ -259,7 +271,8 @@ impl SimRobot {
             CmdVelType::Twist => (topic_key::<Twist>(flavour, &cmd_name), false),
             CmdVelType::TwistStamped => (topic_key::<TwistStamped>(flavour, &cmd_name), true),
         };
-        let sink = inbox.clone();
+        let arrival = Arc::new(Condvar::new());
+        let (sink, notify) = (inbox.clone(), arrival.clone());
         let cmd_vel = session
             .declare_subscriber(cmd_key.clone())
             .callback(move |sample| {
@@ -278,15 +291,16 @@ impl SimRobot {
                     }
                     Err(_) => inbox.rejected += 1,
                 }
+                notify.notify_all();
             })
             .await
             .map_err(|e| declare_error(&cmd_key, e))?;
         let odom =
-            RosPublisher::declare::<Odometry>(session, flavour, &topic_name(ns, &cfg.odom_topic), false)
+            RosPublisher::declare::<Odometry>(session, flavour, &topic_name(ns, &cfg.odom_topic), express)
                 .await?;
         let pose_out = match &cfg.pose_topic {
             Some(p) => {
-                Some(RosPublisher::declare::<PoseStamped>(session, flavour, &topic_name(ns, p), false).await?)
+                Some(RosPublisher::declare::<PoseStamped>(session, flavour, &topic_name(ns, p), express).await?)
             }
             None => None,
         };
@@ -294,10 +308,10 @@ impl SimRobot {
         let sensor = match cfg.sensor {
             Sensor::None => None,
             Sensor::Float32 => {
-                Some(RosPublisher::declare::<Float32>(session, flavour, &sensor_name, false).await?)
+                Some(RosPublisher::declare::<Float32>(session, flavour, &sensor_name, express).await?)
             }
             Sensor::Float64 => {
-                Some(RosPublisher::declare::<Float64>(session, flavour, &sensor_name, false).await?)
+                Some(RosPublisher::declare::<Float64>(session, flavour, &sensor_name, express).await?)
             }
         }
         .map(|p| (cfg.sensor, p, Every::new(cfg.sensor_rate_hz)));
@@ -319,6 +333,7 @@ impl SimRobot {
             queue: VecDeque::new(),
             last_command: f64::NEG_INFINITY,
             inbox,
+            arrival,
             odom,
             odom_every: Every::new(cfg.odom_rate_hz),
             pose_out,
@@ -406,16 +421,37 @@ impl SimRobot {
 }
 
 /// How long a lockstep simulator waits for a command before it steps on without one.
-const LOCKSTEP_WAIT: Duration = Duration::from_millis(100);
+const LOCKSTEP_WAIT: Duration = Duration::from_secs(1);
+/// How long it holds time at 0 for the first commands, and how often it republishes then.
+const LOCKSTEP_START: Duration = Duration::from_secs(60);
+const LOCKSTEP_REPUBLISH: Duration = Duration::from_millis(50);
+const LOCKSTEP_SPIN: Duration = Duration::from_micros(500);
 
 /// Waits until every robot has received a command since `before` (or `limit` passes).
 fn await_commands(robots: &[SimRobot], before: &[u64], limit: Duration) {
     let end = Instant::now() + limit;
-    while Instant::now() < end {
+    // Spin first: the answer usually comes within a few hundred µs, and a thread put to sleep
+    // (a halted vCPU on a VM) takes tens of µs more to wake.
+    let spin_end = Instant::now() + LOCKSTEP_SPIN;
+    while Instant::now() < spin_end {
         if robots.iter().zip(before).all(|(r, b)| r.counters().0 > *b) {
             return;
         }
-        std::thread::sleep(Duration::from_micros(20));
+        std::hint::spin_loop();
+    }
+    for (r, b) in robots.iter().zip(before) {
+        let mut inbox = lock(&r.inbox);
+        while inbox.received <= *b {
+            let left = end.saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                return;
+            }
+            inbox = r
+                .arrival
+                .wait_timeout(inbox, left)
+                .unwrap_or_else(|p| p.into_inner())
+                .0;
+        }
     }
 }
 
@@ -428,7 +464,7 @@ pub fn run(
     config: &SimConfig,
     shutdown: &AtomicBool,
 ) -> f64 {
-    let start = Instant::now();
+    let mut start = Instant::now();
     let mut k: u64 = 0;
     let mut last_lockstep = None;
     loop {
@@ -437,34 +473,60 @@ pub fn run(
         if shutdown.load(Ordering::Relaxed) || config.t_end.is_some_and(|end| t > end + 1e-9) {
             return t;
         }
-        for r in robots.iter_mut() {
-            r.publish(t);
-        }
         let before: Vec<u64> = robots.iter().map(|r| r.counters().0).collect();
-        // The clock last, so that a node stepping on it sees this step's odom and readings.
-        if let Some(c) = clock {
-            c.put(
-                Clock {
-                    clock: Time::from_seconds(t),
-                }
-                .to_cdr(),
-            );
-        }
+        publish_step(robots, clock, t);
         if let Some(hz) = config.lockstep_hz {
+            if k == 0 {
+                hold_for_first_commands(robots, clock, shutdown);
+                start = Instant::now();
+            }
             let index = (t * hz + 1e-6).floor() as i64;
             if last_lockstep != Some(index) {
                 last_lockstep = Some(index);
                 await_commands(robots, &before, LOCKSTEP_WAIT);
             }
         }
-        for r in robots.iter_mut() {
-            r.advance(t, config.step);
-        }
         k += 1;
+        // The arc spans t(k+1) − t(k), as the core's sampled simulation steps its grid.
+        let dt = k as f64 * config.step - t;
+        for r in robots.iter_mut() {
+            r.advance(t, dt);
+        }
         let deadline = start + Duration::from_secs_f64(k as f64 * config.step / config.speedup);
         let now = Instant::now();
         if deadline > now {
             std::thread::sleep(deadline - now);
+        }
+    }
+}
+
+/// Odom, poses and readings due at `t`, then the clock, so that a node stepping on the clock
+/// sees this step's inputs.
+fn publish_step(robots: &mut [SimRobot], clock: Option<&RosPublisher>, t: f64) {
+    for r in robots.iter_mut() {
+        r.publish(t);
+    }
+    if let Some(c) = clock {
+        c.put(
+            Clock {
+                clock: Time::from_seconds(t),
+            }
+            .to_cdr(),
+        );
+    }
+}
+
+/// Lockstep at t = 0: republishes until every robot has a command (a node that starts later
+/// then sees the first step), or `LOCKSTEP_START` passes.
+fn hold_for_first_commands(robots: &mut [SimRobot], clock: Option<&RosPublisher>, shutdown: &AtomicBool) {
+    let end = Instant::now() + LOCKSTEP_START;
+    while Instant::now() < end && !shutdown.load(Ordering::Relaxed) {
+        if robots.iter().all(|r| r.counters().0 > 0) {
+            return;
+        }
+        await_commands(robots, &vec![0; robots.len()], LOCKSTEP_REPUBLISH);
+        if robots.iter().any(|r| r.counters().0 == 0) {
+            publish_step(robots, clock, 0.0);
         }
     }
 }
@@ -478,6 +540,9 @@ mod tests {
         let mut e = Every::new(20.0);
         let fired = (0..100).filter(|k| e.due(f64::from(*k) * 0.01)).count();
         assert_eq!(fired, 20);
+        // A step published again (a lockstep simulator holding t) publishes the same things.
+        let mut e = Every::new(20.0);
+        assert!(e.due(0.0) && e.due(0.0) && !e.due(0.01) && e.due(0.05) && e.due(0.05));
     }
 
     #[test]

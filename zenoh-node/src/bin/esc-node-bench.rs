@@ -7,11 +7,14 @@ use esc_zenoh_node::cdr::{Clock, Float64, Message, Time};
 use esc_zenoh_node::clock::{NodeClock, SimClock};
 use esc_zenoh_node::config::{MeasurementSource, NodeConfig, RobotConfig};
 use esc_zenoh_node::keys::Flavour;
-use esc_zenoh_node::node::{self, RobotNode};
+use esc_zenoh_node::node::{self, ClockDriven, RobotNode};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{mpsc, Arc};
 use std::time::{Duration, Instant};
 use zenoh::Wait;
+
+/// The wall-clock loop's SCHED_FIFO priority, as `esc-node`'s default `realtime_priority`.
+const PRIORITY: u8 = 10;
 
 fn peer(listen: Option<&str>, connect: Option<&str>) -> zenoh::Config {
     let mut c = zenoh::Config::default();
@@ -60,15 +63,20 @@ async fn main() {
     tokio::time::sleep(Duration::from_millis(500)).await;
 
     // 1. Latency: a reading and a clock sample arrive; the node steps and publishes.
-    let sim = SimClock::subscribe(&node_session, Flavour::Ros2dds, "/clock")
-        .await
-        .unwrap();
+    let sim_clock = NodeClock::sim();
     let one = robots(1, MeasurementSource::Float64);
     let nodes = vec![
-        RobotNode::declare(&node_session, Flavour::Ros2dds, &one[0], sim.clock.clone())
+        RobotNode::declare(&node_session, Flavour::Ros2dds, &one[0], sim_clock.clone())
             .await
             .unwrap(),
     ];
+    let driven = Arc::new(ClockDriven::new(nodes));
+    let on_sample = driven.clone();
+    let sim = SimClock::subscribe(&node_session, Flavour::Ros2dds, "/clock", &sim_clock, move |s| {
+        on_sample.on_sample(s)
+    })
+    .await
+    .unwrap();
     let (tx, rx) = mpsc::channel::<Instant>();
     let _cmd = bench
         .declare_subscriber("r0/cmd_vel")
@@ -80,9 +88,9 @@ async fn main() {
     let reading = bench.declare_publisher("r0/light").await.unwrap();
     let clock = bench.declare_publisher("clock").express(true).await.unwrap();
     let stop = Arc::new(AtomicBool::new(false));
-    let (clock_view, stop_view) = (sim.clock.clone(), stop.clone());
+    let stop_view = stop.clone();
     let looper = std::thread::spawn(move || {
-        let stats = node::run(&nodes, &clock_view, Some(&sim.samples), &stop_view);
+        let stats = driven.supervise(&sim_clock, &stop_view, Duration::from_secs(5));
         drop(sim);
         stats
     });
@@ -152,7 +160,7 @@ async fn main() {
     ];
     let stop = Arc::new(AtomicBool::new(false));
     let stop_view = stop.clone();
-    let looper = std::thread::spawn(move || node::run(&nodes, &wall, None, &stop_view));
+    let looper = std::thread::spawn(move || node::run(&nodes, &wall, &stop_view, PRIORITY));
     tokio::time::sleep(Duration::from_secs(10)).await;
     stop.store(true, Ordering::Relaxed);
     looper.join().unwrap();
@@ -187,7 +195,7 @@ async fn main() {
     let stop = Arc::new(AtomicBool::new(false));
     let stop_view = stop.clone();
     let cpu0 = cpu_seconds();
-    let looper = std::thread::spawn(move || node::run(&nodes, &wall, None, &stop_view));
+    let looper = std::thread::spawn(move || node::run(&nodes, &wall, &stop_view, PRIORITY));
     let start = Instant::now();
     let mut k = 0u32;
     while start.elapsed() < Duration::from_secs(10) {

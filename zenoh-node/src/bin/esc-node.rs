@@ -5,12 +5,13 @@
 use clap::Parser;
 use esc_zenoh_node::clock::{NodeClock, SimClock};
 use esc_zenoh_node::config::NodeConfig;
-use esc_zenoh_node::node::{self, RobotNode};
+use esc_zenoh_node::node::{self, ClockDriven, RobotNode};
 use esc_zenoh_node::session::{self, SessionFlags};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
+use std::time::Duration;
 
 #[derive(Parser, Debug)]
 #[command(version, about = "ESC source seeking for ROS 2 robots over zenoh")]
@@ -104,13 +105,11 @@ async fn serve(
     config: &NodeConfig,
 ) -> Result<(), String> {
     let session = session::open(zenoh_config).await.map_err(|e| e.to_string())?;
-    let (clock, sim) = if config.transport.use_sim_time {
-        let sim = SimClock::subscribe(&session, flavour, &config.transport.clock_topic)
-            .await
-            .map_err(|e| e.to_string())?;
-        (sim.clock.clone(), Some(sim))
+    let transport = &config.transport;
+    let clock = if transport.use_sim_time {
+        NodeClock::sim()
     } else {
-        (NodeClock::Wall(std::time::Instant::now()), None)
+        NodeClock::Wall(std::time::Instant::now())
     };
     let mut nodes = Vec::new();
     for r in robots {
@@ -123,19 +122,33 @@ async fn serve(
     eprintln!("esc-node: {} robot(s) running ({})", nodes.len(), session.zid());
     let shutdown = Arc::new(AtomicBool::new(false));
     let stop = shutdown.clone();
-    let worker = std::thread::spawn(move || {
-        let _ = node::run(&nodes, &clock, sim.as_ref().map(|s| &s.samples), &stop);
-        drop(sim);
-        nodes
-    });
+    let worker = if transport.use_sim_time {
+        let driven = Arc::new(ClockDriven::new(nodes));
+        let on_sample = driven.clone();
+        let subscriber = SimClock::subscribe(&session, flavour, &transport.clock_topic, &clock, move |s| {
+            on_sample.on_sample(s)
+        })
+        .await
+        .map_err(|e| e.to_string())?;
+        let stall = robots
+            .iter()
+            .map(|r| r.config.stale_timeout)
+            .fold(f64::INFINITY, f64::min);
+        std::thread::spawn(move || {
+            let _ = driven.supervise(&clock, &stop, Duration::from_secs_f64(stall));
+            drop(subscriber);
+        })
+    } else {
+        let priority = transport.realtime_priority;
+        std::thread::spawn(move || node::run(&nodes, &clock, &stop, priority))
+    };
     wait_for_signal().await;
     shutdown.store(true, Ordering::Relaxed);
-    let nodes = tokio::task::spawn_blocking(move || worker.join())
+    tokio::task::spawn_blocking(move || worker.join())
         .await
         .map_err(|e| e.to_string())?
         .map_err(|_| "the control loop panicked".to_string())?;
     eprintln!("esc-node: stopped, zero velocity sent");
-    drop(nodes);
     session.close().await.map_err(|e| e.to_string())
 }
 

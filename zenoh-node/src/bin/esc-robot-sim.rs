@@ -79,8 +79,10 @@ async fn main() -> ExitCode {
     };
     let sim_time = Arc::new(AtomicU64::new(0f64.to_bits()));
     let mut robots = Vec::new();
+    // In lockstep every sample is on the step's critical path: none waits in a batch.
+    let express = config.lockstep_hz.is_some();
     for (cfg, scenario) in config.robots.iter().zip(&scenarios) {
-        match SimRobot::declare(&session, flavour, cfg, scenario, sim_time.clone()).await {
+        match SimRobot::declare(&session, flavour, cfg, scenario, sim_time.clone(), express).await {
             Ok(r) => robots.push(r),
             Err(e) => {
                 eprintln!("esc-robot-sim: {e}");
