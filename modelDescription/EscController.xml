@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EscController" guid="{9be3ba5e-c79c-6da2-e738-e9aa50cf08af}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EscController" guid="{e5b86302-0299-d5ce-3fe7-af0f4fa91b15}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EscController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -11,6 +11,12 @@
       <Enumeration>
         <Item name="first" value="1" description="first order, condition C1 (Dürr et al. 2013)"/>
         <Item name="third" value="2" description="third order, condition C3 (exponentially convergent)"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Quantisation">
+      <Enumeration>
+        <Item name="truncate" value="1" description="send the command truncated toward zero, as the robot executes it"/>
+        <Item name="error-feedback" value="2" description="send the nearest multiple of the quantum, carrying the remainder to the next sample"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -83,32 +89,36 @@
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <!-- 16 -->
-    <ScalarVariable name="J" valueReference="15" causality="input" variability="continuous" description="Measured objective, sampled at each communication point">
-      <Real start="0.0"/>
+    <ScalarVariable name="control.quantisation" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="How sampled commands meet the robot's quanta">
+      <Enumeration declaredType="Quantisation" start="1"/>
     </ScalarVariable>
     <!-- 17 -->
-    <ScalarVariable name="v" valueReference="16" causality="output" variability="discrete" initial="calculated" description="Speed command for J at this communication point">
-      <Real unit="m/s"/>
+    <ScalarVariable name="J" valueReference="16" causality="input" variability="continuous" description="Measured objective, sampled at each communication point">
+      <Real start="0.0"/>
     </ScalarVariable>
     <!-- 18 -->
-    <ScalarVariable name="omega" valueReference="17" causality="output" variability="discrete" initial="calculated" description="Turn-rate command">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="v" valueReference="17" causality="output" variability="discrete" initial="calculated" description="Speed command for J at this communication point">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 19 -->
-    <ScalarVariable name="h" valueReference="18" causality="output" variability="discrete" initial="calculated" description="State of the high-pass filter at this communication point">
+    <ScalarVariable name="omega" valueReference="18" causality="output" variability="discrete" initial="calculated" description="Turn-rate command">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- 20 -->
+    <ScalarVariable name="h" valueReference="19" causality="output" variability="discrete" initial="calculated" description="State of the high-pass filter at this communication point">
       <Real/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="17" dependencies="16"/>
-      <Unknown index="18" dependencies="16"/>
-      <Unknown index="19" dependencies=""/>
+      <Unknown index="18" dependencies="17"/>
+      <Unknown index="19" dependencies="17"/>
+      <Unknown index="20" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="17"/>
       <Unknown index="18"/>
       <Unknown index="19"/>
+      <Unknown index="20"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

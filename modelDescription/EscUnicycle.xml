@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{240ce90b-2ea4-0401-d28f-5fe005d2e1ac}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{a51a468a-bf49-9d7c-049b-113bf5de594b}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EscUnicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -34,6 +34,12 @@
       <Enumeration>
         <Item name="continuous" value="1" description="the law evaluated inside the integrator"/>
         <Item name="sampled" value="2" description="the law evaluated at control.rate_hz, commands held"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Quantisation">
+      <Enumeration>
+        <Item name="truncate" value="1" description="send the command truncated toward zero, as the robot executes it"/>
+        <Item name="error-feedback" value="2" description="send the nearest multiple of the quantum, carrying the remainder to the next sample"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -190,65 +196,68 @@
       <Real unit="Hz" start="50.0"/>
     </ScalarVariable>
     <!-- 37 -->
-    <ScalarVariable name="sim.step" valueReference="36" causality="parameter" variability="fixed" initial="exact" description="Internal step (0: epsilon/100 continuous, a tenth of the control period sampled)">
-      <Real unit="s" start="0.0"/>
+    <ScalarVariable name="control.quantisation" valueReference="36" causality="parameter" variability="fixed" initial="exact" description="How sampled commands meet the robot's quanta">
+      <Enumeration declaredType="Quantisation" start="1"/>
     </ScalarVariable>
     <!-- 38 -->
-    <ScalarVariable name="sim.divergence_distance" valueReference="37" causality="parameter" variability="fixed" initial="exact" description="A run farther than this from the target stops as diverged">
-      <Real unit="m" start="100.0"/>
+    <ScalarVariable name="sim.step" valueReference="37" causality="parameter" variability="fixed" initial="exact" description="Internal step (0: epsilon/100 continuous, a tenth of the control period sampled)">
+      <Real unit="s" start="0.0"/>
     </ScalarVariable>
     <!-- 39 -->
-    <ScalarVariable name="sim.divergence_factor" valueReference="38" causality="parameter" variability="fixed" initial="exact" description="... or farther than this many times the initial distance (never less than 0.5 m)">
-      <Real start="2.0"/>
+    <ScalarVariable name="sim.divergence_distance" valueReference="38" causality="parameter" variability="fixed" initial="exact" description="A run farther than this from the target stops as diverged">
+      <Real unit="m" start="100.0"/>
     </ScalarVariable>
     <!-- 40 -->
-    <ScalarVariable name="use_external_objective" valueReference="39" causality="parameter" variability="fixed" initial="exact" description="Take the measurement from the input J_external instead of the objective parameters">
-      <Boolean start="false"/>
+    <ScalarVariable name="sim.divergence_factor" valueReference="39" causality="parameter" variability="fixed" initial="exact" description="... or farther than this many times the initial distance (never less than 0.5 m)">
+      <Real start="2.0"/>
     </ScalarVariable>
     <!-- 41 -->
-    <ScalarVariable name="J_external" valueReference="40" causality="input" variability="continuous" description="Measured objective supplied by the importer (used when use_external_objective)">
-      <Real start="0.0"/>
+    <ScalarVariable name="use_external_objective" valueReference="40" causality="parameter" variability="fixed" initial="exact" description="Take the measurement from the input J_external instead of the objective parameters">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- 42 -->
-    <ScalarVariable name="x" valueReference="41" causality="output" variability="continuous" initial="calculated" description="Robot x">
-      <Real unit="m"/>
+    <ScalarVariable name="J_external" valueReference="41" causality="input" variability="continuous" description="Measured objective supplied by the importer (used when use_external_objective)">
+      <Real start="0.0"/>
     </ScalarVariable>
     <!-- 43 -->
-    <ScalarVariable name="y" valueReference="42" causality="output" variability="continuous" initial="calculated" description="Robot y">
+    <ScalarVariable name="x" valueReference="42" causality="output" variability="continuous" initial="calculated" description="Robot x">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- 44 -->
-    <ScalarVariable name="theta" valueReference="43" causality="output" variability="continuous" initial="calculated" description="Robot heading">
-      <Real unit="rad"/>
+    <ScalarVariable name="y" valueReference="43" causality="output" variability="continuous" initial="calculated" description="Robot y">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- 45 -->
-    <ScalarVariable name="v" valueReference="44" causality="output" variability="continuous" initial="calculated" description="Speed applied to the robot">
-      <Real unit="m/s"/>
+    <ScalarVariable name="theta" valueReference="44" causality="output" variability="continuous" initial="calculated" description="Robot heading">
+      <Real unit="rad"/>
     </ScalarVariable>
     <!-- 46 -->
-    <ScalarVariable name="omega" valueReference="45" causality="output" variability="continuous" initial="calculated" description="Turn rate applied to the robot">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="v" valueReference="45" causality="output" variability="continuous" initial="calculated" description="Speed applied to the robot">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- 47 -->
-    <ScalarVariable name="J" valueReference="46" causality="output" variability="continuous" initial="calculated" description="Objective at (x, y) (J_external with an external objective)">
-      <Real/>
+    <ScalarVariable name="omega" valueReference="46" causality="output" variability="continuous" initial="calculated" description="Turn rate applied to the robot">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- 48 -->
-    <ScalarVariable name="J_measured" valueReference="47" causality="output" variability="continuous" initial="calculated" description="What the controller sees: delayed, noisy, quantised J">
+    <ScalarVariable name="J" valueReference="47" causality="output" variability="continuous" initial="calculated" description="Objective at (x, y) (J_external with an external objective)">
       <Real/>
     </ScalarVariable>
     <!-- 49 -->
-    <ScalarVariable name="h" valueReference="48" causality="output" variability="continuous" initial="calculated" description="State of the high-pass filter">
+    <ScalarVariable name="J_measured" valueReference="48" causality="output" variability="continuous" initial="calculated" description="What the controller sees: delayed, noisy, quantised J">
       <Real/>
     </ScalarVariable>
     <!-- 50 -->
-    <ScalarVariable name="distance" valueReference="49" causality="output" variability="continuous" initial="calculated" description="Distance to the target (objective.xd, objective.yd)">
+    <ScalarVariable name="h" valueReference="49" causality="output" variability="continuous" initial="calculated" description="State of the high-pass filter">
+      <Real/>
+    </ScalarVariable>
+    <!-- 51 -->
+    <ScalarVariable name="distance" valueReference="50" causality="output" variability="continuous" initial="calculated" description="Distance to the target (objective.xd, objective.yd)">
       <Real unit="m"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="42" dependencies=""/>
       <Unknown index="43" dependencies=""/>
       <Unknown index="44" dependencies=""/>
       <Unknown index="45" dependencies=""/>
@@ -257,9 +266,9 @@
       <Unknown index="48" dependencies=""/>
       <Unknown index="49" dependencies=""/>
       <Unknown index="50" dependencies=""/>
+      <Unknown index="51" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="42"/>
       <Unknown index="43"/>
       <Unknown index="44"/>
       <Unknown index="45"/>
@@ -268,6 +277,7 @@
       <Unknown index="48"/>
       <Unknown index="49"/>
       <Unknown index="50"/>
+      <Unknown index="51"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

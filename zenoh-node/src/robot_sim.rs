@@ -299,9 +299,9 @@ impl SimRobot {
             RosPublisher::declare::<Odometry>(session, flavour, &topic_name(ns, &cfg.odom_topic), express)
                 .await?;
         let pose_out = match &cfg.pose_topic {
-            Some(p) => {
-                Some(RosPublisher::declare::<PoseStamped>(session, flavour, &topic_name(ns, p), express).await?)
-            }
+            Some(p) => Some(
+                RosPublisher::declare::<PoseStamped>(session, flavour, &topic_name(ns, p), express).await?,
+            ),
             None => None,
         };
         let sensor_name = topic_name(ns, &cfg.sensor_topic);

@@ -24,6 +24,7 @@ const SCENARIO_KEYS: &[&str] = &[
     "robot.omega_max",
     "robot.v_quantum",
     "robot.omega_quantum",
+    "control.quantisation",
 ];
 
 fn table2() -> Scenario {

@@ -47,6 +47,7 @@ const SCENARIO_KEYS: &[&str] = &[
     "robot.omega_quantum",
     "control.mode",
     "control.rate_hz",
+    "control.quantisation",
     "sim.step",
     "sim.divergence_distance",
     "sim.divergence_factor",

@@ -41,6 +41,20 @@ pub static CONTROL_MODE: EnumType = EnumType {
     ],
 };
 
+pub static QUANTISATION: EnumType = EnumType {
+    name: "Quantisation",
+    items: &[
+        (
+            "truncate",
+            "send the command truncated toward zero, as the robot executes it",
+        ),
+        (
+            "error-feedback",
+            "send the nearest multiple of the quantum, carrying the remainder to the next sample",
+        ),
+    ],
+};
+
 const REAL: Kind = Kind::Real { unit: None };
 
 const fn real(unit: &'static str) -> Kind {
@@ -105,6 +119,10 @@ fn describe(key: &str) -> (Kind, &'static str) {
         ),
         "control.mode" => (Kind::Enumeration(&CONTROL_MODE), "How the law reaches the robot"),
         "control.rate_hz" => (real("Hz"), "Control rate of the sampled mode"),
+        "control.quantisation" => (
+            Kind::Enumeration(&QUANTISATION),
+            "How sampled commands meet the robot's quanta",
+        ),
         "sim.step" => (
             real("s"),
             "Internal step (0: epsilon/100 continuous, a tenth of the control period sampled)",
