@@ -124,7 +124,8 @@ def test_both_robots_reach_their_targets(tmp_path, processes):
         subs = [peer.declare_subscriber(k, odom) for k in ("tb3_0/odom", "tb3_1/odom")]
         node = processes([binary("esc-node"), "--config", str(tmp_path / "node.toml"), *net_flags(connect=[endpoint])])
         started = time.monotonic()
-        deadline = started + T_END / 20 * 3 + 30
+        # Liveness only: lockstep slows the run on a loaded machine rather than change it.
+        deadline = started + T_END / 20 * 10 + 60
         while sim.proc.poll() is None:
             assert time.monotonic() < deadline, "the simulation did not finish in time"
             assert node.proc.poll() is None, node.stop()

@@ -29,11 +29,14 @@ def test_jazzy_rmw_zenoh_example():
     assert "0/light/std_msgs::msg::dds_::Float32_/" in out
 
 
-def test_simulation_examples():
+def test_simulation_examples(tmp_path):
     out = check("node-two-robots-sim.toml")
     assert "tb3_0/cmd_vel" in out and "tb3_1/light" in out
+    # Alone, the lockstep simulator holds t = 0 for a node: let it give up at once.
+    sim = tmp_path / "sim.toml"
+    sim.write_text("lockstep_start_timeout = 0.1\n" + (EXAMPLES / "sim-two-robots.toml").read_text())
     r = subprocess.run(
-        [binary("esc-robot-sim"), "--config", str(EXAMPLES / "sim-two-robots.toml"), "--t-end", "0.05",
+        [binary("esc-robot-sim"), "--config", str(sim), "--t-end", "0.05",
          "--mode", "peer", "--no-multicast-scouting", "--listen", "tcp/127.0.0.1:0"],
         capture_output=True, text=True, timeout=30,
     )

@@ -180,8 +180,16 @@ def test_robot_sim_restart_resumes_control(tmp_path, processes):
     (tmp_path / "sim.toml").write_text(SIM)
     (tmp_path / "node.toml").write_text(NODE.replace("[[robots]]", "use_sim_time = true\n\n[[robots]]"))
     watcher = zenoh.open(zenoh_peer_config(connect=[endpoint]))
-    states = []
-    sub = watcher.declare_subscriber("tb3_0/esc/telemetry", lambda s: states.append(cbor2.loads(bytes(s.payload.to_bytes()))))
+    states, commands = [], []
+
+    def command(sample):
+        m = TS.deserialize_cdr(bytes(sample.payload.to_bytes()), "geometry_msgs/msg/Twist")
+        commands.append((time.monotonic(), m.linear.x, m.angular.z))
+
+    subs = [
+        watcher.declare_subscriber("tb3_0/esc/telemetry", lambda s: states.append(cbor2.loads(bytes(s.payload.to_bytes())))),
+        watcher.declare_subscriber("tb3_0/cmd_vel", command),
+    ]
     node = processes([binary("esc-node"), "--config", str(tmp_path / "node.toml"), *net_flags(listen=[endpoint])])
     try:
         for attempt in range(2):
@@ -189,9 +197,15 @@ def test_robot_sim_restart_resumes_control(tmp_path, processes):
             mark = len(states)
             wait_for(lambda: any(s["state"] == "running" and s["v"] != 0.0 for s in states[mark:]), 20, f"control (run {attempt})")
             sim.proc.kill()
+            killed = time.monotonic()
             sim.stop()
-            time.sleep(0.3)
+            # The clock has stopped with the simulator: zero velocity within the timeout.
+            wait_for(lambda: any(c[0] > killed and c[1:] == (0.0, 0.0) for c in commands), 5, "zero after the clock stopped")
+            first_zero = next(c[0] for c in commands if c[0] > killed and c[1:] == (0.0, 0.0))
+            assert first_zero - killed < TIMEOUT + 0.2, first_zero - killed
+            assert commands[-1][1:] == (0.0, 0.0)
         assert node.proc.poll() is None
     finally:
-        sub.undeclare()
+        for sub in subs:
+            sub.undeclare()
         watcher.close()

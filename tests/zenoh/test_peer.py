@@ -112,11 +112,13 @@ def test_commands_follow_the_law(tmp_path, processes, flavour, cmd_type):
         cfg = tmp_path / "node.toml"
         cfg.write_text(NODE_CONFIG.format(flavour=flavour, cmd_type=cmd_type))
         node = processes([binary("esc-node"), "--config", str(cfg), *net_flags(connect=[endpoint])])
-        # The node is up when it answers the first clock sample with a (stale: zero) command.
+        # The node is up when it answers the first clock sample after its first input.
         deadline = time.monotonic() + 20
         while commands.empty():
             assert node.proc.poll() is None, node.stop()
             assert time.monotonic() < deadline, "no cmd_vel from esc-node"
+            put(odom, odometry(1.6, -1.4), "nav_msgs/msg/Odometry")
+            put(light, T["std_msgs/msg/Float64"](data=0.05), "std_msgs/msg/Float64")
             tick(0.0)
             time.sleep(0.1)
         time.sleep(0.2)
@@ -150,6 +152,14 @@ def test_commands_follow_the_law(tmp_path, processes, flavour, cmd_type):
             assert commands.empty()
         if seqs:
             assert seqs == list(range(seqs[0], seqs[0] + len(seqs))) and seqs[0] >= 1
+        if flavour == "rmw_zenoh":
+            # rmw_zenoh drops a sample without its attachment: the node keeps the last reading.
+            light.put(bytes(TS.serialize_cdr(T["std_msgs/msg/Float64"](data=0.9), "std_msgs/msg/Float64")))
+            time.sleep(0.05)
+            tick(0.41)
+            payload, _ = commands.get(timeout=5)
+            tw = TS.deserialize_cdr(payload, cmd_typename).twist
+            assert tw.linear.x == pytest.approx(law(0.41, 0.05 + 0.01 * 40), rel=1e-12, abs=1e-12)
         sub.undeclare()
     finally:
         peer.close()

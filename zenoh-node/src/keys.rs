@@ -146,6 +146,15 @@ impl Attachment {
     }
 }
 
+/// Whether a sample with this attachment is one `flavour` delivers: rmw_zenoh drops a sample
+/// without a well-formed attachment; zenoh-bridge-ros2dds sends none and ignores any.
+pub fn admits(flavour: Flavour, attachment: Option<&[u8]>) -> bool {
+    match flavour {
+        Flavour::Ros2dds => true,
+        Flavour::RmwZenoh { .. } => attachment.is_some_and(|a| Attachment::from_bytes(a).is_ok()),
+    }
+}
+
 /// Numbers a publisher's samples for rmw_zenoh.
 #[derive(Debug, Clone)]
 pub struct AttachmentSequence {
@@ -234,5 +243,14 @@ mod tests {
         assert_eq!(Attachment::from_bytes(&b), Ok(a));
         assert_eq!(seq.next_attachment().sequence_number, 2);
         assert_eq!(Attachment::from_bytes(&b[..32]), Err(AttachmentError::Length(32)));
+        let rmw = Flavour::RmwZenoh {
+            domain_id: 0,
+            distro: Distro::Jazzy,
+        };
+        assert!(admits(rmw, Some(&b)) && !admits(rmw, None) && !admits(rmw, Some(&b[..32])));
+        let mut bad = b;
+        bad[16] = 8;
+        assert!(!admits(rmw, Some(&bad)));
+        assert!(admits(Flavour::Ros2dds, None) && admits(Flavour::Ros2dds, Some(&b)));
     }
 }

@@ -6,7 +6,7 @@ use crate::cdr::{Float32, Float64, Header, Message, Odometry, PoseStamped, Time,
 use crate::clock::{ClockSample, NodeClock};
 use crate::config::{CmdVelType, MeasurementSource, PoseSource, ValidRobot};
 use crate::control::{RobotControl, Step};
-use crate::keys::{esc_key, topic_key, topic_name, Flavour};
+use crate::keys::{admits, esc_key, topic_key, topic_name, Flavour};
 use crate::params;
 use crate::publisher::RosPublisher;
 use crate::session::{declare_error, SessionError};
@@ -57,9 +57,11 @@ fn pose_of_stamped(p: &PoseStamped) -> Pose {
 }
 
 /// Subscribes `key`, decoding `M` and handing it to `take` with the arrival time; samples that
-/// do not decode are counted as rejected.
+/// do not decode, or that `flavour` would drop (rmw_zenoh without its attachment), are counted
+/// as rejected.
 async fn subscribe<M, F>(
     session: &zenoh::Session,
+    flavour: Flavour,
     key: String,
     control: Arc<Mutex<RobotControl>>,
     clock: NodeClock,
@@ -73,11 +75,14 @@ where
         .declare_subscriber(key.clone())
         .callback(move |sample| {
             let now = clock.now();
-            let decoded = M::from_cdr(&sample.payload().to_bytes());
+            let attachment = sample.attachment().map(|a| a.to_bytes());
+            let decoded = admits(flavour, attachment.as_deref())
+                .then(|| M::from_cdr(&sample.payload().to_bytes()).ok())
+                .flatten();
             let mut c = lock(&control);
             match decoded {
-                Ok(m) => take(&mut c, m, now),
-                Err(_) => c.rejected(),
+                Some(m) => take(&mut c, m, now),
+                None => c.rejected(),
             }
         })
         .await
@@ -129,16 +134,26 @@ impl RobotNode {
         subscribers.push(match cfg.pose_source {
             PoseSource::Odom => {
                 let key = topic_key::<Odometry>(flavour, &pose_name);
-                subscribe::<Odometry, _>(session, key, control.clone(), clock.clone(), |c, m, now| {
-                    c.pose_arrived(pose_of_odometry(&m), now)
-                })
+                subscribe::<Odometry, _>(
+                    session,
+                    flavour,
+                    key,
+                    control.clone(),
+                    clock.clone(),
+                    |c, m, now| c.pose_arrived(pose_of_odometry(&m), now),
+                )
                 .await?
             }
             PoseSource::Pose => {
                 let key = topic_key::<PoseStamped>(flavour, &pose_name);
-                subscribe::<PoseStamped, _>(session, key, control.clone(), clock.clone(), |c, m, now| {
-                    c.pose_arrived(pose_of_stamped(&m), now)
-                })
+                subscribe::<PoseStamped, _>(
+                    session,
+                    flavour,
+                    key,
+                    control.clone(),
+                    clock.clone(),
+                    |c, m, now| c.pose_arrived(pose_of_stamped(&m), now),
+                )
                 .await?
             }
         });
@@ -148,18 +163,28 @@ impl RobotNode {
             MeasurementSource::Float32 => {
                 let key = topic_key::<Float32>(flavour, &m_name);
                 subscribers.push(
-                    subscribe::<Float32, _>(session, key, control.clone(), clock.clone(), |c, m, now| {
-                        c.measurement_arrived(f64::from(m.data), now)
-                    })
+                    subscribe::<Float32, _>(
+                        session,
+                        flavour,
+                        key,
+                        control.clone(),
+                        clock.clone(),
+                        |c, m, now| c.measurement_arrived(f64::from(m.data), now),
+                    )
                     .await?,
                 );
             }
             MeasurementSource::Float64 => {
                 let key = topic_key::<Float64>(flavour, &m_name);
                 subscribers.push(
-                    subscribe::<Float64, _>(session, key, control.clone(), clock.clone(), |c, m, now| {
-                        c.measurement_arrived(m.data, now)
-                    })
+                    subscribe::<Float64, _>(
+                        session,
+                        flavour,
+                        key,
+                        control.clone(),
+                        clock.clone(),
+                        |c, m, now| c.measurement_arrived(m.data, now),
+                    )
                     .await?,
                 );
             }

@@ -12,7 +12,7 @@ use crate::config::{
     build_scenario, check_name, invalid, read_document, resolve, CmdVelType, ConfigError, RobotModel,
     ScenarioOverrides, TransportConfig,
 };
-use crate::keys::{topic_key, topic_name, Flavour};
+use crate::keys::{admits, topic_key, topic_name, Flavour};
 use crate::node::lock;
 use crate::publisher::RosPublisher;
 use crate::session::{declare_error, SessionError};
@@ -99,8 +99,11 @@ pub struct SimConfig {
     /// stepping on (at most 1 s of wall time): a command then acts from the step it answers,
     /// whatever the machine's load, like a sampled-data loop without transport delay. Time
     /// also holds at 0, republished every 50 ms, until every robot's first command (at most
-    /// 60 s), so that a run from a node started later is the core's sampled simulation.
+    /// `lockstep_start_timeout`), so that a run from a node started later is the core's
+    /// sampled simulation.
     pub lockstep_hz: Option<f64>,
+    /// Wall seconds a lockstep simulator holds t = 0 for the first commands.
+    pub lockstep_start_timeout: f64,
     pub robots: Vec<SimRobotConfig>,
 }
 
@@ -113,6 +116,7 @@ impl Default for SimConfig {
             publish_clock: true,
             t_end: None,
             lockstep_hz: None,
+            lockstep_start_timeout: 60.0,
             robots: vec![SimRobotConfig::default()],
         }
     }
@@ -144,6 +148,7 @@ impl SimConfig {
         if let Some(hz) = self.lockstep_hz {
             positive("lockstep_hz".into(), hz)?;
         }
+        positive("lockstep_start_timeout".into(), self.lockstep_start_timeout)?;
         if self.robots.is_empty() {
             return Err(invalid("robots", "[]", "list at least one robot"));
         }
@@ -277,19 +282,25 @@ impl SimRobot {
             .declare_subscriber(cmd_key.clone())
             .callback(move |sample| {
                 let bytes = sample.payload().to_bytes();
-                let decoded = if stamped {
-                    TwistStamped::from_cdr(&bytes).map(|m| m.twist)
-                } else {
-                    Twist::from_cdr(&bytes)
-                };
+                let attachment = sample.attachment().map(|a| a.to_bytes());
+                // rmw_zenoh drops a sample without its attachment, as the robot's rmw would.
+                let decoded = admits(flavour, attachment.as_deref())
+                    .then(|| {
+                        if stamped {
+                            TwistStamped::from_cdr(&bytes).map(|m| m.twist).ok()
+                        } else {
+                            Twist::from_cdr(&bytes).ok()
+                        }
+                    })
+                    .flatten();
                 let now = f64::from_bits(sim_time.load(Ordering::Acquire));
                 let mut inbox = lock(&sink);
                 match decoded {
-                    Ok(twist) => {
+                    Some(twist) => {
                         inbox.received += 1;
                         inbox.pending.push((now, command_of(&twist)));
                     }
-                    Err(_) => inbox.rejected += 1,
+                    None => inbox.rejected += 1,
                 }
                 notify.notify_all();
             })
@@ -422,26 +433,32 @@ impl SimRobot {
 
 /// How long a lockstep simulator waits for a command before it steps on without one.
 const LOCKSTEP_WAIT: Duration = Duration::from_secs(1);
-/// How long it holds time at 0 for the first commands, and how often it republishes then.
-const LOCKSTEP_START: Duration = Duration::from_secs(60);
+/// How often it republishes while it holds time at 0 for the first commands.
 const LOCKSTEP_REPUBLISH: Duration = Duration::from_millis(50);
 const LOCKSTEP_SPIN: Duration = Duration::from_micros(500);
 
-/// Waits until every robot has received a command since `before` (or `limit` passes).
+/// Waits until every robot that has ever had a command has received one since `before` (or
+/// `limit` passes): a robot no node drives does not hold the others.
 fn await_commands(robots: &[SimRobot], before: &[u64], limit: Duration) {
+    let driven: Vec<(&SimRobot, u64)> = robots
+        .iter()
+        .zip(before)
+        .filter(|(r, _)| r.counters().0 > 0)
+        .map(|(r, b)| (r, *b))
+        .collect();
     let end = Instant::now() + limit;
     // Spin first: the answer usually comes within a few hundred µs, and a thread put to sleep
     // (a halted vCPU on a VM) takes tens of µs more to wake.
     let spin_end = Instant::now() + LOCKSTEP_SPIN;
     while Instant::now() < spin_end {
-        if robots.iter().zip(before).all(|(r, b)| r.counters().0 > *b) {
+        if driven.iter().all(|(r, b)| r.counters().0 > *b) {
             return;
         }
         std::hint::spin_loop();
     }
-    for (r, b) in robots.iter().zip(before) {
+    for (r, b) in driven {
         let mut inbox = lock(&r.inbox);
-        while inbox.received <= *b {
+        while inbox.received <= b {
             let left = end.saturating_duration_since(Instant::now());
             if left.is_zero() {
                 return;
@@ -477,7 +494,8 @@ pub fn run(
         publish_step(robots, clock, t);
         if let Some(hz) = config.lockstep_hz {
             if k == 0 {
-                hold_for_first_commands(robots, clock, shutdown);
+                let limit = Duration::from_secs_f64(config.lockstep_start_timeout.min(1e6));
+                hold_for_first_commands(robots, clock, shutdown, limit);
                 start = Instant::now();
             }
             let index = (t * hz + 1e-6).floor() as i64;
@@ -517,14 +535,19 @@ fn publish_step(robots: &mut [SimRobot], clock: Option<&RosPublisher>, t: f64) {
 }
 
 /// Lockstep at t = 0: republishes until every robot has a command (a node that starts later
-/// then sees the first step), or `LOCKSTEP_START` passes.
-fn hold_for_first_commands(robots: &mut [SimRobot], clock: Option<&RosPublisher>, shutdown: &AtomicBool) {
-    let end = Instant::now() + LOCKSTEP_START;
+/// then sees the first step), or `limit` passes.
+fn hold_for_first_commands(
+    robots: &mut [SimRobot],
+    clock: Option<&RosPublisher>,
+    shutdown: &AtomicBool,
+    limit: Duration,
+) {
+    let end = Instant::now() + limit;
     while Instant::now() < end && !shutdown.load(Ordering::Relaxed) {
         if robots.iter().all(|r| r.counters().0 > 0) {
             return;
         }
-        await_commands(robots, &vec![0; robots.len()], LOCKSTEP_REPUBLISH);
+        std::thread::sleep(LOCKSTEP_REPUBLISH.min(end.saturating_duration_since(Instant::now())));
         if robots.iter().any(|r| r.counters().0 == 0) {
             publish_step(robots, clock, 0.0);
         }
