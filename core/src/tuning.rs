@@ -20,7 +20,7 @@ use crate::lbs::{floquet_rate, quartic_gains, theorem1, Theorem1Case};
 use crate::objective::{EvenPower, Field, LightProfile};
 use crate::scenario::{ControlMode, ObjectiveKind, Scenario};
 use crate::simulate::CONVERGENCE_TOLERANCE;
-use crate::unicycle::Limits;
+use crate::unicycle::{Limits, Quantisation};
 use serde::Serialize;
 use serde_json::{json, Value};
 use std::f64::consts::PI;
@@ -438,12 +438,25 @@ fn quantum_condition(s: &Scenario, dither: f64) -> Condition {
             ),
             values,
         )
+    } else if s.control.quantisation == Quantisation::Truncate {
+        condition(
+            "command_quantum",
+            Status::Warn,
+            format!(
+                "the speed quantum {q} m/s is {:.1}% of the dither amplitude {dither:.4} m/s, but truncation \
+                 drops the J-term once it is below {q} m/s near the target; with sampled control set control.quantisation = \
+                 \"error-feedback\" to pass it on average",
+                100.0 * ratio
+            ),
+            values,
+        )
     } else {
         condition(
             "command_quantum",
             Status::Pass,
             format!(
-                "the speed quantum {q} m/s is {:.1}% of the dither amplitude {dither:.4} m/s",
+                "the speed quantum {q} m/s is {:.1}% of the dither amplitude {dither:.4} m/s; error feedback \
+                 passes the J-term below it on average",
                 100.0 * ratio
             ),
             values,
@@ -823,6 +836,31 @@ mod tests {
                 .unwrap(),
         );
         assert_eq!(at_50.condition("sampling").unwrap().status, Status::Warn);
+    }
+
+    #[test]
+    fn truncation_warns_and_error_feedback_passes() {
+        let quantised = |how: &str| {
+            let s = preset("table2")
+                .unwrap()
+                .with_assignments(&[
+                    "robot.v_quantum=0.01",
+                    "robot.omega_quantum=0.01",
+                    &format!("control.quantisation={how}"),
+                ])
+                .unwrap();
+            check(&s).condition("command_quantum").unwrap().clone()
+        };
+        let truncated = quantised("truncate");
+        assert_eq!(truncated.status, Status::Warn);
+        assert!(
+            truncated.message.contains("error-feedback"),
+            "{}",
+            truncated.message
+        );
+        // 0.01 against the 0.2199 m/s dither: 4.5 %.
+        assert!((truncated.values["ratio"].as_f64().unwrap() - 0.01 / 0.2199).abs() < 1e-3);
+        assert_eq!(quantised("error-feedback").status, Status::Pass);
     }
 
     #[test]

@@ -78,6 +78,34 @@ enabled = false
 """
 
 
+def check_graph(peer, cmd_typename):
+    """The node's rmw_zenoh graph tokens: a node /tb3_0/esc_node with its cmd_vel publisher and
+    its odom and light subscriptions, on the node's session id, with rosbags' type hashes."""
+    tokens = [str(r.ok.key_expr) for r in peer.liveliness().get("@ros2_lv/0/**") if r.ok is not None]
+    (zid,) = [str(z) for z in peer.info.peers_zid()]
+    parts = [t.split("/") for t in tokens]
+    assert all(p[:3] == ["@ros2_lv", "0", zid] for p in parts), tokens
+    nodes = [p for p in parts if p[5] == "NN"]
+    assert len(nodes) == 1 and nodes[0][6:] == ["%", "%tb3_0", "esc_node"] and nodes[0][3] == nodes[0][4], tokens
+    nid = nodes[0][3]
+    qos = "::,10:,:,:,,"
+
+    def entity(kind, topic, typename):
+        dds = typename.replace("/msg/", "::msg::dds_::") + "_"
+        return [kind, "%", "%tb3_0", "esc_node", topic, dds, TS.hash_rihs01(typename), qos]
+
+    entities = sorted(p[5:] for p in parts if p[5] != "NN")
+    assert entities == sorted(
+        [
+            entity("MP", "%tb3_0%cmd_vel", cmd_typename),
+            entity("MS", "%tb3_0%odom", "nav_msgs/msg/Odometry"),
+            entity("MS", "%tb3_0%light", "std_msgs/msg/Float64"),
+        ]
+    ), tokens
+    ids = [p[4] for p in parts if p[5] != "NN"]
+    assert all(p[3] == nid for p in parts) and len(set(ids + [nid])) == 4, tokens
+
+
 @pytest.mark.parametrize("flavour,cmd_type", [("ros2dds", "Twist"), ("rmw_zenoh", "TwistStamped")])
 def test_commands_follow_the_law(tmp_path, processes, flavour, cmd_type):
     port = free_port()
@@ -153,6 +181,7 @@ def test_commands_follow_the_law(tmp_path, processes, flavour, cmd_type):
         if seqs:
             assert seqs == list(range(seqs[0], seqs[0] + len(seqs))) and seqs[0] >= 1
         if flavour == "rmw_zenoh":
+            check_graph(peer, cmd_typename)
             # rmw_zenoh drops a sample without its attachment: the node keeps the last reading.
             light.put(bytes(TS.serialize_cdr(T["std_msgs/msg/Float64"](data=0.9), "std_msgs/msg/Float64")))
             time.sleep(0.05)

@@ -5,6 +5,7 @@
 //! * [`keys`]: key expressions of zenoh-bridge-ros2dds and rmw_zenoh, type hashes, the
 //!   rmw_zenoh attachment.
 //! * [`config`]: the node's and the virtual robot's configuration files.
+//! * [`graph`]: rmw_zenoh's ROS graph tokens (the node in `ros2 node list`).
 //! * [`session`]: the zenoh session from a zenoh configuration file and flags.
 //! * [`clock`]: wall time or the clock topic.
 //! * [`watchdog`], [`control`]: one robot's step, failing safe to zero velocity.
@@ -16,6 +17,7 @@ pub mod cdr;
 pub mod clock;
 pub mod config;
 pub mod control;
+pub mod graph;
 pub mod keys;
 pub mod node;
 pub mod params;

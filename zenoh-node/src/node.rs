@@ -6,6 +6,7 @@ use crate::cdr::{Float32, Float64, Header, Message, Odometry, PoseStamped, Time,
 use crate::clock::{ClockSample, NodeClock};
 use crate::config::{CmdVelType, MeasurementSource, PoseSource, ValidRobot};
 use crate::control::{RobotControl, Step};
+use crate::graph::{GraphNode, Role};
 use crate::keys::{admits, esc_key, topic_key, topic_name, Flavour};
 use crate::params;
 use crate::publisher::RosPublisher;
@@ -38,6 +39,7 @@ pub struct RobotNode {
     _subscribers: Vec<Subscriber<()>>,
     _params: Queryable<()>,
     _alive: LivelinessToken,
+    _graph: Vec<LivelinessToken>,
 }
 
 fn pose_of_odometry(o: &Odometry) -> Pose {
@@ -101,6 +103,49 @@ pub fn parse_enable(payload: &[u8]) -> Option<bool> {
         "false" | "0" | "off" => Some(false),
         _ => None,
     }
+}
+
+/// rmw_zenoh: the graph tokens of the robot's controller node and its topics (none for ros2dds).
+async fn declare_graph(
+    session: &zenoh::Session,
+    flavour: Flavour,
+    ns: &str,
+    cfg: &crate::config::RobotConfig,
+) -> Result<Vec<LivelinessToken>, SessionError> {
+    let Flavour::RmwZenoh { domain_id, distro } = flavour else {
+        return Ok(Vec::new());
+    };
+    let node = GraphNode::new(domain_id, distro, &session.zid().to_string(), ns);
+    let cmd = topic_name(ns, &cfg.cmd_vel_topic);
+    let pose = topic_name(ns, cfg.pose_topic());
+    let reading = topic_name(ns, &cfg.measurement_topic);
+    let mut keys = vec![
+        node.node_token(),
+        match cfg.cmd_vel_type {
+            CmdVelType::Twist => node.topic_token::<Twist>(Role::Publisher, &cmd),
+            CmdVelType::TwistStamped => node.topic_token::<TwistStamped>(Role::Publisher, &cmd),
+        },
+        match cfg.pose_source {
+            PoseSource::Odom => node.topic_token::<Odometry>(Role::Subscription, &pose),
+            PoseSource::Pose => node.topic_token::<PoseStamped>(Role::Subscription, &pose),
+        },
+    ];
+    match cfg.measurement {
+        MeasurementSource::Known => {}
+        MeasurementSource::Float32 => keys.push(node.topic_token::<Float32>(Role::Subscription, &reading)),
+        MeasurementSource::Float64 => keys.push(node.topic_token::<Float64>(Role::Subscription, &reading)),
+    }
+    let mut tokens = Vec::new();
+    for key in keys {
+        tokens.push(
+            session
+                .liveliness()
+                .declare_token(key.clone())
+                .await
+                .map_err(|e| declare_error(&key, e))?,
+        );
+    }
+    Ok(tokens)
 }
 
 impl RobotNode {
@@ -215,6 +260,7 @@ impl RobotNode {
             .declare_token(alive_key.clone())
             .await
             .map_err(|e| declare_error(&alive_key, e))?;
+        let graph = declare_graph(session, flavour, &ns, cfg).await?;
         Ok(Self {
             namespace: ns,
             control,
@@ -226,6 +272,7 @@ impl RobotNode {
             _subscribers: subscribers,
             _params: params,
             _alive: alive,
+            _graph: graph,
         })
     }
 
