@@ -339,7 +339,8 @@ pub struct LoopStats {
 const LATENCY_SAMPLES: usize = 1_000_000;
 
 /// The last stretch before a deadline that the wall-clock loop spins instead of sleeping: a
-/// sleeping thread (a halted vCPU on a VM) can wake a millisecond late.
+/// sleeping thread (a halted vCPU on a VM) can wake a millisecond late. At most a tenth of
+/// the shortest period, so that a fast SCHED_FIFO loop still leaves its core to others.
 const SPIN: Duration = Duration::from_millis(1);
 
 /// Runs every robot's loop on this thread on the wall clock until `shutdown`, then sends each
@@ -352,6 +353,8 @@ pub fn run(nodes: &[RobotNode], clock: &NodeClock, shutdown: &AtomicBool, priori
         }
     }
     let poll = Duration::from_millis(50);
+    let shortest = nodes.iter().map(|n| n.period).fold(f64::INFINITY, f64::min);
+    let spin = SPIN.min(Duration::from_secs_f64((shortest / 10.0).min(1.0)));
     let start = Instant::now();
     let mut next: Vec<(u64, Instant)> = nodes.iter().map(|_| (0, start)).collect();
     while !shutdown.load(Ordering::Relaxed) {
@@ -361,8 +364,8 @@ pub fn run(nodes: &[RobotNode], clock: &NodeClock, shutdown: &AtomicBool, priori
             // Sleep to just before the deadline, then spin: the sleep's overshoot (tens of
             // µs, more under load) stays out of the period.
             let left = due - now;
-            if left > SPIN {
-                std::thread::sleep((left - SPIN).min(poll));
+            if left > spin {
+                std::thread::sleep((left - spin).min(poll));
             } else {
                 std::hint::spin_loop();
             }
