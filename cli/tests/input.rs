@@ -57,7 +57,7 @@ fn a_missing_file_is_named() {
 }
 
 #[test]
-fn presets_lists_all_sixteen() {
+fn presets_lists_all_seventeen() {
     let dir = tempfile::tempdir().unwrap();
     let output = esc(&["presets"], dir.path());
     assert!(output.status.success());
@@ -65,11 +65,12 @@ fn presets_lists_all_sixteen() {
         .lines()
         .map(|line| line.split_whitespace().next().unwrap().to_string())
         .collect();
-    assert_eq!(names.len(), 16, "{names:?}");
+    assert_eq!(names.len(), 17, "{names:?}");
     for name in [
         "table1",
         "table1-first-order",
         "table2",
+        "table2-burger",
         "table2-first-order",
         "table3",
         "table4-light",

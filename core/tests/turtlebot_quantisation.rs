@@ -42,6 +42,26 @@ fn error_feedback_reaches_5_cm_where_truncation_stalls() {
 }
 
 #[test]
+fn the_burger_preset_is_the_tuned_design() {
+    let tuned = preset("table2-burger").unwrap();
+    let by_hand = preset("table2")
+        .unwrap()
+        .with_assignments(&[
+            "robot.v_quantum=0.01",
+            "robot.omega_quantum=0.01",
+            "sim.t_end=900",
+            "control.rate_hz=200",
+            "sim.step=0.005",
+            "law.c=55",
+            "control.quantisation=error-feedback",
+        ])
+        .unwrap();
+    assert_eq!(tuned, by_hand);
+    let d = run(&tuned, |_| {}).unwrap().final_distance;
+    assert!(d < 0.05, "{d}");
+}
+
+#[test]
 fn the_papers_gain_stalls_a_decimetre_out() {
     // Table 2's c = 10 at 100 Hz under truncation: about 0.19 m from (1, -2) after 900 s.
     let d = final_distance(&[]);

@@ -79,22 +79,13 @@ preset = "table4-light"
 
 
 def core_prediction(tmp_path):
-    """The core's sampled simulation of the quartic robot at the node's settings."""
+    """The core's sampled simulation of the quartic robot at the node's settings: the preset
+    `table2-burger` is Table 2 with Burger truncation, 200 Hz, c = 55 and error feedback."""
     out = tmp_path / "core"
-    assignments = [
-        f"law.c={C_TUNED}",
-        f"control.rate_hz={RATE_HZ}",
-        f"sim.step={STEP}",
-        f"sim.t_end={T_END}",
-        "robot.v_quantum=0.01",
-        "robot.omega_quantum=0.01",
-        "control.quantisation=error-feedback",
-    ]
-    cmd = [binary("esc"), "simulate", "--preset", "table2", "--out", str(out)]
-    for a in assignments:
-        cmd += ["--set", a]
+    cmd = [binary("esc"), "simulate", "--preset", "table2-burger", "--set", f"sim.t_end={T_END}", "--out", str(out)]
     subprocess.run(cmd, check=True, capture_output=True)
     summary = json.loads((out / "summary.json").read_text())
+    assert summary["final_time"] == T_END
     return summary["final_x"], summary["final_y"]
 
 

@@ -3,6 +3,7 @@
 use super::{ControlMode, ObjectiveKind, Scenario, ScenarioError};
 use crate::law::Order;
 use crate::objective::LightProfile;
+use crate::unicycle::Quantisation;
 
 /// TurtleBot3 Burger: 0.22 m/s, 2.84 rad/s.
 pub const BURGER_V_MAX: f64 = 0.22;
@@ -21,6 +22,10 @@ pub const PRESETS: &[(&str, &str)] = &[
     (
         "table2",
         "Table 2 experiment, third order, HPF e = 1, Burger limits, sampled at 100 Hz; v(0) = 0.2199",
+    ),
+    (
+        "table2-burger",
+        "Table 2's a, ε, Ω, e on a Burger with 0.01 truncation, tuned: 200 Hz, c = 55, error-feedback commands",
     ),
     (
         "table2-first-order",
@@ -81,6 +86,25 @@ fn table2(order: Order) -> Scenario {
     s.sim.t_end = 1200.0;
     s.sim.output_interval = 0.1;
     burger_sampled(s)
+}
+
+/// TurtleBot3 commands are truncated to 0.01 m/s and 0.01 rad/s.
+pub const BURGER_QUANTUM: f64 = 0.01;
+
+/// Table 2 on a real Burger, with the gain and rate the esc-node closed-loop test uses: the
+/// J-term near the target is far below the 0.01 quantum, so commands go out by error
+/// feedback; 200 Hz and c = 55 close in fastest without losing the saturated far field.
+fn table2_burger() -> Scenario {
+    let mut s = table2(Order::Third);
+    s.law.c = 55.0;
+    s.robot.v_quantum = BURGER_QUANTUM;
+    s.robot.omega_quantum = BURGER_QUANTUM;
+    s.control.rate_hz = 200.0;
+    s.control.quantisation = Quantisation::ErrorFeedback;
+    // One integration step per sample, as the virtual robot steps in lockstep.
+    s.sim.step = Some(0.005);
+    s.sim.t_end = 900.0;
+    s
 }
 
 fn table3() -> Scenario {
@@ -144,6 +168,7 @@ pub fn preset(name: &str) -> Result<Scenario, ScenarioError> {
             s
         }
         "table2" => table2(Order::Third),
+        "table2-burger" => table2_burger(),
         "table2-first-order" => table2(Order::First),
         "table3" => table3(),
         "table4-light" => table4_light(),
