@@ -3,7 +3,7 @@
 //! the parameter queryable and the liveliness token.
 
 use crate::cdr::{Float32, Float64, Header, Message, Odometry, PoseStamped, Time, Twist, TwistStamped};
-use crate::clock::{ClockSample, NodeClock};
+use crate::clock::{ClockSample, NodeClock, SimClock};
 use crate::config::{CmdVelType, MeasurementSource, PoseSource, ValidRobot};
 use crate::control::{RobotControl, Step};
 use crate::graph::{GraphNode, Role};
@@ -412,15 +412,27 @@ struct ClockSteps {
 }
 
 impl ClockDriven {
-    pub fn new(nodes: Vec<RobotNode>) -> Self {
+    /// Subscribes the clock topic `topic` (setting `clock`, a [`NodeClock::sim`]) and steps
+    /// `nodes` on its samples; the loop lives as long as the returned subscriber.
+    pub async fn subscribe(
+        session: &zenoh::Session,
+        flavour: Flavour,
+        topic: &str,
+        clock: &NodeClock,
+        nodes: Vec<RobotNode>,
+    ) -> Result<(Arc<Self>, SimClock), SessionError> {
         let steps = ClockSteps {
             last: vec![None; nodes.len()],
             ..ClockSteps::default()
         };
-        Self {
+        let driven = Arc::new(Self {
             nodes,
             steps: Mutex::new(steps),
-        }
+        });
+        let on_sample = driven.clone();
+        let subscriber =
+            SimClock::subscribe(session, flavour, topic, clock, move |s| on_sample.on_sample(s)).await?;
+        Ok((driven, subscriber))
     }
 
     pub fn on_sample(&self, sample: ClockSample) {
@@ -471,10 +483,6 @@ impl ClockDriven {
         steps.closed = true;
         stop_all(&self.nodes, clock.now());
         steps.stats.clone()
-    }
-
-    pub fn nodes(&self) -> &[RobotNode] {
-        &self.nodes
     }
 }
 

@@ -4,7 +4,7 @@
 //! `cargo run --release -p esc-zenoh-node --bin esc-node-bench`
 
 use esc_zenoh_node::cdr::{Clock, Float64, Message, Time};
-use esc_zenoh_node::clock::{NodeClock, SimClock};
+use esc_zenoh_node::clock::NodeClock;
 use esc_zenoh_node::config::{MeasurementSource, NodeConfig, RobotConfig};
 use esc_zenoh_node::keys::Flavour;
 use esc_zenoh_node::node::{self, ClockDriven, RobotNode};
@@ -70,13 +70,9 @@ async fn main() {
             .await
             .unwrap(),
     ];
-    let driven = Arc::new(ClockDriven::new(nodes));
-    let on_sample = driven.clone();
-    let sim = SimClock::subscribe(&node_session, Flavour::Ros2dds, "/clock", &sim_clock, move |s| {
-        on_sample.on_sample(s)
-    })
-    .await
-    .unwrap();
+    let (driven, sim) = ClockDriven::subscribe(&node_session, Flavour::Ros2dds, "/clock", &sim_clock, nodes)
+        .await
+        .unwrap();
     let (tx, rx) = mpsc::channel::<Instant>();
     let _cmd = bench
         .declare_subscriber("r0/cmd_vel")

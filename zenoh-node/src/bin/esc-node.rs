@@ -3,7 +3,7 @@
 //! `esc-node --config examples/zenoh/burger-ros2dds.toml`
 
 use clap::Parser;
-use esc_zenoh_node::clock::{NodeClock, SimClock};
+use esc_zenoh_node::clock::NodeClock;
 use esc_zenoh_node::config::NodeConfig;
 use esc_zenoh_node::node::{self, ClockDriven, RobotNode};
 use esc_zenoh_node::session::{self, SessionFlags};
@@ -123,13 +123,10 @@ async fn serve(
     let shutdown = Arc::new(AtomicBool::new(false));
     let stop = shutdown.clone();
     let worker = if transport.use_sim_time {
-        let driven = Arc::new(ClockDriven::new(nodes));
-        let on_sample = driven.clone();
-        let subscriber = SimClock::subscribe(&session, flavour, &transport.clock_topic, &clock, move |s| {
-            on_sample.on_sample(s)
-        })
-        .await
-        .map_err(|e| e.to_string())?;
+        let (driven, subscriber) =
+            ClockDriven::subscribe(&session, flavour, &transport.clock_topic, &clock, nodes)
+                .await
+                .map_err(|e| e.to_string())?;
         let stall = robots
             .iter()
             .map(|r| r.config.stale_timeout)
