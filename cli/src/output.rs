@@ -13,7 +13,7 @@ pub const SUMMARY_JSON: &str = "summary.json";
 pub const SCENARIO_TOML: &str = "scenario.toml";
 pub const TRAJECTORY_SVG: &str = "trajectory.svg";
 
-pub const CSV_HEADER: &str = "time,x,y,theta,J,J_measured,v,h";
+pub const CSV_HEADER: &str = "time,x,y,theta,J,J_measured,v,h,x_avg,y_avg";
 
 /// `trajectory.csv`, one output row at a time.
 pub struct TrajectoryCsv {
@@ -33,7 +33,18 @@ impl TrajectoryCsv {
     }
 
     pub fn write(&mut self, s: &Sample) -> Result<()> {
-        let fields = [s.time, s.x, s.y, s.theta, s.j, s.j_measured, s.v, s.h];
+        let fields = [
+            s.time,
+            s.x,
+            s.y,
+            s.theta,
+            s.j,
+            s.j_measured,
+            s.v,
+            s.h,
+            s.x_avg,
+            s.y_avg,
+        ];
         if !fields.iter().all(|f| f.is_finite()) {
             bail!(
                 "the simulation produced a non-finite sample at t = {} ({s:?}); esc-core promises \
@@ -44,8 +55,8 @@ impl TrajectoryCsv {
         // `{}` of an f64 is the shortest text that reads back to the same number.
         writeln!(
             self.out,
-            "{},{},{},{},{},{},{},{}",
-            s.time, s.x, s.y, s.theta, s.j, s.j_measured, s.v, s.h
+            "{},{},{},{},{},{},{},{},{},{}",
+            s.time, s.x, s.y, s.theta, s.j, s.j_measured, s.v, s.h, s.x_avg, s.y_avg
         )
         .with_context(|| self.write_context())
     }

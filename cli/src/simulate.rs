@@ -23,8 +23,11 @@ const PLOT_POINTS: usize = 4000;
 ///
 /// The scenario is the preset (table1 when neither --preset nor --scenario is given), then the
 /// file's keys over it, then each --set in order. Writes, in DIR:
-///   trajectory.csv  time,x,y,theta,J,J_measured,v,h, one row per sim.output_interval from t = 0
-///   summary.json    preset, diverged, final_x, final_y, final_distance, time_to_0.01, max_abs_v,
+///   trajectory.csv  time,x,y,theta,J,J_measured,v,h,x_avg,y_avg (x_avg, y_avg: the position
+///                   averaged over the last dither period), one row per sim.output_interval from t = 0
+///   summary.json    preset, diverged, final_x, final_y (the robot), final_x_avg, final_y_avg,
+///                   final_distance and time_to_0.01 (of the averaged position), their
+///                   _instantaneous versions (of the robot), max_abs_v,
 ///                   steps, wall_seconds, and divergence, final_time, law_order, scenario, set
 ///   trajectory.svg  x(t), y(t) and the path y(x), as in the paper's Figure 3
 ///   scenario.toml   the resolved scenario (`esc simulate --scenario DIR/scenario.toml` repeats the run)

@@ -23,10 +23,12 @@ use std::time::Instant;
 ///
 /// Every option below adds a dimension; the runs are all combinations (the product). Writes, in
 /// DIR: sweep.csv (one row per run: the varied values, then diverged, divergence_reason,
-/// divergence_time, final_time, final_x, final_y, final_distance, time_to_0.01, max_abs_v,
+/// divergence_time, final_time, final_x, final_y, final_distance, time_to_0.01 (these two of
+/// the position averaged over a dither period), max_abs_v,
 /// steps, measured_rate (the fitted exponential rate of the distance from min(0.3 m, d0/2) down
 /// to 1 mm), averaged_rate and theorem1_rate (the averaged model's, for the third-order law on
-/// a quartic)), and plots against the first varied key: time_to_0.01.svg,
+/// a quartic), final_distance_instantaneous, time_to_0.01_instantaneous (of the robot itself)),
+/// and plots against the first varied key: time_to_0.01.svg,
 /// final_distance.svg, success_rate.svg, rate.svg, and ic_map.svg for --ic-ring.
 /// The results do not depend on the number of threads.
 #[derive(clap::Args)]
@@ -237,7 +239,7 @@ fn run_one(base: &Scenario, point: &Point, delay_aware: bool) -> Result<Record> 
     let (xd, yd) = (s.objective.xd, s.objective.yd);
     let mut distances = Vec::new();
     let summary = esc_core::run(&s, |row| {
-        distances.push((row.time, (row.x - xd).hypot(row.y - yd)))
+        distances.push((row.time, (row.x_avg - xd).hypot(row.y_avg - yd)))
     })?;
     let d0 = distances.first().map_or(0.0, |d| d.1);
     let measured_rate = fitted_rate(&distances, 0.3f64.min(0.5 * d0), 1e-3);
@@ -510,7 +512,8 @@ fn write_csv(path: &Path, columns: &[String], records: &[Record]) -> Result<()> 
     }
     text.push_str(
         "robot.x0,robot.y0,diverged,divergence_reason,divergence_time,final_time,final_x,final_y,final_distance,\
-         time_to_0.01,max_abs_v,steps,measured_rate,averaged_rate,theorem1_rate\n",
+         time_to_0.01,max_abs_v,steps,measured_rate,averaged_rate,theorem1_rate,final_distance_instantaneous,\
+         time_to_0.01_instantaneous\n",
     );
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
     for (i, r) in records.iter().enumerate() {
@@ -521,7 +524,7 @@ fn write_csv(path: &Path, columns: &[String], records: &[Record]) -> Result<()> 
         });
         writeln!(
             text,
-            "{i},{}{},{},{},{reason},{},{},{},{},{},{},{},{},{},{},{}",
+            "{i},{}{},{},{},{reason},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             r.labels.iter().map(|l| format!("{l},")).collect::<String>(),
             r.x0,
             r.y0,
@@ -536,7 +539,9 @@ fn write_csv(path: &Path, columns: &[String], records: &[Record]) -> Result<()> 
             s.steps,
             opt(r.measured_rate),
             opt(r.averaged_rate),
-            opt(r.theorem1_rate)
+            opt(r.theorem1_rate),
+            s.final_distance_instantaneous,
+            opt(s.time_to_tolerance_instantaneous)
         )?;
     }
     std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))

@@ -99,19 +99,47 @@ fn far_ic_converges() {
     converges("far-ic");
 }
 
+/// With noise the robot converges to a neighbourhood whose size the noise sets: a draw n held
+/// from a dither period's start adds `3 c n · 2ω^(3/4) sin 3ωt` to v, an orbit of its own whose
+/// centre lies `2 c n ω^(−1/4)` from the robot's position at phase 0 (1.1–1.6 cm for σ = 0.1–0.14).
+/// The rows at whole periods (phase 0) stay within 0.01 m, as the paper reports; the orbit centre
+/// stays within that neighbourhood.
+fn converges_to_the_noise_orbit(preset: &str, variance: f64) {
+    let dir = tempfile::tempdir().unwrap();
+    let (csv, summary) = run_preset(preset, &[], dir.path());
+    assert!(csv.last()[TIME] >= 40.0, "{preset}: {summary}");
+    assert!(
+        summary["time_to_0.01_instantaneous"].is_number(),
+        "{preset}: the phase-0 rows never stayed within 0.01 m: {summary}"
+    );
+    let omega = 2.0 * std::f64::consts::PI / 0.001;
+    let orbit = 2.0 * 0.5 * variance.sqrt() * omega.powf(-0.25);
+    let late: Vec<f64> = csv
+        .rows
+        .iter()
+        .filter(|r| r[TIME] >= 20.0)
+        .map(|r| (r[X_AVG] - 1.0).hypot(r[Y_AVG] + 2.0))
+        .collect();
+    let rms = (late.iter().map(|d| d * d).sum::<f64>() / late.len() as f64).sqrt();
+    assert!(
+        rms > 0.3 * orbit && rms < 1.5 * orbit,
+        "{preset}: rms orbit-centre distance {rms} against the noise orbit {orbit}"
+    );
+}
+
 #[test]
 fn noise_low_converges() {
-    converges("noise-low");
+    converges_to_the_noise_orbit("noise-low", 1e-2);
 }
 
 #[test]
 fn noise_medium_converges() {
-    converges("noise-medium");
+    converges_to_the_noise_orbit("noise-medium", 1.5e-2);
 }
 
 #[test]
 fn noise_high_converges() {
-    converges("noise-high");
+    converges_to_the_noise_orbit("noise-high", 2e-2);
 }
 
 #[test]

@@ -15,6 +15,8 @@
 //!   replace sin/cos in the inner loop.
 //! * [`controller`]: the sampled-data controller (measured J at t → v, Ω) that the sampled
 //!   simulation, the FMUs and the zenoh node share.
+//! * [`orbit`]: the centre of the dither orbit (the position averaged over one dither
+//!   period), on which divergence, `final_distance` and `time_to_0.01` are judged.
 //! * [`simulate`]: the closed loop in `continuous` or `sampled` mode, divergence detection,
 //!   output rows and the run summary.
 //! * [`snapshot`]: a run's state as a checked byte string, for FMU state save and restore.
@@ -33,6 +35,7 @@ pub mod law;
 pub mod lbs;
 pub mod measurement;
 pub mod objective;
+pub mod orbit;
 pub mod scenario;
 pub mod simulate;
 pub mod snapshot;

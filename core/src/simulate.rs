@@ -9,6 +9,7 @@ use crate::integrate::{Phasor, StepPlan};
 use crate::law::{DitherPhase, VelocityLaw};
 use crate::measurement::{HeldNoise, MeasurementChain, TransportDelay};
 use crate::objective::{Field, Objective};
+use crate::orbit::OrbitCentre;
 use crate::scenario::{ControlMode, Scenario, ScenarioError};
 use crate::unicycle::{Command, Limits, Pose};
 use crate::with_field;
@@ -31,6 +32,9 @@ pub struct Sample {
     pub v: f64,
     /// The high-pass filter's state (0 without the filter).
     pub h: f64,
+    /// The centre of the dither orbit: the position averaged over the last dither period.
+    pub x_avg: f64,
+    pub y_avg: f64,
 }
 
 /// Why and when a run was stopped.
@@ -45,7 +49,8 @@ pub struct Divergence {
 pub enum DivergenceReason {
     /// The state stopped being a finite number.
     NonFinite,
-    /// The robot went farther from the target than [`Scenario::divergence_bound`].
+    /// The centre of the dither orbit went farther from the target than
+    /// [`Scenario::divergence_bound`], or the robot itself farther than `sim.divergence_distance`.
     TooFar,
 }
 
@@ -71,12 +76,16 @@ trait Engine: Send {
     fn load(&mut self, state: serde_json::Value) -> Result<(), serde_json::Error>;
 }
 
-/// Stops a run that left the finite numbers or the allowed disc around the target.
+/// Stops a run that left the finite numbers or the allowed disc around the target. The disc
+/// of [`Scenario::divergence_bound`] applies to the orbit centre (the dither swings the robot
+/// itself far within a period); the robot's own position only has to stay within
+/// `sim.divergence_distance`, which catches a finite-time escape inside one period.
 #[derive(Debug, Clone, Copy)]
 struct Guard {
     xd: f64,
     yd: f64,
     max_distance_squared: f64,
+    escape_distance_squared: f64,
 }
 
 impl Guard {
@@ -86,6 +95,7 @@ impl Guard {
             xd,
             yd,
             max_distance_squared: s.divergence_bound().powi(2),
+            escape_distance_squared: s.sim.divergence_distance.powi(2),
         }
     }
 
@@ -94,11 +104,19 @@ impl Guard {
         let d2 = (x - self.xd).powi(2) + (y - self.yd).powi(2);
         if !(d2.is_finite() && h.is_finite()) {
             Some(DivergenceReason::NonFinite)
-        } else if d2 > self.max_distance_squared {
+        } else if d2 > self.escape_distance_squared {
             Some(DivergenceReason::TooFar)
         } else {
             None
         }
+    }
+
+    /// The orbit centre against the divergence bound, once a whole period has been seen.
+    #[inline(always)]
+    fn check_centre(&self, orbit: &OrbitCentre) -> Option<DivergenceReason> {
+        let (x, y) = orbit.centre().filter(|_| orbit.is_full())?;
+        let d2 = (x - self.xd).powi(2) + (y - self.yd).powi(2);
+        (d2 > self.max_distance_squared).then_some(DivergenceReason::TooFar)
     }
 }
 
@@ -172,6 +190,8 @@ struct Continuous<F: Field, M: Measure, const FILTER: bool, const LIMITED: bool>
     state: Vector3<f64>,
     dither: Phasor,
     heading: Phasor,
+    /// Over the centred position (relative to the target).
+    orbit: OrbitCentre,
 }
 
 /// Cosine and sine of the dither phase and of the heading at one stage point.
@@ -195,7 +215,7 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
         let law = s.velocity_law();
         let limits = s.limits();
         let turn_rate = Limits::limit(s.law.omega, limits.omega_max, limits.omega_quantum);
-        Self {
+        let mut this = Self {
             field,
             measure,
             law,
@@ -212,7 +232,24 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
             ),
             dither: Phasor::new(law.dither_frequency, 0.0, 0.5 * h),
             heading: Phasor::new(turn_rate, s.robot.theta0, 0.5 * h),
+            orbit: OrbitCentre::new(s.law.epsilon / f64::from(s.law.kappa), h),
+        };
+        this.orbit.push(this.state[0], this.state[1]);
+        this
+    }
+
+    /// A grid point reached: the orbit centre takes the position, and is checked.
+    #[inline(always)]
+    fn on_grid(&mut self) -> bool {
+        self.orbit.push(self.state[0], self.state[1]);
+        if let Some(reason) = self.guard.check_centre(&self.orbit) {
+            self.run.divergence = Some(Divergence {
+                time: self.run.t,
+                reason,
+            });
+            return false;
         }
+        true
     }
 
     #[inline(always)]
@@ -358,6 +395,9 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
             }
             if stop == next_grid {
                 self.grid_index += 1;
+                if !self.on_grid() {
+                    return;
+                }
             }
         }
         // Whole steps on the grid t = n·h, the sinusoids advanced by rotations.
@@ -396,6 +436,9 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
                 }
                 self.grid_index += 1;
                 self.run.t = self.grid_index as f64 * self.h;
+                if !self.on_grid() {
+                    return;
+                }
                 (dc, ds, hc, hs) = (dec, des, hec, hes);
             }
         }
@@ -418,10 +461,13 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
             j_measured
         };
         let dither = self.trig_at(self.run.t).dither;
+        let (cx, cy) = self.orbit.centre().unwrap_or((s[0], s[1]));
         Sample {
             time: self.run.t,
             x: s[0] + xd,
             y: s[1] + yd,
+            x_avg: cx + xd,
+            y_avg: cy + yd,
             theta: self.heading.phase0 + self.heading.frequency * self.run.t,
             j,
             j_measured,
@@ -443,7 +489,7 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
     fn save(&self) -> serde_json::Value {
         serde_json::json!({
             "run": self.run, "grid_index": self.grid_index, "state": [self.state[0], self.state[1], self.state[2]],
-            "measure": self.measure, "a": self.law.a, "c": self.law.c,
+            "measure": self.measure, "a": self.law.a, "c": self.law.c, "orbit": self.orbit,
         })
     }
     fn load(&mut self, v: serde_json::Value) -> Result<(), serde_json::Error> {
@@ -455,12 +501,14 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
             measure: M,
             a: f64,
             c: f64,
+            orbit: OrbitCentre,
         }
         let saved: Saved<M> = serde_json::from_value(v)?;
         self.run = saved.run;
         self.grid_index = saved.grid_index;
         self.state = Vector3::from(saved.state);
         self.measure = saved.measure;
+        self.orbit = saved.orbit;
         self.set_gains(saved.a, saved.c);
         Ok(())
     }
@@ -481,6 +529,7 @@ struct Sampled {
     grid_per_sample: u64,
     next_grid: u64,
     last_measured: f64,
+    orbit: OrbitCentre,
 }
 
 impl Sampled {
@@ -505,7 +554,12 @@ impl Sampled {
             grid_per_sample,
             next_grid: 0,
             last_measured: j0,
+            orbit: OrbitCentre::new(
+                s.law.epsilon / f64::from(s.law.kappa),
+                period / grid_per_sample as f64,
+            ),
         };
+        this.orbit.push(pose.x, pose.y);
         this.grid_event();
         this
     }
@@ -564,6 +618,11 @@ impl Engine for Sampled {
             self.pose = pose;
             self.run.t = next;
             self.run.steps += 1;
+            self.orbit.push(pose.x, pose.y);
+            if let Some(reason) = self.guard.check_centre(&self.orbit) {
+                self.run.divergence = Some(Divergence { time: next, reason });
+                return;
+            }
             self.grid_event();
         }
         if self.run.divergence.is_none() && t_target > self.run.t - snap {
@@ -573,10 +632,13 @@ impl Engine for Sampled {
 
     fn sample(&mut self) -> Sample {
         let pose = self.pose_now();
+        let (x_avg, y_avg) = self.orbit.centre().unwrap_or((pose.x, pose.y));
         Sample {
             time: self.run.t,
             x: pose.x,
             y: pose.y,
+            x_avg,
+            y_avg,
             theta: pose.theta,
             j: self.objective.value(pose.x, pose.y),
             j_measured: self.last_measured,
@@ -599,7 +661,7 @@ impl Engine for Sampled {
         serde_json::json!({
             "run": self.run, "pose": self.pose, "command": self.command, "next_grid": self.next_grid,
             "controller": self.controller.state(), "measure": self.measure, "last_measured": self.last_measured,
-            "a": self.controller.law.a, "c": self.controller.law.c,
+            "a": self.controller.law.a, "c": self.controller.law.c, "orbit": self.orbit,
         })
     }
     fn load(&mut self, v: serde_json::Value) -> Result<(), serde_json::Error> {
@@ -614,8 +676,10 @@ impl Engine for Sampled {
             last_measured: f64,
             a: f64,
             c: f64,
+            orbit: OrbitCentre,
         }
         let saved: Saved = serde_json::from_value(v)?;
+        self.orbit = saved.orbit;
         self.run = saved.run;
         self.pose = saved.pose;
         self.command = saved.command;
@@ -738,7 +802,10 @@ impl Simulation {
     }
 }
 
-/// A run's outcome, as `summary.json` reports it.
+/// A run's outcome, as `summary.json` reports it. Distances and `time_to_0.01` are of the
+/// orbit centre (the position averaged over the last dither period, what the averaged model
+/// describes); the `_instantaneous` fields are of the robot's own position, which also swings
+/// with the dither. `final_x`, `final_y` are the robot's final position.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Summary {
     pub diverged: bool,
@@ -746,10 +813,15 @@ pub struct Summary {
     pub final_time: f64,
     pub final_x: f64,
     pub final_y: f64,
+    pub final_x_avg: f64,
+    pub final_y_avg: f64,
     pub final_distance: f64,
-    /// First output time after which the distance stays below [`CONVERGENCE_TOLERANCE`].
+    /// First output time after which the orbit centre stays within [`CONVERGENCE_TOLERANCE`].
     #[serde(rename = "time_to_0.01")]
     pub time_to_tolerance: Option<f64>,
+    pub final_distance_instantaneous: f64,
+    #[serde(rename = "time_to_0.01_instantaneous")]
+    pub time_to_tolerance_instantaneous: Option<f64>,
     pub max_abs_v: f64,
     pub steps: u64,
 }
@@ -757,11 +829,26 @@ pub struct Summary {
 /// The distance (m) `time_to_0.01` refers to.
 pub const CONVERGENCE_TOLERANCE: f64 = 0.01;
 
+/// The first time after which a distance stays below [`CONVERGENCE_TOLERANCE`].
+#[derive(Debug, Clone, Copy, Default)]
+struct InsideSince(Option<f64>);
+
+impl InsideSince {
+    fn add(&mut self, time: f64, distance: f64) {
+        if distance < CONVERGENCE_TOLERANCE {
+            self.0.get_or_insert(time);
+        } else {
+            self.0 = None;
+        }
+    }
+}
+
 /// Accumulates a [`Summary`] from the output samples of a run.
 #[derive(Debug, Clone)]
 pub struct SummaryBuilder {
     target: (f64, f64),
-    inside_since: Option<f64>,
+    centre_inside: InsideSince,
+    robot_inside: InsideSince,
     last: Option<Sample>,
 }
 
@@ -769,18 +856,19 @@ impl SummaryBuilder {
     pub fn new(target: (f64, f64)) -> Self {
         Self {
             target,
-            inside_since: None,
+            centre_inside: InsideSince::default(),
+            robot_inside: InsideSince::default(),
             last: None,
         }
     }
 
+    fn distance(&self, x: f64, y: f64) -> f64 {
+        (x - self.target.0).hypot(y - self.target.1)
+    }
+
     pub fn add(&mut self, s: &Sample) {
-        let d = (s.x - self.target.0).hypot(s.y - self.target.1);
-        if d < CONVERGENCE_TOLERANCE {
-            self.inside_since.get_or_insert(s.time);
-        } else {
-            self.inside_since = None;
-        }
+        self.centre_inside.add(s.time, self.distance(s.x_avg, s.y_avg));
+        self.robot_inside.add(s.time, self.distance(s.x, s.y));
         self.last = Some(*s);
     }
 
@@ -794,20 +882,23 @@ impl SummaryBuilder {
             j_measured: 0.0,
             v: 0.0,
             h: 0.0,
+            x_avg: f64::NAN,
+            y_avg: f64::NAN,
         });
         let divergence = sim.divergence();
+        let converged = |inside: InsideSince| if divergence.is_some() { None } else { inside.0 };
         Summary {
             diverged: divergence.is_some(),
             divergence,
             final_time: last.time,
             final_x: last.x,
             final_y: last.y,
-            final_distance: (last.x - self.target.0).hypot(last.y - self.target.1),
-            time_to_tolerance: if divergence.is_some() {
-                None
-            } else {
-                self.inside_since
-            },
+            final_x_avg: last.x_avg,
+            final_y_avg: last.y_avg,
+            final_distance: self.distance(last.x_avg, last.y_avg),
+            time_to_tolerance: converged(self.centre_inside),
+            final_distance_instantaneous: self.distance(last.x, last.y),
+            time_to_tolerance_instantaneous: converged(self.robot_inside),
             max_abs_v: sim.max_abs_v(),
             steps: sim.steps(),
         }

@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
-pub const HEADER: &str = "time,x,y,theta,J,J_measured,v,h";
+pub const HEADER: &str = "time,x,y,theta,J,J_measured,v,h,x_avg,y_avg";
 
 pub fn esc(args: &[&str], cwd: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_esc"))
@@ -37,13 +37,15 @@ pub fn simulate(args: &[&str], cwd: &Path) -> Output {
 /// A trajectory CSV: its header line and every row parsed as finite numbers.
 pub struct Trajectory {
     pub header: String,
-    pub rows: Vec<[f64; 8]>,
+    pub rows: Vec<[f64; 10]>,
 }
 
 pub const TIME: usize = 0;
 pub const X: usize = 1;
 pub const Y: usize = 2;
 pub const V: usize = 6;
+pub const X_AVG: usize = 8;
+pub const Y_AVG: usize = 9;
 
 impl Trajectory {
     pub fn read(path: &Path) -> Self {
@@ -57,7 +59,7 @@ impl Trajectory {
                     .split(',')
                     .map(|f| f.parse::<f64>().unwrap_or_else(|e| panic!("row {n}: {f:?}: {e}")))
                     .collect();
-                assert_eq!(fields.len(), 8, "row {n}: {line}");
+                assert_eq!(fields.len(), 10, "row {n}: {line}");
                 assert!(fields.iter().all(|f| f.is_finite()), "row {n} not finite: {line}");
                 fields.try_into().unwrap()
             })
@@ -65,11 +67,11 @@ impl Trajectory {
         Self { header, rows }
     }
 
-    pub fn first(&self) -> &[f64; 8] {
+    pub fn first(&self) -> &[f64; 10] {
         self.rows.first().expect("at least one row")
     }
 
-    pub fn last(&self) -> &[f64; 8] {
+    pub fn last(&self) -> &[f64; 10] {
         self.rows.last().expect("at least one row")
     }
 }

@@ -1,0 +1,100 @@
+//! The centre of the dither orbit: the position averaged over the last dither period.
+//!
+//! Inside one period ε the robot swings far around where it is going (the J-term's amplitude
+//! is ∝ J), so divergence, `final_distance` and `time_to_0.01` are judged on this average, the
+//! position the averaged model (the Lie bracket system) describes. The window holds the last
+//! `n = round(ε/h)` grid positions; their mean is exact for every harmonic of the dither when
+//! `n·h = ε` and off by the dither amplitude times `|n·h − ε|/ε` otherwise.
+
+/// A sliding mean of equally spaced positions over one dither period.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct OrbitCentre {
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    next: usize,
+    filled: usize,
+    sum_x: f64,
+    sum_y: f64,
+}
+
+impl OrbitCentre {
+    /// A window of one `dither_period` on a grid of `step` (at least one sample).
+    pub fn new(dither_period: f64, step: f64) -> Self {
+        let n = (dither_period / step).round().clamp(1.0, 1e7) as usize;
+        Self {
+            xs: vec![0.0; n],
+            ys: vec![0.0; n],
+            next: 0,
+            filled: 0,
+            sum_x: 0.0,
+            sum_y: 0.0,
+        }
+    }
+
+    /// Adds the position at the next grid point.
+    #[inline(always)]
+    pub fn push(&mut self, x: f64, y: f64) {
+        let i = self.next;
+        self.sum_x += x - self.xs[i];
+        self.sum_y += y - self.ys[i];
+        self.xs[i] = x;
+        self.ys[i] = y;
+        self.next = if i + 1 == self.xs.len() { 0 } else { i + 1 };
+        if self.filled < self.xs.len() {
+            self.filled += 1;
+        }
+        if self.next == 0 {
+            // Once a period: re-sum, so the running sums carry no accumulated rounding.
+            self.sum_x = self.xs.iter().sum();
+            self.sum_y = self.ys.iter().sum();
+        }
+    }
+
+    /// Whether a whole period has been seen.
+    pub fn is_full(&self) -> bool {
+        self.filled == self.xs.len()
+    }
+
+    /// The mean of the positions seen over the last period (or since the start, before one
+    /// period has passed); `None` before the first.
+    pub fn centre(&self) -> Option<(f64, f64)> {
+        (self.filled > 0).then(|| {
+            let n = self.filled as f64;
+            (self.sum_x / n, self.sum_y / n)
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn the_mean_over_a_period_removes_every_harmonic_of_the_dither() {
+        let (period, step) = (0.001, 1e-5);
+        let mut orbit = OrbitCentre::new(period, step);
+        let w = 2.0 * PI / period;
+        for k in 0..1234 {
+            let t = k as f64 * step;
+            let swing = 0.11 * (w * t).sin() + 0.03 * (3.0 * w * t).cos();
+            orbit.push(0.5 + 2.0 * t + swing, -1.0 + swing);
+        }
+        let (x, y) = orbit.centre().unwrap();
+        // The drift 2t averages to its value half a window (minus half a step) back.
+        let t_mid = (1233.0 - 49.5) * step;
+        assert!((x - (0.5 + 2.0 * t_mid)).abs() < 1e-12, "{x}");
+        assert!((y + 1.0).abs() < 1e-12, "{y}");
+        assert!(orbit.is_full());
+    }
+
+    #[test]
+    fn before_a_period_the_mean_is_of_what_was_seen() {
+        let mut orbit = OrbitCentre::new(1.0, 0.25);
+        assert_eq!(orbit.centre(), None);
+        orbit.push(1.0, 2.0);
+        orbit.push(3.0, 4.0);
+        assert_eq!(orbit.centre(), Some((2.0, 3.0)));
+        assert!(!orbit.is_full());
+    }
+}
