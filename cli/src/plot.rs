@@ -24,6 +24,7 @@ pub struct Figure<'a> {
 
 pub const THIRD_ORDER_COLOR: RGBColor = RGBColor(31, 119, 180);
 pub const FIRST_ORDER_COLOR: RGBColor = RGBColor(214, 39, 40);
+pub const BOUNDED_COLOR: RGBColor = RGBColor(148, 103, 189);
 const START_COLOR: RGBColor = RGBColor(44, 160, 44);
 
 const SIZE: (u32, u32) = (1500, 540);

@@ -255,6 +255,7 @@ fn trace(order: Order, outcome: &Outcome) -> Trace {
         color: match order {
             Order::Third => plot::THIRD_ORDER_COLOR,
             Order::First => plot::FIRST_ORDER_COLOR,
+            Order::Bounded => plot::BOUNDED_COLOR,
         },
         points: outcome.plot_points.clone(),
     }
@@ -330,22 +331,29 @@ fn file_list() -> String {
 }
 
 fn order_name(order: Order) -> &'static str {
-    match order {
-        Order::Third => "third",
-        Order::First => "first",
-    }
+    order.name()
 }
 
 fn law_name(order: Order) -> &'static str {
     match order {
         Order::Third => "third-order law (C3)",
         Order::First => "first-order law (C1)",
+        Order::Bounded => "bounded normalised law",
     }
 }
 
 fn gains(scenario: &Scenario) -> String {
     let l = &scenario.law;
-    format!("a = {}, c = {}, ε = {} s", l.a, l.c, l.epsilon)
+    match l.order {
+        Order::Bounded => format!(
+            "A = {} m/s, κ = {:.4}, ε = {} s, Ω = {}",
+            l.speed_amplitude,
+            scenario.bounded_law().phase_gain,
+            l.epsilon,
+            l.omega
+        ),
+        _ => format!("a = {}, c = {}, ε = {} s", l.a, l.c, l.epsilon),
+    }
 }
 
 /// A distance in metres: to the millimetre, or in scientific notation below a centimetre.

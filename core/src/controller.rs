@@ -3,7 +3,7 @@
 //! the sampled simulation, the FMUs and the zenoh node all drive this type.
 
 use crate::filter::HighPass;
-use crate::law::VelocityLaw;
+use crate::law::{BoundedLaw, BoundedState, Order, VelocityLaw};
 use crate::scenario::Scenario;
 use crate::unicycle::{Command, Limits, Quantisation};
 
@@ -30,6 +30,9 @@ pub struct ControllerState {
     /// Error feedback's part of earlier commands not yet sent (zero when truncating).
     #[serde(default)]
     pub carried: Command,
+    /// The bounded law's phase and running gradient size.
+    #[serde(default)]
+    pub bounded: BoundedState,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -45,6 +48,9 @@ pub struct Controller {
     j_tilde: f64,
     command: Command,
     carried: Command,
+    /// `law.order = "bounded"`: the law that replaces `law`'s velocity, and its state.
+    bounded: Option<BoundedLaw>,
+    bounded_state: BoundedState,
 }
 
 impl Controller {
@@ -60,6 +66,8 @@ impl Controller {
             j_tilde: 0.0,
             command: Command::STOP,
             carried: Command::STOP,
+            bounded: None,
+            bounded_state: BoundedState::default(),
         }
     }
 
@@ -67,6 +75,7 @@ impl Controller {
         let filter = s.filter.enabled.then(|| HighPass::new(s.filter.e, s.filter.h0));
         Self {
             quantisation: s.control.quantisation,
+            bounded: (s.law.order == Order::Bounded).then(|| s.bounded_law()),
             ..Self::new(s.velocity_law(), s.law.omega, filter, s.limits())
         }
     }
@@ -92,11 +101,16 @@ impl Controller {
             Some(f) => HighPass::output(f.e, f.h, j_measured),
             None => j_measured,
         };
-        let v = self.law.velocity_at(t, j_tilde);
+        let mut bounded_state = self.bounded_state;
+        let v = match &self.bounded {
+            Some(law) => law.update(&mut bounded_state, t, j_tilde),
+            None => self.law.velocity_at(t, j_tilde),
+        };
         if !v.is_finite() {
             return Err(ControllerError::NonFiniteCommand(t));
         }
         self.previous = Some((t, j_measured));
+        self.bounded_state = bounded_state;
         self.j_tilde = j_tilde;
         let wanted = Command {
             v,
@@ -122,6 +136,7 @@ impl Controller {
         self.j_tilde = 0.0;
         self.command = Command::STOP;
         self.carried = Command::STOP;
+        self.bounded_state = BoundedState::default();
     }
 
     pub fn state(&self) -> ControllerState {
@@ -131,6 +146,7 @@ impl Controller {
             j_tilde: self.j_tilde,
             command: self.command,
             carried: self.carried,
+            bounded: self.bounded_state,
         }
     }
 
@@ -142,6 +158,7 @@ impl Controller {
         self.j_tilde = state.j_tilde;
         self.command = state.command;
         self.carried = state.carried;
+        self.bounded_state = state.bounded;
     }
 
     /// The filter state h (0 without the filter).

@@ -14,6 +14,9 @@
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+pub mod bounded;
+pub use bounded::{BoundedLaw, BoundedState};
+
 /// Which Lie bracket the dithers excite.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -22,14 +25,26 @@ pub enum Order {
     First,
     /// Condition C3, the paper's exponentially convergent design.
     Third,
+    /// Beyond the paper: the bounded, normalised first-order law `v = A sin(ωt + φ)` of
+    /// [`bounded`], whose phase integrates ΔJ normalised by its running size.
+    Bounded,
 }
 
 impl Order {
     /// The highest harmonic of the dither frequency the law contains.
     pub fn highest_harmonic(self) -> u32 {
         match self {
-            Order::First => 1,
+            Order::First | Order::Bounded => 1,
             Order::Third => 3,
+        }
+    }
+
+    /// The name `law.order` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Order::First => "first",
+            Order::Third => "third",
+            Order::Bounded => "bounded",
         }
     }
 }
@@ -64,7 +79,9 @@ impl DitherPhase {
 }
 
 /// A velocity law with its gains folded into two coefficients:
-/// `v = feedback_coefficient(phase) · J̃ + dither_term(phase)`.
+/// `v = feedback_coefficient(phase) · J̃ + dither_term(phase)`. For [`Order::Bounded`] this is
+/// the law's stateless part, the dither `a sin ωt` with `a = A` (the phase φ lives in
+/// [`BoundedState`], which the [`crate::Controller`] advances).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VelocityLaw {
     pub order: Order,
@@ -90,6 +107,7 @@ impl VelocityLaw {
         let amplitude = match order {
             Order::Third => 2.0 * dither_frequency.powf(0.75),
             Order::First => (2.0 * dither_frequency).sqrt(),
+            Order::Bounded => 1.0,
         };
         Self {
             order,
@@ -120,6 +138,7 @@ impl VelocityLaw {
             // sin 3ω(t − τc) and cos ω(t − τc).
             Order::Third => 3.0 * self.c * self.amplitude * (phase.sin3 * cs - phase.cos3 * sn),
             Order::First => self.c * self.amplitude * (phase.cos1 * cs + phase.sin1 * sn),
+            Order::Bounded => 0.0,
         }
     }
 
@@ -128,7 +147,7 @@ impl VelocityLaw {
     pub fn dither_term(&self, phase: &DitherPhase) -> f64 {
         match self.order {
             Order::Third => self.a * self.amplitude * phase.cos1,
-            Order::First => self.a * self.amplitude * phase.sin1,
+            Order::First | Order::Bounded => self.a * self.amplitude * phase.sin1,
         }
     }
 
@@ -153,6 +172,7 @@ impl VelocityLaw {
         let harmonic_gain = match self.order {
             Order::Third => 3.0,
             Order::First => 1.0,
+            Order::Bounded => 0.0,
         };
         harmonic_gain * self.c * self.amplitude * j_tilde.abs()
     }

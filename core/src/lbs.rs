@@ -8,6 +8,11 @@
 //! * first order (Dürr et al. 2013): `ż = [g1, g2] = −c a · e eᵀ ∇J(z)`, gradient descent along
 //!   the heading: polynomial decay on a quartic. (The dither `2 sqrt(π/ε)` is `sqrt(2ω)`, which
 //!   makes the bracket's weight 1; with Dürr's `sqrt(ω)` it would be 1/2.)
+//! * bounded (beyond the paper, [`crate::law::bounded`]): `v = A sin(ωt + φ)` with
+//!   `dφ = κ dJ / G` averages to `ż = −(κ/ω)(A²/2) · e eᵀ∇J / G`, where the running mean of
+//!   |dJ/dt| is `G ≈ max((4/π²) A |∇J|, G_min)`: a normalised gradient descent of constant
+//!   speed `κAπ²/(16ω)` while the gradient is seen, a gradient descent of gain
+//!   `κA²/(2ωG_min)` at the floor. Here `a` is A and `c` is κ/ω.
 
 use crate::integrate::rk4_integrate;
 use crate::law::Order;
@@ -23,6 +28,8 @@ pub struct AveragedModel<F: Field> {
     pub turn_rate: f64,
     pub theta0: f64,
     pub field: F,
+    /// `bounded`: G_min (0: none).
+    pub gradient_floor: f64,
 }
 
 impl<F: Field> AveragedModel<F> {
@@ -34,6 +41,12 @@ impl<F: Field> AveragedModel<F> {
             Order::First => {
                 let (gx, gy) = self.field.gradient(z[0], z[1]);
                 -self.c * self.a * (cos * gx + sin * gy)
+            }
+            Order::Bounded => {
+                let (gx, gy) = self.field.gradient(z[0], z[1]);
+                let seen = 4.0 / (std::f64::consts::PI.powi(2)) * self.a * gx.hypot(gy);
+                let normaliser = seen.max(self.gradient_floor).max(f64::MIN_POSITIVE);
+                -self.c * 0.5 * self.a.powi(2) * (cos * gx + sin * gy) / normaliser
             }
         };
         Vector2::new(along * cos, along * sin)

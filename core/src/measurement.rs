@@ -123,7 +123,12 @@ impl TransportDelay {
     /// τ is shorter than the spacing of the records). Queries must not go back in time: records
     /// older than the one before `t − τ` are dropped.
     pub fn output(&mut self, t: f64, current: f64) -> f64 {
-        let s = t - self.delay;
+        self.at(t - self.delay, t, current)
+    }
+
+    /// The signal at `s ≤ t` (`current` its value at `t`), the initial value before the first
+    /// record; records older than the one before `s` are dropped.
+    pub fn at(&mut self, s: f64, t: f64, current: f64) -> f64 {
         match self.first {
             Some(first) if s >= first => {}
             _ => return self.initial,
@@ -145,6 +150,50 @@ impl TransportDelay {
     }
 }
 
+/// A sensor that delivers samples at a fixed rate, each showing the signal as it was a random
+/// age ago (a pose `delay + U(0, jitter)` old, as odometry arrives over a network), held until
+/// the next sample. Sample k is taken at `k / rate`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct JitteredSampler {
+    period: f64,
+    delay: f64,
+    jitter: f64,
+    source: NoiseSource,
+    next: u64,
+    held: f64,
+}
+
+impl JitteredSampler {
+    pub fn new(rate_hz: f64, delay: f64, jitter: f64, seed: u64) -> Self {
+        Self {
+            period: 1.0 / rate_hz,
+            delay,
+            jitter,
+            // A stream of its own, so that adding jitter leaves the noise draws unchanged.
+            source: NoiseSource::new(seed ^ 0x6A09_E667_F3BC_C908),
+            next: 0,
+            held: f64::NAN,
+        }
+    }
+
+    /// The oldest age a sample can have.
+    pub fn max_age(&self) -> f64 {
+        self.delay + self.jitter
+    }
+
+    /// The held sample at `t`, taking the samples due by then from `history` (which records
+    /// the signal; `current` is its value at `t`).
+    pub fn sample(&mut self, history: &mut TransportDelay, t: f64, current: f64) -> f64 {
+        while self.next as f64 * self.period <= t + 1e-9 * self.period {
+            let taken = self.next as f64 * self.period;
+            let age = self.delay + self.jitter * self.source.uniform();
+            self.held = history.at((taken - age).min(t), t, current);
+            self.next += 1;
+        }
+        self.held
+    }
+}
+
 /// Rounds to the nearest multiple of `quantum` (0 disables).
 #[inline]
 pub fn quantise(value: f64, quantum: f64) -> f64 {
@@ -161,14 +210,18 @@ pub struct MeasurementChain {
     pub delay: Option<TransportDelay>,
     pub noise: Option<HeldNoise>,
     pub quantum: f64,
+    /// A sensor sampled at its own rate with a random age (the delay line is its history).
+    #[serde(default)]
+    pub sampler: Option<JitteredSampler>,
 }
 
 impl MeasurementChain {
     /// The measured J at `t` for the true value `j` at `t`.
     pub fn measure(&mut self, t: f64, j: f64) -> f64 {
-        let delayed = match &mut self.delay {
-            Some(d) => d.output(t, j),
-            None => j,
+        let delayed = match (&mut self.delay, &mut self.sampler) {
+            (Some(d), Some(sampler)) => sampler.sample(d, t, j),
+            (Some(d), None) => d.output(t, j),
+            (None, _) => j,
         };
         let noisy = match &mut self.noise {
             Some(n) => delayed + n.at(t),
@@ -185,7 +238,7 @@ impl MeasurementChain {
     }
 
     pub fn is_ideal(&self) -> bool {
-        self.delay.is_none() && self.noise.is_none() && self.quantum == 0.0
+        self.delay.is_none() && self.noise.is_none() && self.quantum == 0.0 && self.sampler.is_none()
     }
 }
 
@@ -250,6 +303,30 @@ mod tests {
         // The same instant again, one rounding error earlier.
         assert!((d.output(0.12 - 1e-17 - f64::EPSILON * 0.12, 12.0) - 7.0).abs() < 1e-9);
         assert_eq!(d.output(0.0499, 0.0), -1.0);
+    }
+
+    #[test]
+    fn a_jittered_sampler_holds_each_sample_at_its_random_age() {
+        // The signal s(t) = t recorded every 1 ms; samples at 50 Hz, 5–25 ms old.
+        let mut sampler = JitteredSampler::new(50.0, 0.005, 0.02, 3);
+        let mut history = TransportDelay::new(sampler.max_age(), 0.0);
+        let mut ages = Vec::new();
+        for k in 0..=10_000 {
+            let t = k as f64 * 1e-3;
+            history.record(t, t);
+            let held = sampler.sample(&mut history, t, t);
+            let taken = (t * 50.0 + 1e-9).floor() / 50.0;
+            if taken >= 0.03 {
+                let age = taken - held;
+                assert!((0.005 - 1e-12..=0.025 + 1e-12).contains(&age), "t = {t}: age {age}");
+                if (t - taken).abs() < 1e-12 {
+                    ages.push(age);
+                }
+            }
+        }
+        let mean = ages.iter().sum::<f64>() / ages.len() as f64;
+        assert!((mean - 0.015).abs() < 5e-4, "{mean}");
+        assert!(ages.iter().any(|a| *a < 0.007) && ages.iter().any(|a| *a > 0.023));
     }
 
     #[test]

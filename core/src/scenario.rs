@@ -2,7 +2,7 @@
 //! [robot] [control] [sim]`, shared by scenario files, presets and `--set section.key=value`.
 //! Defaults are the paper's Table 1.
 
-use crate::law::{Order, VelocityLaw};
+use crate::law::{BoundedLaw, Order, VelocityLaw};
 use crate::objective::{EvenPower, Light, LightProfile, Objective};
 use crate::unicycle::{Limits, Quantisation};
 use serde::{Deserialize, Serialize};
@@ -54,6 +54,14 @@ pub struct LawSection {
     pub kappa: u32,
     /// Delay compensation τc, s: the feedback harmonic is evaluated at t − τc (0: none).
     pub delay_compensation: f64,
+    /// `bounded`: the speed amplitude A, m/s (|v| ≤ A).
+    pub speed_amplitude: f64,
+    /// `bounded`: the phase gain κ, rad per normalised change of J (0: 0.3 ω).
+    pub phase_gain: f64,
+    /// `bounded`: T_g, the time constant of the running mean of |dJ/dt|, s.
+    pub gradient_time: f64,
+    /// `bounded`: G_min, the floor of that mean, J/s (0: none).
+    pub gradient_floor: f64,
 }
 
 impl Default for LawSection {
@@ -66,6 +74,10 @@ impl Default for LawSection {
             omega: 1.4,
             kappa: 1,
             delay_compensation: 0.0,
+            speed_amplitude: 1.0,
+            phase_gain: 0.0,
+            gradient_time: 1.0,
+            gradient_floor: 0.0,
         }
     }
 }
@@ -155,6 +167,11 @@ pub struct MeasurementSection {
     pub delay: f64,
     /// J is rounded to a multiple of this (0: off).
     pub quantum: f64,
+    /// The sensor's own rate, Hz (0: J is seen continuously): each sample is held until the
+    /// next, as odometry at 50 Hz.
+    pub sample_rate_hz: f64,
+    /// With `sample_rate_hz`: each sample's age is `delay + U(0, delay_jitter)`, s.
+    pub delay_jitter: f64,
 }
 
 impl Default for MeasurementSection {
@@ -165,6 +182,8 @@ impl Default for MeasurementSection {
             seed: 1,
             delay: 0.0,
             quantum: 0.0,
+            sample_rate_hz: 0.0,
+            delay_jitter: 0.0,
         }
     }
 }
@@ -406,6 +425,19 @@ impl Scenario {
         if l.kappa == 0 {
             return Err(invalid("law.kappa", 0, "must be an integer ≥ 1"));
         }
+        positive("law.speed_amplitude", l.speed_amplitude)?;
+        non_negative("law.phase_gain", l.phase_gain)?;
+        positive("law.gradient_time", l.gradient_time)?;
+        non_negative("law.gradient_floor", l.gradient_floor)?;
+        if l.order == Order::Bounded && self.control.mode != ControlMode::Sampled {
+            return Err(invalid(
+                "law.order",
+                "\"bounded\"",
+                "the bounded law integrates the measured changes of J sample by sample: set \
+                 control.mode = \"sampled\" (control.rate_hz = 100/law.epsilon is as fine as \
+                 the continuous mode's step)",
+            ));
+        }
         let f = &self.filter;
         if f.enabled {
             positive("filter.e", f.e)?;
@@ -438,6 +470,14 @@ impl Scenario {
         positive("measurement.noise_sample_time", m.noise_sample_time)?;
         non_negative("measurement.delay", m.delay)?;
         non_negative("measurement.quantum", m.quantum)?;
+        non_negative("measurement.sample_rate_hz", m.sample_rate_hz)?;
+        non_negative("measurement.delay_jitter", m.delay_jitter)?;
+        require(
+            "measurement.delay_jitter",
+            m.delay_jitter,
+            m.delay_jitter == 0.0 || m.sample_rate_hz > 0.0,
+            "needs measurement.sample_rate_hz > 0 (each sample gets its own age)",
+        )?;
         let r = &self.robot;
         finite("robot.x0", r.x0)?;
         finite("robot.y0", r.y0)?;
@@ -501,7 +541,29 @@ impl Scenario {
 
     pub fn velocity_law(&self) -> VelocityLaw {
         let l = &self.law;
-        VelocityLaw::new(l.order, l.a, l.c, l.epsilon, l.kappa).with_delay_compensation(l.delay_compensation)
+        let a = if l.order == Order::Bounded {
+            l.speed_amplitude
+        } else {
+            l.a
+        };
+        VelocityLaw::new(l.order, a, l.c, l.epsilon, l.kappa).with_delay_compensation(l.delay_compensation)
+    }
+
+    /// The bounded law's gains (meaningful for `law.order = "bounded"`).
+    pub fn bounded_law(&self) -> BoundedLaw {
+        let l = &self.law;
+        let dither_frequency = 2.0 * std::f64::consts::PI * f64::from(l.kappa) / l.epsilon;
+        BoundedLaw {
+            dither_frequency,
+            speed_amplitude: l.speed_amplitude,
+            phase_gain: if l.phase_gain > 0.0 {
+                l.phase_gain
+            } else {
+                0.3 * dither_frequency
+            },
+            gradient_time: l.gradient_time,
+            gradient_floor: l.gradient_floor,
+        }
     }
 
     pub fn objective(&self) -> Objective {

@@ -7,7 +7,7 @@ use crate::controller::Controller;
 use crate::filter::HighPass;
 use crate::integrate::{Phasor, StepPlan};
 use crate::law::{DitherPhase, VelocityLaw};
-use crate::measurement::{HeldNoise, MeasurementChain, TransportDelay};
+use crate::measurement::{HeldNoise, JitteredSampler, MeasurementChain, TransportDelay};
 use crate::objective::{Field, Objective};
 use crate::orbit::OrbitCentre;
 use crate::scenario::{ControlMode, Scenario, ScenarioError};
@@ -155,11 +155,15 @@ impl Measure for MeasurementChain {
 
 fn measurement_chain(s: &Scenario, j0: f64) -> MeasurementChain {
     let m = &s.measurement;
+    let sampler = (m.sample_rate_hz > 0.0)
+        .then(|| JitteredSampler::new(m.sample_rate_hz, m.delay, m.delay_jitter, m.seed));
+    let history = sampler.as_ref().map_or(m.delay, JitteredSampler::max_age);
     let mut chain = MeasurementChain {
-        delay: (m.delay > 0.0).then(|| TransportDelay::new(m.delay, j0)),
+        delay: (m.delay > 0.0 || sampler.is_some()).then(|| TransportDelay::new(history, j0)),
         noise: (m.noise_variance > 0.0)
             .then(|| HeldNoise::new(m.noise_variance, m.noise_sample_time, m.seed)),
         quantum: m.quantum,
+        sampler,
     };
     chain.record(0.0, j0);
     chain

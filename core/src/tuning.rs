@@ -530,7 +530,8 @@ fn delay_condition(s: &Scenario) -> Condition {
                 Status::Warn
             }
         }
-        Order::First => match p.phase_error_degrees.abs() {
+        // The bounded law's drift scales with cos ωτ.
+        Order::First | Order::Bounded => match p.phase_error_degrees.abs() {
             e if e <= 30.0 => Status::Pass,
             e if e <= 60.0 => Status::Warn,
             _ => Status::Fail,
@@ -570,7 +571,34 @@ fn filter_condition(s: &Scenario, dither_frequency: f64) -> Condition {
     )
 }
 
+/// The bounded law's averaged model: the normalised drift's speed and the time it takes.
+fn bounded_rate_condition(s: &Scenario) -> Condition {
+    let law = s.bounded_law();
+    let speed = law.normalised_drift_speed();
+    let d0 = initial_distance(s);
+    let floor = law.floor_gradient_gain();
+    let values = json!({"normalised_drift_speed": speed, "initial_distance": d0,
+                        "predicted_time_to_tolerance": d0 / speed, "floor_gradient_gain": floor});
+    condition(
+        "averaged_rate",
+        Status::Pass,
+        format!(
+            "bounded law: the averaged model drifts toward the minimum at κAπ²/(16ω) = {speed:.4} m/s \
+             while the dither sees the gradient (from {d0:.3} m in about {:.1} s), on any field shape; \
+             {}",
+            d0 / speed,
+            floor.map_or("no gradient floor (law.gradient_floor = 0): the normalisation follows the \
+                          gradient down to the dither's own scale".to_string(),
+                |g| format!("at the floor law.gradient_floor a gradient descent of gain κA²/(4ωG_min) = {g:.4e}"))
+        ),
+        values,
+    )
+}
+
 fn rate_condition(s: &Scenario, omega: f64) -> Condition {
+    if s.law.order == Order::Bounded {
+        return bounded_rate_condition(s);
+    }
     let Some(q) = quartic(s).filter(|_| s.law.order == Order::Third) else {
         return condition(
             "averaged_rate",

@@ -25,6 +25,7 @@ fn compare_with_averaged(s: &Scenario, relative: f64, absolute: f64) -> (f64, f6
         turn_rate: s.law.omega,
         theta0: s.robot.theta0,
         field,
+        gradient_floor: 0.0,
     };
     let averaged = model.trajectory((s.robot.x0, s.robot.y0), s.sim.t_end, 0.1, 1e-3);
     let mut sim = Simulation::new(s).unwrap();

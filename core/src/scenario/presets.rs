@@ -39,6 +39,14 @@ pub const PRESETS: &[(&str, &str)] = &[
         "table4-light",
         "Table 4 light seeking: flat-top light field, HPF e = 6, Burger limits, sampled at 100 Hz",
     ),
+    (
+        "burger-light-flat",
+        "Beyond the paper: the bounded law on a Burger seeking the flat-top light from 0.85 m, odometry at 50 Hz aged 5–25 ms",
+    ),
+    (
+        "burger-light-gaussian",
+        "Beyond the paper: the same on the Gaussian (locally quadratic) light, where the paper's law circles",
+    ),
     ("ic-a", "Table 1 from (0.6, −1.251)"),
     ("ic-b", "Table 1 from (1.6, −2.6)"),
     ("ic-c", "Table 1 from (1.7552, −1.6126)"),
@@ -139,6 +147,35 @@ fn table4_light() -> Scenario {
     burger_sampled(s)
 }
 
+/// The bounded law on a Burger: A = 0.21 m/s (inside the firmware's 0.2108 m/s clamp),
+/// ε = 0.5 s, κ = 0.6 ω, T_g = 1 s, Ω = 1 rad/s, control at 50 Hz with error-feedback
+/// commands, the light read from the pose of odometry at 50 Hz that is 5–25 ms old, from
+/// 0.85 m (the direction of Table 4's start).
+fn burger_light(profile: LightProfile) -> Scenario {
+    let mut s = table4_light();
+    s.law.order = Order::Bounded;
+    s.law.epsilon = 0.5;
+    s.law.omega = 1.0;
+    s.law.speed_amplitude = 0.21;
+    s.law.phase_gain = 0.6 * 2.0 * std::f64::consts::PI / s.law.epsilon;
+    s.law.gradient_time = 1.0;
+    s.filter.enabled = false;
+    s.objective.profile = profile;
+    let (dx, dy) = (1.3 - s.objective.xd, -1.7 - s.objective.yd);
+    let scale = 0.85 / dx.hypot(dy);
+    s.robot.x0 = s.objective.xd + scale * dx;
+    s.robot.y0 = s.objective.yd + scale * dy;
+    s.robot.v_quantum = BURGER_QUANTUM;
+    s.robot.omega_quantum = BURGER_QUANTUM;
+    s.control.rate_hz = 50.0;
+    s.control.quantisation = Quantisation::ErrorFeedback;
+    s.measurement.sample_rate_hz = 50.0;
+    s.measurement.delay = 0.005;
+    s.measurement.delay_jitter = 0.02;
+    s.sim.t_end = 300.0;
+    s
+}
+
 fn from(x0: f64, y0: f64) -> Scenario {
     let mut s = Scenario::default();
     s.robot.x0 = x0;
@@ -172,6 +209,8 @@ pub fn preset(name: &str) -> Result<Scenario, ScenarioError> {
         "table2-first-order" => table2(Order::First),
         "table3" => table3(),
         "table4-light" => table4_light(),
+        "burger-light-flat" => burger_light(LightProfile::FlatTop),
+        "burger-light-gaussian" => burger_light(LightProfile::Gaussian),
         "ic-a" => from(0.6, -1.251),
         "ic-b" => from(1.6, -2.6),
         "ic-c" => from(1.7552, -1.6126),
