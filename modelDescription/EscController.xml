@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EscController" guid="{e5b86302-0299-d5ce-3fe7-af0f4fa91b15}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EscController" guid="{119f6b1c-0141-dc18-ad38-dab5f67ed823}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EscController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -11,6 +11,7 @@
       <Enumeration>
         <Item name="first" value="1" description="first order, condition C1 (Dürr et al. 2013)"/>
         <Item name="third" value="2" description="third order, condition C3 (exponentially convergent)"/>
+        <Item name="bounded" value="3" description="bounded normalised first order: v = A sin(omega t + phi), dphi = kappa dJ / G (sampled mode)"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="Quantisation">
@@ -33,7 +34,7 @@
       <Real unit="s"/>
     </ScalarVariable>
     <!-- 2 -->
-    <ScalarVariable name="law.order" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Velocity law: first or third order">
+    <ScalarVariable name="law.order" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Velocity law: first or third order, or the bounded normalised law">
       <Enumeration declaredType="LawOrder" start="2"/>
     </ScalarVariable>
     <!-- 3 -->
@@ -107,6 +108,22 @@
     <!-- 20 -->
     <ScalarVariable name="h" valueReference="19" causality="output" variability="discrete" initial="calculated" description="State of the high-pass filter at this communication point">
       <Real/>
+    </ScalarVariable>
+    <!-- 21 -->
+    <ScalarVariable name="law.speed_amplitude" valueReference="20" causality="parameter" variability="fixed" initial="exact" description="bounded: speed amplitude A (|v| &lt;= A)">
+      <Real unit="m/s" start="1.0"/>
+    </ScalarVariable>
+    <!-- 22 -->
+    <ScalarVariable name="law.phase_gain" valueReference="21" causality="parameter" variability="fixed" initial="exact" description="bounded: phase gain kappa, rad per normalised change of J (0: 0.3 omega)">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <!-- 23 -->
+    <ScalarVariable name="law.gradient_time" valueReference="22" causality="parameter" variability="fixed" initial="exact" description="bounded: time constant T_g of the running mean G of |dJ/dt|">
+      <Real unit="s" start="1.0"/>
+    </ScalarVariable>
+    <!-- 24 -->
+    <ScalarVariable name="law.gradient_floor" valueReference="23" causality="parameter" variability="fixed" initial="exact" description="bounded: floor G_min of G, J/s (0: none)">
+      <Real start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{a51a468a-bf49-9d7c-049b-113bf5de594b}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{3f353474-86ee-73da-09f1-eb7991fdbe29}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EscUnicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -14,6 +14,7 @@
       <Enumeration>
         <Item name="first" value="1" description="first order, condition C1 (Dürr et al. 2013)"/>
         <Item name="third" value="2" description="third order, condition C3 (exponentially convergent)"/>
+        <Item name="bounded" value="3" description="bounded normalised first order: v = A sin(omega t + phi), dphi = kappa dJ / G (sampled mode)"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="ObjectiveKind">
@@ -56,7 +57,7 @@
       <Real unit="s"/>
     </ScalarVariable>
     <!-- 2 -->
-    <ScalarVariable name="law.order" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Velocity law: first or third order">
+    <ScalarVariable name="law.order" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Velocity law: first or third order, or the bounded normalised law">
       <Enumeration declaredType="LawOrder" start="2"/>
     </ScalarVariable>
     <!-- 3 -->
@@ -254,6 +255,30 @@
     <!-- 51 -->
     <ScalarVariable name="distance" valueReference="50" causality="output" variability="continuous" initial="calculated" description="Distance to the target (objective.xd, objective.yd)">
       <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 52 -->
+    <ScalarVariable name="law.speed_amplitude" valueReference="51" causality="parameter" variability="fixed" initial="exact" description="bounded: speed amplitude A (|v| &lt;= A)">
+      <Real unit="m/s" start="1.0"/>
+    </ScalarVariable>
+    <!-- 53 -->
+    <ScalarVariable name="law.phase_gain" valueReference="52" causality="parameter" variability="fixed" initial="exact" description="bounded: phase gain kappa, rad per normalised change of J (0: 0.3 omega)">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <!-- 54 -->
+    <ScalarVariable name="law.gradient_time" valueReference="53" causality="parameter" variability="fixed" initial="exact" description="bounded: time constant T_g of the running mean G of |dJ/dt|">
+      <Real unit="s" start="1.0"/>
+    </ScalarVariable>
+    <!-- 55 -->
+    <ScalarVariable name="law.gradient_floor" valueReference="54" causality="parameter" variability="fixed" initial="exact" description="bounded: floor G_min of G, J/s (0: none)">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <!-- 56 -->
+    <ScalarVariable name="measurement.sample_rate_hz" valueReference="55" causality="parameter" variability="fixed" initial="exact" description="The sensor's own rate (0: J seen continuously); each sample is held">
+      <Real unit="Hz" start="0.0"/>
+    </ScalarVariable>
+    <!-- 57 -->
+    <ScalarVariable name="measurement.delay_jitter" valueReference="56" causality="parameter" variability="fixed" initial="exact" description="With sample_rate_hz: each sample is delay + U(0, delay_jitter) old">
+      <Real unit="s" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -218,7 +218,9 @@ mod tests {
                 Order::Third => {
                     law.amplitude * (3.0 * 0.5 * j * (3.0 * w * (t - tau)).sin() + 0.5 * (w * t).cos())
                 }
-                Order::First => law.amplitude * (0.5 * j * (w * (t - tau)).cos() + 0.5 * (w * t).sin()),
+                Order::First | Order::Bounded => {
+                    law.amplitude * (0.5 * j * (w * (t - tau)).cos() + 0.5 * (w * t).sin())
+                }
             };
             assert!((law.velocity_at(t, j) - expected).abs() < 1e-9);
         }

@@ -160,6 +160,7 @@ mod tests {
             turn_rate: 1.4,
             theta0: 0.0,
             field: PAPER,
+            gradient_floor: 0.0,
         }
     }
 

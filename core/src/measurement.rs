@@ -318,7 +318,10 @@ mod tests {
             let taken = (t * 50.0 + 1e-9).floor() / 50.0;
             if taken >= 0.03 {
                 let age = taken - held;
-                assert!((0.005 - 1e-12..=0.025 + 1e-12).contains(&age), "t = {t}: age {age}");
+                assert!(
+                    (0.005 - 1e-12..=0.025 + 1e-12).contains(&age),
+                    "t = {t}: age {age}"
+                );
                 if (t - taken).abs() < 1e-12 {
                     ages.push(age);
                 }

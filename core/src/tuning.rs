@@ -587,9 +587,14 @@ fn bounded_rate_condition(s: &Scenario) -> Condition {
              while the dither sees the gradient (from {d0:.3} m in about {:.1} s), on any field shape; \
              {}",
             d0 / speed,
-            floor.map_or("no gradient floor (law.gradient_floor = 0): the normalisation follows the \
-                          gradient down to the dither's own scale".to_string(),
-                |g| format!("at the floor law.gradient_floor a gradient descent of gain κA²/(4ωG_min) = {g:.4e}"))
+            floor.map_or(
+                "no gradient floor (law.gradient_floor = 0): the normalisation follows the \
+                          gradient down to the dither's own scale"
+                    .to_string(),
+                |g| format!(
+                    "at the floor law.gradient_floor a gradient descent of gain κA²/(4ωG_min) = {g:.4e}"
+                )
+            )
         ),
         values,
     )

@@ -33,10 +33,7 @@ pub fn update(scenario: &Scenario, assignments: &[(String, String)]) -> Result<S
 
 /// The parameters as a json object.
 pub fn describe(s: &Scenario, enabled: bool) -> String {
-    let order = match s.law.order {
-        esc_core::law::Order::Third => "third",
-        esc_core::law::Order::First => "first",
-    };
+    let order = s.law.order.name();
     format!(
         "{{\"law.order\":\"{order}\",\"law.a\":{},\"law.c\":{},\"law.epsilon\":{},\"law.omega\":{},\
          \"law.kappa\":{},\"filter.enabled\":{},\"filter.e\":{},\"control.rate_hz\":{},\"enabled\":{enabled}}}",

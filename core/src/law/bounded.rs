@@ -133,7 +133,11 @@ mod tests {
         assert!((state.rate - 50.0).abs() < 1e-9, "{}", state.rate);
         // Eleven samples after the warm-up (t = 0.5 … 0.6), each adding κ · 0.5 / 50.
         let expected = (11.0 * 7.54 * 0.5 / 50.0f64).rem_euclid(TAU);
-        assert!((state.phase - expected).abs() < 1e-9, "{} {expected}", state.phase);
+        assert!(
+            (state.phase - expected).abs() < 1e-9,
+            "{} {expected}",
+            state.phase
+        );
     }
 
     #[test]

@@ -4,7 +4,7 @@
 //! communication step, is the measurement: the controller samples it every control period
 //! (`1/control.rate_hz` sampled, the internal step continuous) and the robot moves by exact arcs.
 
-use super::scenario_parameters::{gains, parameters, scenario};
+use super::scenario_parameters::{gains, parameters, scenario, BOUNDED_LAW_KEYS};
 use crate::model::{DefaultExperiment, Kind, ModelInfo, Running, StepEnd, Value, Values, Variable};
 use esc_core::objective::Field;
 use esc_core::scenario::ControlMode;
@@ -53,6 +53,9 @@ const SCENARIO_KEYS: &[&str] = &[
     "sim.divergence_factor",
 ];
 
+/// The sensor's rate and jitter, after the bounded law's keys.
+const SENSOR_KEYS: &[&str] = &["measurement.sample_rate_hz", "measurement.delay_jitter"];
+
 pub fn info() -> ModelInfo {
     let table1 = Scenario::default();
     let mut variables = vec![Variable::independent_time()];
@@ -98,6 +101,10 @@ pub fn info() -> ModelInfo {
             "Distance to the target (objective.xd, objective.yd)",
         ),
     ]);
+    let next = variables.len() as u32;
+    variables.extend(parameters(&table1, BOUNDED_LAW_KEYS, next));
+    let next = variables.len() as u32;
+    variables.extend(parameters(&table1, SENSOR_KEYS, next));
     ModelInfo {
         identifier: "EscUnicycle",
         description: "Extremum-seeking source seeking by a unicycle: the closed loop of a scenario",

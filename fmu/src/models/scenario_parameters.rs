@@ -12,6 +12,10 @@ pub static LAW_ORDER: EnumType = EnumType {
     items: &[
         ("first", "first order, condition C1 (Dürr et al. 2013)"),
         ("third", "third order, condition C3 (exponentially convergent)"),
+        (
+            "bounded",
+            "bounded normalised first order: v = A sin(omega t + phi), dphi = kappa dJ / G (sampled mode)",
+        ),
     ],
 };
 
@@ -68,7 +72,7 @@ fn describe(key: &str) -> (Kind, &'static str) {
     match key {
         "law.order" => (
             Kind::Enumeration(&LAW_ORDER),
-            "Velocity law: first or third order",
+            "Velocity law: first or third order, or the bounded normalised law",
         ),
         "law.a" => (REAL, "Dither gain a (g2 = a)"),
         "law.c" => (REAL, "Feedback gain c (g1 = c J~)"),
@@ -82,6 +86,16 @@ fn describe(key: &str) -> (Kind, &'static str) {
             real("s"),
             "Delay compensation: the feedback harmonic is evaluated at t - tau_c (0: none)",
         ),
+        "law.speed_amplitude" => (real("m/s"), "bounded: speed amplitude A (|v| <= A)"),
+        "law.phase_gain" => (
+            REAL,
+            "bounded: phase gain kappa, rad per normalised change of J (0: 0.3 omega)",
+        ),
+        "law.gradient_time" => (
+            real("s"),
+            "bounded: time constant T_g of the running mean G of |dJ/dt|",
+        ),
+        "law.gradient_floor" => (REAL, "bounded: floor G_min of G, J/s (0: none)"),
         "filter.enabled" => (Kind::Boolean, "High-pass filter J~ = J - e h, dh/dt = J - e h"),
         "filter.e" => (real("rad/s"), "High-pass filter constant e"),
         "filter.h0" => (REAL, "Initial filter state h(0)"),
@@ -104,6 +118,14 @@ fn describe(key: &str) -> (Kind, &'static str) {
         "measurement.seed" => (Kind::Integer, "Seed of the noise (>= 0)"),
         "measurement.delay" => (real("s"), "Transport delay on J (J(0) is seen before it)"),
         "measurement.quantum" => (REAL, "J is rounded to a multiple of this (0: off)"),
+        "measurement.sample_rate_hz" => (
+            real("Hz"),
+            "The sensor's own rate (0: J seen continuously); each sample is held",
+        ),
+        "measurement.delay_jitter" => (
+            real("s"),
+            "With sample_rate_hz: each sample is delay + U(0, delay_jitter) old",
+        ),
         "robot.x0" => (real("m"), "Initial x"),
         "robot.y0" => (real("m"), "Initial y"),
         "robot.theta0" => (real("rad"), "Initial heading"),
@@ -143,6 +165,14 @@ fn scenario_value(doc: &toml::Table, key: &str) -> Option<toml::Value> {
     let (section, field) = key.split_once('.')?;
     doc.get(section)?.as_table()?.get(field).cloned()
 }
+
+/// The bounded law's keys, after every other variable so that earlier value references stay.
+pub const BOUNDED_LAW_KEYS: &[&str] = &[
+    "law.speed_amplitude",
+    "law.phase_gain",
+    "law.gradient_time",
+    "law.gradient_floor",
+];
 
 /// The parameters for scenario keys `keys`, numbered from `first_vr`, starting at the values of `s`.
 pub fn parameters(s: &Scenario, keys: &[&'static str], first_vr: u32) -> Vec<Variable> {
