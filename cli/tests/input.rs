@@ -57,7 +57,7 @@ fn a_missing_file_is_named() {
 }
 
 #[test]
-fn presets_lists_all_seventeen() {
+fn presets_lists_all_nineteen() {
     let dir = tempfile::tempdir().unwrap();
     let output = esc(&["presets"], dir.path());
     assert!(output.status.success());
@@ -65,7 +65,7 @@ fn presets_lists_all_seventeen() {
         .lines()
         .map(|line| line.split_whitespace().next().unwrap().to_string())
         .collect();
-    assert_eq!(names.len(), 17, "{names:?}");
+    assert_eq!(names.len(), 19, "{names:?}");
     for name in [
         "table1",
         "table1-first-order",
@@ -74,6 +74,8 @@ fn presets_lists_all_seventeen() {
         "table2-first-order",
         "table3",
         "table4-light",
+        "burger-light-flat",
+        "burger-light-gaussian",
         "ic-a",
         "ic-b",
         "ic-c",
