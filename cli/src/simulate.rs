@@ -100,14 +100,14 @@ fn compare(origin: &Origin, scenario: &Scenario, dir: &Path, bars: &Bars) -> Res
         LawRun {
             order,
             scenario: law_scenario,
-            dir: dir.join(order_name(order)),
+            dir: dir.join(order.name()),
         }
     });
     for run in &runs {
         create_dir(&run.dir)?;
     }
     let law_simulation = |run: &LawRun| {
-        let label = format!("{} ({})", origin.name, order_name(run.order));
+        let label = format!("{} ({})", origin.name, run.order.name());
         simulate(&run.scenario, &run.dir, bars, &label)
     };
     let [third, first] = &runs;
@@ -164,7 +164,7 @@ fn compare(origin: &Origin, scenario: &Scenario, dir: &Path, bars: &Bars) -> Res
     report.line(format_args!(
         "wrote {}: {TRAJECTORY_CSV} and {SUMMARY_JSON} of law.order = {}, {TRAJECTORY_SVG} of both, {SCENARIO_TOML}",
         dir.display(),
-        order_name(scenario.law.order)
+        scenario.law.order.name()
     ));
     report.print()
 }
@@ -328,10 +328,6 @@ fn create_dir(dir: &Path) -> Result<()> {
 
 fn file_list() -> String {
     [TRAJECTORY_CSV, SUMMARY_JSON, TRAJECTORY_SVG, SCENARIO_TOML].join(", ")
-}
-
-fn order_name(order: Order) -> &'static str {
-    order.name()
 }
 
 fn law_name(order: Order) -> &'static str {

@@ -162,6 +162,11 @@ impl VelocityLaw {
         self.velocity(j_tilde, &DitherPhase::at(self.dither_frequency, t))
     }
 
+    /// The dither period `2π/ω` (ε/κ), s.
+    pub fn dither_period(&self) -> f64 {
+        2.0 * PI / self.dither_frequency
+    }
+
     /// Peak speed of the dither alone: `2 ω^(3/4) a` (C3) or `sqrt(2ω) a` (C1).
     pub fn dither_speed_amplitude(&self) -> f64 {
         self.amplitude * self.a

@@ -6,15 +6,15 @@
 //! `n = round(ε/h)` grid positions; their mean is exact for every harmonic of the dither when
 //! `n·h = ε` and off by the dither amplitude times `|n·h − ε|/ε` otherwise.
 
-/// A sliding mean of equally spaced positions over one dither period.
+/// A sliding mean of equally spaced positions over one dither period. Pushing a position is
+/// two stores; the mean is summed when asked for (at output rows, and once a period for the
+/// divergence check), so the integrator's step pays almost nothing for it.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct OrbitCentre {
     xs: Vec<f64>,
     ys: Vec<f64>,
     next: usize,
-    filled: usize,
-    sum_x: f64,
-    sum_y: f64,
+    full: bool,
 }
 
 impl OrbitCentre {
@@ -25,42 +25,35 @@ impl OrbitCentre {
             xs: vec![0.0; n],
             ys: vec![0.0; n],
             next: 0,
-            filled: 0,
-            sum_x: 0.0,
-            sum_y: 0.0,
+            full: false,
         }
     }
 
-    /// Adds the position at the next grid point.
+    /// Adds the position at the next grid point; true when that completes a period of the
+    /// window (the window then holds exactly the last period).
     #[inline(always)]
-    pub fn push(&mut self, x: f64, y: f64) {
+    pub fn push(&mut self, x: f64, y: f64) -> bool {
         let i = self.next;
-        self.sum_x += x - self.xs[i];
-        self.sum_y += y - self.ys[i];
         self.xs[i] = x;
         self.ys[i] = y;
-        self.next = if i + 1 == self.xs.len() { 0 } else { i + 1 };
-        if self.filled < self.xs.len() {
-            self.filled += 1;
-        }
-        if self.next == 0 {
-            // Once a period: re-sum, so the running sums carry no accumulated rounding.
-            self.sum_x = self.xs.iter().sum();
-            self.sum_y = self.ys.iter().sum();
-        }
+        let wrapped = i + 1 == self.xs.len();
+        self.next = if wrapped { 0 } else { i + 1 };
+        self.full |= wrapped;
+        wrapped
     }
 
     /// Whether a whole period has been seen.
     pub fn is_full(&self) -> bool {
-        self.filled == self.xs.len()
+        self.full
     }
 
     /// The mean of the positions seen over the last period (or since the start, before one
     /// period has passed); `None` before the first.
     pub fn centre(&self) -> Option<(f64, f64)> {
-        (self.filled > 0).then(|| {
-            let n = self.filled as f64;
-            (self.sum_x / n, self.sum_y / n)
+        let n = if self.full { self.xs.len() } else { self.next };
+        (n > 0).then(|| {
+            let mean = |v: &[f64]| v[..n].iter().sum::<f64>() / n as f64;
+            (mean(&self.xs), mean(&self.ys))
         })
     }
 }

@@ -552,7 +552,7 @@ impl Scenario {
     /// The bounded law's gains (meaningful for `law.order = "bounded"`).
     pub fn bounded_law(&self) -> BoundedLaw {
         let l = &self.law;
-        let dither_frequency = 2.0 * std::f64::consts::PI * f64::from(l.kappa) / l.epsilon;
+        let dither_frequency = self.velocity_law().dither_frequency;
         BoundedLaw {
             dither_frequency,
             speed_amplitude: l.speed_amplitude,

@@ -111,10 +111,14 @@ impl Guard {
         }
     }
 
-    /// The orbit centre against the divergence bound, once a whole period has been seen.
+    /// Adds a grid position to the orbit and, each time a period completes, checks the
+    /// period's mean against the divergence bound.
     #[inline(always)]
-    fn check_centre(&self, orbit: &OrbitCentre) -> Option<DivergenceReason> {
-        let (x, y) = orbit.centre().filter(|_| orbit.is_full())?;
+    fn track_centre(&self, orbit: &mut OrbitCentre, x: f64, y: f64) -> Option<DivergenceReason> {
+        if !orbit.push(x, y) {
+            return None;
+        }
+        let (x, y) = orbit.centre()?;
         let d2 = (x - self.xd).powi(2) + (y - self.yd).powi(2);
         (d2 > self.max_distance_squared).then_some(DivergenceReason::TooFar)
     }
@@ -236,7 +240,7 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
             ),
             dither: Phasor::new(law.dither_frequency, 0.0, 0.5 * h),
             heading: Phasor::new(turn_rate, s.robot.theta0, 0.5 * h),
-            orbit: OrbitCentre::new(s.law.epsilon / f64::from(s.law.kappa), h),
+            orbit: OrbitCentre::new(law.dither_period(), h),
         };
         this.orbit.push(this.state[0], this.state[1]);
         this
@@ -245,8 +249,10 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
     /// A grid point reached: the orbit centre takes the position, and is checked.
     #[inline(always)]
     fn on_grid(&mut self) -> bool {
-        self.orbit.push(self.state[0], self.state[1]);
-        if let Some(reason) = self.guard.check_centre(&self.orbit) {
+        if let Some(reason) = self
+            .guard
+            .track_centre(&mut self.orbit, self.state[0], self.state[1])
+        {
             self.run.divergence = Some(Divergence {
                 time: self.run.t,
                 reason,
@@ -294,7 +300,7 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
         let t = self.run.t;
         let offset = self.field.offset();
         let law = self.law;
-        let coefficients = trig.map(|p| {
+        let coefficient = |p: &StageTrig| {
             let feedback = law.feedback_coefficient(&p.dither);
             let dither = law.dither_term(&p.dither);
             // With the ideal path J's offset enters v as feedback·offset: fold it in here.
@@ -306,7 +312,13 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
                     dither
                 },
             )
-        });
+        };
+        // Written out, not `trig.map`: the map is not always inlined, which costs a call a step.
+        let coefficients = [
+            coefficient(&trig[0]),
+            coefficient(&trig[1]),
+            coefficient(&trig[2]),
+        ];
         let (half, third, sixth) = (0.5 * dt, dt / 3.0, dt / 6.0);
         let [start, middle, end] = trig;
         let (x0, y0, h0) = (self.state[0], self.state[1], self.state[2]);
@@ -540,6 +552,7 @@ impl Sampled {
     fn new(s: &Scenario, objective: Objective, guard: Guard) -> Self {
         let period = 1.0 / s.control.rate_hz;
         let grid_per_sample = ((period / s.step()) - 1e-9).ceil().max(1.0) as u64;
+        let grid_step = period / grid_per_sample as f64;
         let pose = Pose {
             x: s.robot.x0,
             y: s.robot.y0,
@@ -554,14 +567,11 @@ impl Sampled {
             pose,
             command: Command::STOP,
             run: Progress::default(),
-            grid_step: period / grid_per_sample as f64,
+            grid_step,
             grid_per_sample,
             next_grid: 0,
             last_measured: j0,
-            orbit: OrbitCentre::new(
-                s.law.epsilon / f64::from(s.law.kappa),
-                period / grid_per_sample as f64,
-            ),
+            orbit: OrbitCentre::new(s.velocity_law().dither_period(), grid_step),
         };
         this.orbit.push(pose.x, pose.y);
         this.grid_event();
@@ -622,8 +632,7 @@ impl Engine for Sampled {
             self.pose = pose;
             self.run.t = next;
             self.run.steps += 1;
-            self.orbit.push(pose.x, pose.y);
-            if let Some(reason) = self.guard.check_centre(&self.orbit) {
+            if let Some(reason) = self.guard.track_centre(&mut self.orbit, pose.x, pose.y) {
                 self.run.divergence = Some(Divergence { time: next, reason });
                 return;
             }
