@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EscController" guid="{119f6b1c-0141-dc18-ad38-dab5f67ed823}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EscController" guid="{d70f2d07-b5a4-3517-ac15-e1cc7dda1780}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EscController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -123,6 +123,10 @@
     </ScalarVariable>
     <!-- 24 -->
     <ScalarVariable name="law.gradient_floor" valueReference="23" causality="parameter" variability="fixed" initial="exact" description="bounded: floor G_min of G, J/s (0: none)">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <!-- 25 -->
+    <ScalarVariable name="law.increment_clip" valueReference="24" causality="parameter" variability="fixed" initial="exact" description="bounded: each change of J clipped to +-(this G dt) before it enters G and phi (0: none)">
       <Real start="0.0"/>
     </ScalarVariable>
   </ModelVariables>

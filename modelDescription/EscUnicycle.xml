@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{3f353474-86ee-73da-09f1-eb7991fdbe29}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{3b7aa1e7-be1d-4c5b-a074-9e9a675ec870}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EscUnicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -279,6 +279,10 @@
     <!-- 57 -->
     <ScalarVariable name="measurement.delay_jitter" valueReference="56" causality="parameter" variability="fixed" initial="exact" description="With sample_rate_hz: each sample is delay + U(0, delay_jitter) old">
       <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 58 -->
+    <ScalarVariable name="law.increment_clip" valueReference="57" causality="parameter" variability="fixed" initial="exact" description="bounded: each change of J clipped to +-(this G dt) before it enters G and phi (0: none)">
+      <Real start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -4,9 +4,11 @@
 use crate::check::{format_report, status_word};
 use crate::source::ScenarioSource;
 use anyhow::{bail, Context, Result};
+use esc_core::law::Order;
 use esc_core::objective::Field;
 use esc_core::scenario::ControlMode;
 use esc_core::tuning::{self, TuneRequest};
+use esc_core::Scenario;
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -14,7 +16,15 @@ use std::time::Instant;
 /// Propose a, c, ε, Ω (and the filter) for a robot, then verify them in simulation.
 ///
 /// The robot, the objective and the control loop come from the scenario (table1 by default);
-/// the options below override them. The method:
+/// the options below override them. Two laws (--law): `third`, the paper's, for a quartic J
+/// and a delay known exactly (the default there), and `bounded` (the default on any other
+/// field or with --delay-uncertainty), whose design needs no model of J:
+///   1. ω the largest with ω τ_eff (1 + u) ≤ 0.72 rad, at most 2π/ε_min and 25 samples a
+///      period when sampled (a continuous scenario is sampled at 100 samples a period);
+///   2. Ω = min(5 rad/s, ω/20, robot.omega_max/2), A = min(0.2 m · Ω, 0.95 robot.v_max);
+///   3. κ = 0.3 ω, T_g = 1.5/Ω, increments clipped at 4 G Δt (held noise cannot kick φ).
+///
+/// The third-order method:
 ///   1. τ_eff = --delay (+ half a control period when sampled); ε_min = --epsilon, and at least
 ///      10 samples per period of 3ω when sampled.
 ///   2. ε = 2 τ_eff/k, the smallest such ε ≥ ε_min (ε = 6 τ_eff when τ_eff < ε_min/2, ε_min
@@ -71,6 +81,16 @@ pub struct TuneArgs {
     #[arg(long, value_name = "J")]
     pub j0: Option<f64>,
 
+    /// The law to design: third or bounded [default: third on a quartic with an exact delay,
+    /// else bounded]
+    #[arg(long, value_name = "LAW", value_parser = parse_law)]
+    pub law: Option<Order>,
+
+    /// u: the true delay may be anywhere in [(1 − u) τ, (1 + u) τ]; the design (bounded) holds
+    /// there and is verified at both ends
+    #[arg(long, value_name = "FRACTION", default_value_t = 0.0)]
+    pub delay_uncertainty: f64,
+
     /// Where to write the design as a scenario file
     #[arg(long, value_name = "FILE.toml", default_value = "tuned.toml")]
     pub out: PathBuf,
@@ -111,6 +131,8 @@ pub fn run(args: TuneArgs) -> Result<()> {
             ControlMode::Continuous => base.law.epsilon,
             ControlMode::Sampled => f64::MIN_POSITIVE,
         }),
+        delay_uncertainty: args.delay_uncertainty,
+        law: args.law,
     };
     let proposal = tuning::tune(&base, &request)?;
     let s = &proposal.scenario;
@@ -124,11 +146,20 @@ pub fn run(args: TuneArgs) -> Result<()> {
             request.delay, proposal.effective_delay, request.convergence_time
         ),
     );
-    add_line(&mut text, format!(
-        "  law.a = {:.6e}, law.c = {:.6e}, law.epsilon = {:.6e} s (ε_min {:.4e}), law.omega = {:.6} rad/s, \
-         law.delay_compensation = {:.6e} s",
-        proposal.a, proposal.c, proposal.epsilon, proposal.epsilon_min, proposal.omega, proposal.delay_compensation
-    ));
+    match &proposal.bounded {
+        Some(b) => add_line(&mut text, format!(
+            "  law.order = bounded: law.epsilon = {:.6e} s (ε_min {:.4e}), law.omega = {:.6} rad/s, \
+             law.speed_amplitude = {:.6} m/s, law.phase_gain = {:.6}, law.gradient_time = {:.6} s, \
+             law.increment_clip = {}, control.rate_hz = {:.6} Hz; ω τ_eff (1 + {}) = {:.3} rad",
+            proposal.epsilon, proposal.epsilon_min, proposal.omega, b.speed_amplitude, b.phase_gain,
+            b.gradient_time, b.increment_clip, b.control_rate_hz, b.delay_uncertainty, b.worst_phase_lag
+        )),
+        None => add_line(&mut text, format!(
+            "  law.a = {:.6e}, law.c = {:.6e}, law.epsilon = {:.6e} s (ε_min {:.4e}), law.omega = {:.6} rad/s, \
+             law.delay_compensation = {:.6e} s",
+            proposal.a, proposal.c, proposal.epsilon, proposal.epsilon_min, proposal.omega, proposal.delay_compensation
+        )),
+    }
     add_line(
         &mut text,
         match proposal.filter_e {
@@ -139,7 +170,11 @@ pub fn run(args: TuneArgs) -> Result<()> {
     add_line(
         &mut text,
         format!(
-            "  averaged rate {:.4} /s (wanted {:.4} /s): predicted time to 0.01 m {}",
+            "  {} {:.4} /s (wanted {:.4} /s): predicted time to 0.01 m {}",
+            match &proposal.bounded {
+                Some(b) => format!("drift {:.4} m/s, equivalent rate", b.drift_speed),
+                None => "averaged rate".to_string(),
+            },
             proposal.rate,
             proposal.wanted_rate,
             proposal
@@ -156,24 +191,21 @@ pub fn run(args: TuneArgs) -> Result<()> {
 
     let mut converged = true;
     if !args.no_verify {
-        let started = Instant::now();
-        let summary = esc_core::run(s, |_| {})?;
-        let wall = started.elapsed().as_secs_f64();
-        converged = summary.time_to_tolerance.is_some();
-        add_line(&mut text, format!(
-            "  verified ({}, t_end = {} s, {:.2} s wall): time_to_0.01 = {}, final distance {:.3e} m, diverged: {}",
-            match s.control.mode {
-                ControlMode::Continuous => "continuous".to_string(),
-                ControlMode::Sampled => format!("sampled at {} Hz", s.control.rate_hz),
-            },
-            s.sim.t_end,
-            wall,
-            summary
-                .time_to_tolerance
-                .map_or("null".to_string(), |t| format!("{t} s")),
-            summary.final_distance,
-            summary.diverged
-        ));
+        let u = request.delay_uncertainty;
+        let delays: Vec<f64> = if u > 0.0 {
+            vec![
+                (1.0 - u) * request.delay,
+                request.delay,
+                (1.0 + u) * request.delay,
+            ]
+        } else {
+            vec![request.delay]
+        };
+        for delay in delays {
+            let mut run = s.clone();
+            run.measurement.delay = delay;
+            converged &= verify(&run, &mut text)?;
+        }
         add_line(
             &mut text,
             format!(
@@ -193,6 +225,37 @@ pub fn run(args: TuneArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// Simulates `s` and reports it; true when it converged.
+fn verify(s: &Scenario, text: &mut String) -> Result<bool> {
+    let started = Instant::now();
+    let summary = esc_core::run(s, |_| {})?;
+    let wall = started.elapsed().as_secs_f64();
+    add_line(text, format!(
+        "  verified ({}, measurement.delay = {} s, t_end = {} s, {:.2} s wall): time_to_0.01 = {}, final distance {:.3e} m, diverged: {}",
+        match s.control.mode {
+            ControlMode::Continuous => "continuous".to_string(),
+            ControlMode::Sampled => format!("sampled at {} Hz", s.control.rate_hz),
+        },
+        s.measurement.delay,
+        s.sim.t_end,
+        wall,
+        summary
+            .time_to_tolerance
+            .map_or("null".to_string(), |t| format!("{t} s")),
+        summary.final_distance,
+        summary.diverged
+    ));
+    Ok(summary.time_to_tolerance.is_some() && !summary.diverged)
+}
+
+fn parse_law(text: &str) -> Result<Order, String> {
+    match text {
+        "third" => Ok(Order::Third),
+        "bounded" => Ok(Order::Bounded),
+        other => Err(format!("`{other}`: esc tune designs `third` or `bounded`")),
+    }
 }
 
 fn add_line(text: &mut String, line: String) {

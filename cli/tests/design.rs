@@ -189,6 +189,95 @@ fn tuned_sampled_design_compensates_the_hold_and_closes_in() {
     assert!(number(&summary, "final_distance") < 0.02, "{summary}");
 }
 
+/// `esc tune --delay τ --delay-uncertainty 0.2` designs the bounded law from the rules in the
+/// README (ω τ_eff · 1.2 = 0.72 rad, Ω = ω/20, A = 0.2 Ω, κ = 0.3ω) and verifies it at 0.8τ, τ
+/// and 1.2τ; asked for the third-order law with an uncertainty it says why not.
+#[test]
+fn tune_designs_the_bounded_law_for_an_uncertain_delay() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("uncertain.toml");
+    let args = [
+        "tune",
+        "--preset",
+        "table1",
+        "--delay",
+        "0.0213",
+        "--delay-uncertainty",
+        "0.2",
+        "--out",
+        file.to_str().unwrap(),
+    ];
+    let output = esc(&args, dir.path());
+    assert!(output.status.success(), "{}{}", stdout(&output), stderr(&output));
+    assert_eq!(
+        stdout(&output).matches("verified (").count(),
+        3,
+        "{}",
+        stdout(&output)
+    );
+    for delay in ["0.01704", "0.0213", "0.02556"] {
+        assert!(
+            stdout(&output).contains(&format!("measurement.delay = {delay} s")),
+            "{}",
+            stdout(&output)
+        );
+    }
+    let s: toml::Table = std::fs::read_to_string(&file).unwrap().parse().unwrap();
+    let law = &s["law"];
+    assert_eq!(law["order"].as_str(), Some("bounded"));
+    // Continuous table1 becomes sampled at 100 samples a period: τ_eff = τ + ε/200, and
+    // ω τ · 1.2 + 1.2 π/100 = 0.72.
+    let omega = 2.0 * PI / law["epsilon"].as_float().unwrap();
+    assert!(
+        (omega * 0.0213 * 1.2 + 1.2 * PI / 100.0 - 0.72).abs() < 1e-9,
+        "{omega}"
+    );
+    let turn = law["omega"].as_float().unwrap();
+    assert!((turn - omega / 20.0).abs() < 1e-9);
+    assert!((law["speed_amplitude"].as_float().unwrap() - 0.2 * turn).abs() < 1e-12);
+    assert!((law["phase_gain"].as_float().unwrap() - 0.3 * omega).abs() < 1e-9);
+    assert_eq!(law["increment_clip"].as_float(), Some(4.0));
+    assert_eq!(s["control"]["mode"].as_str(), Some("sampled"));
+
+    let third = esc(&[&args[..], &["--law", "third"]].concat(), dir.path());
+    assert!(!third.status.success());
+    assert!(stderr(&third).contains("--law bounded"), "{}", stderr(&third));
+}
+
+/// On a field that is not a quartic `esc tune` designs the bounded law (it used to refuse).
+#[test]
+fn tune_designs_the_bounded_law_on_a_quadratic() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("quadratic.toml");
+    let output = esc(
+        &[
+            "tune",
+            "--preset",
+            "table1",
+            "--set",
+            "objective.kind=quadratic",
+            "--out",
+            file.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(output.status.success(), "{}{}", stdout(&output), stderr(&output));
+    let s: toml::Table = std::fs::read_to_string(&file).unwrap().parse().unwrap();
+    assert_eq!(s["law"]["order"].as_str(), Some("bounded"));
+    let out = dir.path().join("run");
+    simulate(
+        &[
+            "--scenario",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    let summary = summary(&out.join("summary.json"));
+    assert!(number(&summary, "time_to_0.01") <= 15.0, "{summary}");
+}
+
 fn sweep(args: &[&str], dir: &Path) -> std::process::Output {
     esc(&[&["sweep"], args].concat(), dir)
 }

@@ -62,6 +62,9 @@ pub struct LawSection {
     pub gradient_time: f64,
     /// `bounded`: G_min, the floor of that mean, J/s (0: none).
     pub gradient_floor: f64,
+    /// `bounded`: each ΔJ is clipped to ±(this × G Δt) before it enters G and φ, so that a
+    /// jump of held noise kicks the phase by at most this × κΔt (0: no clip).
+    pub increment_clip: f64,
 }
 
 impl Default for LawSection {
@@ -78,6 +81,7 @@ impl Default for LawSection {
             phase_gain: 0.0,
             gradient_time: 1.0,
             gradient_floor: 0.0,
+            increment_clip: 0.0,
         }
     }
 }
@@ -429,6 +433,7 @@ impl Scenario {
         non_negative("law.phase_gain", l.phase_gain)?;
         positive("law.gradient_time", l.gradient_time)?;
         non_negative("law.gradient_floor", l.gradient_floor)?;
+        non_negative("law.increment_clip", l.increment_clip)?;
         if l.order == Order::Bounded && self.control.mode != ControlMode::Sampled {
             return Err(invalid(
                 "law.order",
@@ -563,6 +568,7 @@ impl Scenario {
             },
             gradient_time: l.gradient_time,
             gradient_floor: l.gradient_floor,
+            increment_clip: l.increment_clip,
         }
     }
 

@@ -53,6 +53,8 @@ fn final_distance_is_that_of_the_period_average_at_any_t_end() {
         delay: 0.0777,
         convergence_time: 20.0,
         epsilon_min: 0.001,
+        delay_uncertainty: 0.0,
+        law: None,
     };
     let tuned = tune(&table1(&[]), &request).unwrap().scenario;
     let epsilon = tuned.law.epsilon;

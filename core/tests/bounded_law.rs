@@ -1,22 +1,39 @@
 //! The bounded normalised law against the targets of "Beyond the paper": field shape, basin,
 //! and a Burger with a jittered odometry delay. Times are of the orbit centre.
 
+use esc_core::law::Order;
+use esc_core::tuning::{tune, TuneRequest};
 use esc_core::{preset, run, Scenario};
 
-/// The shape design: A = 1 m/s, ε = 0.628 ms, κ = 0.3ω, T_g = 0.3 s, G_min = 3.9e-5, Ω = 5,
-/// sampled at 100 samples per dither period.
-const SHAPE: &[&str] = &[
-    "law.order=bounded",
-    "law.epsilon=0.000628",
-    "law.speed_amplitude=1",
-    "law.phase_gain=3001.6",
-    "law.gradient_time=0.3",
-    "law.gradient_floor=3.9e-5",
-    "law.omega=5",
-    "control.mode=sampled",
-    "control.rate_hz=159235.67",
-    "sim.step=6.28e-6",
-];
+/// The design `esc tune --law bounded` proposes for Table 1's robot with no delay: A = 1 m/s,
+/// ε = 1 ms, κ = 0.3ω, T_g = 0.3 s, increments clipped at 4 G Δt, Ω = 5, sampled at 100 samples
+/// a dither period. Nothing in it depends on the field.
+fn tuned(delay: f64, delay_uncertainty: f64) -> Scenario {
+    let request = TuneRequest {
+        delay,
+        convergence_time: 20.0,
+        epsilon_min: 0.001,
+        delay_uncertainty,
+        law: Some(Order::Bounded),
+    };
+    tune(&preset("table1").unwrap(), &request).unwrap().scenario
+}
+
+fn with(s: &Scenario, set: &[&str]) -> Scenario {
+    s.with_assignments(set).unwrap()
+}
+
+/// `f` over `jobs` on two threads, in order.
+fn parallel_map<T: Sync, R: Send>(jobs: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    std::thread::scope(|scope| {
+        let f = &f;
+        let handles: Vec<_> = jobs
+            .chunks(jobs.len().div_ceil(2).max(1))
+            .map(|chunk| scope.spawn(move || chunk.iter().map(f).collect::<Vec<_>>()))
+            .collect();
+        handles.into_iter().flat_map(|h| h.join().unwrap()).collect()
+    })
+}
 
 /// The unit Gaussian dip 1 − exp(−r²/(2σ²)), σ = 0.5 m, around the table1 target.
 const GAUSSIAN: &[&str] = &[
@@ -57,38 +74,35 @@ fn start_at(radius: f64, angle_deg: f64) -> [String; 2] {
     ]
 }
 
-#[test]
-fn one_design_converges_on_quartic_quadratic_and_gaussian_fields() {
+/// Target 1's fields and starts, each with the time it must reach 0.01 m by.
+fn shape_cases() -> Vec<(&'static str, Vec<String>, f64)> {
+    let owned = |set: &[&str]| set.iter().map(|k| k.to_string()).collect::<Vec<_>>();
     let inside = start_at(0.42, 45.0);
-    let inside: Vec<&str> = inside.iter().map(String::as_str).collect();
-    let cases: [(&str, Vec<&str>, f64); 4] = [
-        ("quartic", vec!["sim.t_end=20"], 1.2 * 7.8),
-        (
-            "quadratic",
-            vec!["sim.t_end=25", "objective.kind=quadratic"],
-            15.0,
-        ),
+    vec![
+        ("quartic", vec![], 1.2 * 7.8),
+        ("quadratic", owned(&["objective.kind=quadratic"]), 15.0),
         (
             "gaussian from 0.42 m",
-            [&["sim.t_end=25"], GAUSSIAN, &inside[..]].concat(),
+            [owned(GAUSSIAN), inside.to_vec()].concat(),
             15.0,
         ),
-        (
-            "gaussian from 0.85 m",
-            [&["sim.t_end=70"], GAUSSIAN].concat(),
-            60.0,
-        ),
-    ];
-    for (name, set, limit) in cases {
-        let s = scenario("table1", &[SHAPE, &set]);
+        ("gaussian from 0.85 m", owned(GAUSSIAN), 60.0),
+    ]
+}
+
+#[test]
+fn one_tuned_design_converges_on_quartic_quadratic_and_gaussian_fields() {
+    let design = tuned(0.0, 0.0);
+    for (name, set, limit) in shape_cases() {
+        let set: Vec<&str> = set.iter().map(String::as_str).collect();
+        let s = with(&with(&design, &set), &["sim.t_end=70"]);
         let t = settled_within(&s, 0.01);
         assert!(
             t.is_some_and(|t| t <= limit),
             "{name}: time to 0.01 m {t:?} > {limit} s"
         );
         // The paper's law on the same field and start: only the quartic converges.
-        let paper: Vec<&str> = set.iter().copied().filter(|k| !k.starts_with("sim.")).collect();
-        let baseline = scenario("table1", &[&["sim.t_end=25"], &paper]);
+        let baseline = scenario("table1", &[&["sim.t_end=25"], &set]);
         let t_paper = settled_within(&baseline, 0.01);
         assert_eq!(
             t_paper.is_some(),
@@ -98,8 +112,46 @@ fn one_design_converges_on_quartic_quadratic_and_gaussian_fields() {
     }
 }
 
+/// Target 5 for target 1: at the paper's three noise levels (variance 1e-2, 1.5e-2, 2e-2 on J,
+/// held 0.01 s), every field and start within 0.01 m by its time, and still there a little
+/// later, for 99 of 100 seeds.
+#[test]
+fn the_shape_targets_hold_at_the_papers_noise_levels() {
+    let design = tuned(0.0, 0.0);
+    let cases = shape_cases();
+    let mut jobs = Vec::new();
+    for variance in [1e-2, 1.5e-2, 2e-2] {
+        for seed in 1..=100u64 {
+            for case in 0..cases.len() {
+                jobs.push((variance, seed, case));
+            }
+        }
+    }
+    let met = parallel_map(&jobs, |&(variance, seed, case)| {
+        let (_, set, limit) = &cases[case];
+        let set: Vec<&str> = set.iter().map(String::as_str).collect();
+        let mut s = with(&design, &set);
+        s.measurement.noise_variance = variance;
+        s.measurement.noise_sample_time = 0.01;
+        s.measurement.seed = seed;
+        s.sim.t_end = limit.min(10.0) + 2.0;
+        settled_within(&s, 0.01).is_some_and(|t| t <= *limit)
+    });
+    for variance in [1e-2, 1.5e-2, 2e-2] {
+        for (case, (name, _, _)) in cases.iter().enumerate() {
+            let reached = jobs
+                .iter()
+                .zip(&met)
+                .filter(|((v, _, c), ok)| *v == variance && *c == case && **ok)
+                .count();
+            assert!(reached >= 99, "{name}, variance {variance}: {reached}/100");
+        }
+    }
+}
+
 #[test]
 fn the_basin_holds_at_three_radii_and_four_headings() {
+    let design = tuned(0.0, 0.0);
     let mut jobs = Vec::new();
     for radius in [1.6, 2.4, 3.2] {
         for heading in [0.0f64, 90.0, 180.0, 270.0] {
@@ -108,37 +160,55 @@ fn the_basin_holds_at_three_radii_and_four_headings() {
             }
         }
     }
-    let results: Vec<(f64, f64, Option<f64>)> = std::thread::scope(|scope| {
-        let chunks: Vec<_> = jobs
-            .chunks(jobs.len().div_ceil(2))
-            .map(|chunk| {
-                scope.spawn(move || {
-                    chunk
-                        .iter()
-                        .map(|&(radius, heading, angle)| {
-                            let start = start_at(radius, angle);
-                            let theta = format!("robot.theta0={}", heading.to_radians());
-                            let s = scenario(
-                                "table1",
-                                &[SHAPE, &["sim.t_end=40", &start[0], &start[1], &theta]],
-                            );
-                            (radius, heading, settled_within(&s, 0.01))
-                        })
-                        .collect::<Vec<_>>()
-                })
-            })
-            .collect();
-        chunks.into_iter().flat_map(|c| c.join().unwrap()).collect()
+    let times = parallel_map(&jobs, |&(radius, heading, angle)| {
+        let start = start_at(radius, angle);
+        let theta = format!("robot.theta0={}", heading.to_radians());
+        settled_within(
+            &with(&design, &["sim.t_end=30", &start[0], &start[1], &theta]),
+            0.01,
+        )
     });
     for radius in [1.6, 2.4, 3.2] {
         for heading in [0.0, 90.0, 180.0, 270.0] {
-            let reached = results
+            let reached = jobs
                 .iter()
-                .filter(|r| r.0 == radius && r.1 == heading && r.2.is_some_and(|t| t <= 40.0))
+                .zip(&times)
+                .filter(|((r, h, _), t)| *r == radius && *h == heading && t.is_some_and(|t| t <= 60.0))
                 .count();
             assert!(
                 reached >= 15,
                 "radius {radius} m, heading {heading}°: {reached}/16"
+            );
+        }
+    }
+}
+
+/// Target 3: `esc tune --delay τ --delay-uncertainty 0.2` converges for 100 true delays drawn
+/// uniformly from [0.8τ, 1.2τ], at each of four delays up to 2.5 dither periods of Table 1's law.
+#[test]
+fn tuned_designs_hold_over_a_twenty_percent_delay_uncertainty() {
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut uniform = move || {
+        // splitmix64
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for tau in [0.0005, 0.0213, 0.0777, 0.2] {
+        let design = tuned(tau, 0.2);
+        let delays: Vec<f64> = (0..100).map(|_| tau * (0.8 + 0.4 * uniform())).collect();
+        let settled = parallel_map(&delays, |&delay| {
+            let mut s = design.clone();
+            s.measurement.delay = delay;
+            settled_within(&s, 0.01)
+        });
+        for (delay, t) in delays.iter().zip(&settled) {
+            assert!(
+                t.is_some(),
+                "τ = {tau}: true delay {delay} does not converge in {} s",
+                design.sim.t_end
             );
         }
     }

@@ -3,8 +3,12 @@
 //! library serves all four models: `fmi2Instantiate` picks the model whose GUID it is given.
 //!
 //! A call that is rejected (illegal in the current state, a bad argument, a non-finite value)
-//! returns fmi2Error, logs the reason under `logStatusError` and changes nothing, so the importer
-//! may correct it and go on. Only an internal failure moves the instance to the Error state.
+//! returns fmi2Error, logs the reason under `logStatusError` and changes no value, and, as FMI 2.0
+//! §2.1.3 says, the instance is then in the Error state (a return of fmi2Fatal: the Fatal state).
+//! There only the get functions for diagnosis, the FMU-state functions, fmi2SetDebugLogging,
+//! fmi2Reset and fmi2FreeInstance are legal, and only fmi2Reset, fmi2SetFMUstate or
+//! fmi2DeSerializeFMUstate (to a state got before the error) leave it; in the Fatal state only
+//! fmi2FreeInstance is.
 
 #![allow(non_snake_case)]
 
@@ -75,6 +79,7 @@ enum State {
     StepCanceled,
     Terminated,
     Error,
+    Fatal,
 }
 
 impl State {
@@ -102,7 +107,7 @@ const MASK_SET: u32 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE;
 const MASK_SET_INPUT_DERIVATIVES: u32 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE;
 const MASK_GET_OUTPUT_DERIVATIVES: u32 = STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;
 const MASK_DO_STEP: u32 = STEP_COMPLETE;
-const MASK_STATUS: u32 = STEP_COMPLETE | STEP_FAILED | TERMINATED;
+const MASK_STATUS: u32 = STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
 /// No step runs asynchronously, so the step-in-progress state never occurs.
 const MASK_CANCEL_STEP: u32 = 0;
 
@@ -442,23 +447,33 @@ unsafe fn with_instance(
         return Fmi2Status::Error;
     }
     let instance = &mut *(c as *mut Instance);
-    if instance.machine.state.bit() & mask == 0 {
-        return instance.fail(
+    let status = if instance.machine.state.bit() & mask == 0 {
+        let state = instance.machine.state;
+        let hint = match state {
+            State::Error => "; call fmi2Reset (and set the parameters again) or fmi2SetFMUstate",
+            State::Fatal => "; only fmi2FreeInstance is legal",
+            _ => "",
+        };
+        instance.fail(
             function,
-            &format!(
-                "Illegal call sequence: not allowed in state {:?}",
-                instance.machine.state
-            ),
-        );
-    }
-    match catch_unwind(AssertUnwindSafe(|| body(instance))) {
-        Ok(status) => status,
-        Err(panic) => {
-            let instance = &mut *(c as *mut Instance);
-            instance.machine.state = State::Error;
-            instance.fail(function, &format!("internal error: {}", panic_message(&*panic)))
+            &format!("Illegal call sequence: not allowed in state {state:?}{hint}"),
+        )
+    } else {
+        match catch_unwind(AssertUnwindSafe(|| body(instance))) {
+            Ok(status) => status,
+            Err(panic) => {
+                let instance = &mut *(c as *mut Instance);
+                instance.fail(function, &format!("internal error: {}", panic_message(&*panic)))
+            }
         }
+    };
+    let instance = &mut *(c as *mut Instance);
+    match status {
+        Fmi2Status::Error if instance.machine.state != State::Fatal => instance.machine.state = State::Error,
+        Fmi2Status::Fatal => instance.machine.state = State::Fatal,
+        _ => {}
     }
+    status
 }
 
 /// A slice from a C array, checking the pointer when the length is not zero.
@@ -1148,10 +1163,7 @@ fn do_step(instance: &mut Instance, current: f64, step: f64) -> Fmi2Status {
             );
             Fmi2Status::Discard
         }
-        Err(reason) => {
-            instance.machine.state = State::Error;
-            instance.fail(F, &reason)
-        }
+        Err(reason) => instance.fail(F, &reason),
     }
 }
 

@@ -103,13 +103,17 @@ int main(int argc, char **argv) {
         bytes[size / 2] ^= 1;
         EXPECT(fmi2DeSerializeFMUstate(c, bytes, size, &restored), fmi2Error);
         free(bytes);
-        EXPECT(fmi2DoStep(c, t, step, 0), fmi2OK);
+        /* The corrupt state was rejected: the instance is in the Error state, nothing continues */
+        EXPECT(fmi2DoStep(c, t, step, 0), fmi2Error);
+        /* until a state from before the error is set. */
         EXPECT(fmi2SetFMUstate(c, restored), fmi2OK);
         EXPECT(fmi2DoStep(c, t, step, 0), fmi2OK);
+        EXPECT(fmi2DoStep(c, t + 1.0, step, 0), fmi2Error);
+        EXPECT(fmi2Terminate(c), fmi2Error);
+        EXPECT(fmi2SetFMUstate(c, state), fmi2OK);
+        EXPECT(fmi2Terminate(c), fmi2OK);
         EXPECT(fmi2FreeFMUstate(c, &state), fmi2OK);
         EXPECT(fmi2FreeFMUstate(c, &restored), fmi2OK);
-        EXPECT(fmi2DoStep(c, t + 1.0, step, 0), fmi2Error);
-        EXPECT(fmi2Terminate(c), fmi2OK);
         EXPECT(fmi2DoStep(c, t + step, step, 0), fmi2Error);
         EXPECT(fmi2Reset(c), fmi2OK);
         fmi2FreeInstance(c);

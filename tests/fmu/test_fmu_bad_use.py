@@ -1,7 +1,9 @@
 """Acceptance 5: every illegal call sequence, a wrong GUID, a wrong communication point, a bad
 step size, a NaN input and an unknown log category return fmi2Error and log the reason under
-logStatusError; a rejected call changes nothing; nothing crashes; valgrind finds no error and no
-definitely lost bytes over 1000 instantiate/step/free cycles of a C importer."""
+logStatusError; a rejected call changes no value and puts the instance into the Error state of
+FMI 2.0 §2.1.3, which only fmi2Reset, fmi2SetFMUstate and fmi2FreeInstance leave; nothing
+crashes; valgrind finds no error and no definitely lost bytes over 1000 instantiate/step/free
+cycles of a C importer."""
 
 import shutil
 import subprocess
@@ -18,14 +20,29 @@ from fmu_helpers import MESSAGES, MODELS, ROOT, Slave, _log
 ILLEGAL = "Illegal call sequence"
 
 
-def rejected(slave, call, *args, reason=ILLEGAL):
-    """`call` returns fmi2Error and logs `reason` under logStatusError."""
+def rejected(slave, call, *args, reason=ILLEGAL, restore=True):
+    """`call` returns fmi2Error and logs `reason` under logStatusError; the instance is then in
+    the Error state, and (with `restore`) fmi2SetFMUstate to a state got before brings it back."""
+    f = slave.fmu
+    before = f.getFMUstate() if restore else None
     count = len(slave.errors())
     with pytest.raises(FMICallException) as e:
         call(*args)
     assert "status 3" in str(e.value)
     new = slave.errors()[count:]
     assert any(reason in m for m in new), f"{reason!r} not in {new}"
+    assert in_error_state(slave)
+    if restore:
+        f.setFMUstate(before)
+        f.freeFMUstate(before)
+
+
+def in_error_state(slave):
+    """fmi2CancelStep is never legal here; its rejection names the state (and, like any
+    rejection, leaves the instance in the Error state)."""
+    count = len(slave.errors())
+    assert slave.fmu.dll.fmi2CancelStep(slave.fmu.component) == 3
+    return "not allowed in state Error" in slave.errors()[count]
 
 
 def fresh(unpacked, model="EscUnicycle", name="bad"):
@@ -99,8 +116,10 @@ def test_values_are_checked_and_a_rejected_set_writes_nothing(unpacked):
     assert f.getReal([vr_j, vr_eps]) == [0.0, 0.001]
     rejected(s, f.setReal, [vr_eps], [0.002], reason="`law.epsilon` is a fixed parameter")
     rejected(s, f.setReal, [s.vr("law.a")], [-1.0], reason="`law.a` = -1: must be a finite number > 0")
-    rejected(s, f.setReal, [vr_j], [float("nan")], reason="not a finite number")
+    rejected(s, f.setReal, [vr_j], [float("nan")], reason="not a finite number", restore=False)
     assert f.getReal([vr_j, vr_eps, s.vr("law.a")]) == [0.0, 0.001, 0.5]
+    f.reset()
+    s.start()
     f.setReal([s.vr("law.a")], [0.25])
     f.doStep(0.0, 0.01)
     s.free()
@@ -112,9 +131,14 @@ def test_invalid_parameters_are_named_at_exit_of_initialization(unpacked):
     f.setupExperiment(startTime=0.0)
     f.setReal([s.vr("law.epsilon")], [-1.0])
     f.enterInitializationMode()
-    rejected(s, f.exitInitializationMode, reason="`law.epsilon` = -1")
-    rejected(s, f.getReal, [s.vr("x")], reason="`law.epsilon` = -1")
+    rejected(s, f.exitInitializationMode, reason="`law.epsilon` = -1", restore=False)
+    rejected(s, f.getReal, [s.vr("x")], reason="`law.epsilon` = -1", restore=False)
+    rejected(s, f.setReal, [s.vr("law.epsilon")], [0.001], restore=False)
+    # The way out: reset, and set the parameters again.
+    f.reset()
+    f.setupExperiment(startTime=0.0)
     f.setReal([s.vr("law.epsilon")], [0.001])
+    f.enterInitializationMode()
     assert f.getReal([s.vr("v")])[0] == pytest.approx(705.724, abs=1e-3)
     f.exitInitializationMode()
     f.doStep(0.0, 0.01)
@@ -131,6 +155,7 @@ def test_log_categories(unpacked):
     with pytest.raises(FMICallException):
         f.doStep(0.0, 0.01)
     assert len(s.messages) == count
+    f.reset()
     f.setDebugLogging(True, ["logStatusError"])
     rejected(s, f.doStep, 0.0, 0.01)
     f.setupExperiment(startTime=0.0)
@@ -180,6 +205,59 @@ def test_instantiate_returns_null_on_wrong_arguments(unpacked, model):
     assert fmu.fmi2Instantiate(b"no-callbacks", 1, guid, b"file:///", None, 0, 0) is None
     assert fmu.fmi2Instantiate(b"no-logger", 1, guid, b"file:///", byref(fmi2CallbackFunctions()), 0, 0) is None
     assert fmu.fmi2Instantiate(b"no-guid", 1, None, b"file:///", byref(callbacks), 0, 0) is None
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_after_an_error_only_diagnosis_reset_set_state_and_free_are_legal(unpacked, model):
+    """FMI 2.0 §2.1.3, through the raw C functions: after fmi2DoStep(t, -0.01) returns fmi2Error,
+    every call that would continue the simulation returns fmi2Error with a logged reason; the get
+    functions, the FMU-state functions and fmi2SetDebugLogging still work; fmi2SetFMUstate to a
+    state got before the error, or fmi2Reset, makes the instance usable again."""
+    s = fresh(unpacked, model, f"error-{model}")
+    s.start(stop_time=10.0)
+    f, c, dll = s.fmu, s.fmu.component, s.fmu.dll
+    f.doStep(0.0, 0.01)
+    before = f.getFMUstate()
+    assert dll.fmi2DoStep(c, 0.01, -0.01, 1) == 3
+    reals = [v for v in s.md.modelVariables if v.type == "Real"]
+    vr = (c_uint * 1)(reals[-1].valueReference)
+    value = (c_double * 1)(0.0)
+    count = len(s.errors())
+    forbidden = {
+        "fmi2DoStep": lambda: dll.fmi2DoStep(c, 0.01, 0.01, 1),
+        "fmi2Terminate": lambda: dll.fmi2Terminate(c),
+        "fmi2SetupExperiment": lambda: dll.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0),
+        "fmi2EnterInitializationMode": lambda: dll.fmi2EnterInitializationMode(c),
+        "fmi2ExitInitializationMode": lambda: dll.fmi2ExitInitializationMode(c),
+        "fmi2SetReal": lambda: dll.fmi2SetReal(c, vr, 1, value),
+        "fmi2SetRealInputDerivatives": lambda: dll.fmi2SetRealInputDerivatives(
+            c, vr, 1, (c_int * 1)(1), value
+        ),
+        "fmi2CancelStep": lambda: dll.fmi2CancelStep(c),
+    }
+    for name, call in forbidden.items():
+        assert call() == 3, name
+    new = s.errors()[count:]
+    for name in forbidden:
+        assert any(m.startswith(name) and "not allowed in state Error" in m for m in new), (name, new)
+    assert dll.fmi2GetReal(c, vr, 1, value) == 0
+    terminated = (c_int * 1)(7)
+    assert dll.fmi2GetBooleanStatus(c, fmi2Terminated, terminated) == 0
+    assert dll.fmi2SetDebugLogging(c, 1, 0, None) == 0
+    diagnosis = f.getFMUstate()
+    f.freeFMUstate(diagnosis)
+    # Out through fmi2SetFMUstate: the run continues from before the error.
+    f.setFMUstate(before)
+    f.doStep(0.01, 0.01)
+    # Out through fmi2Reset.
+    assert dll.fmi2DoStep(c, 0.5, 0.01, 1) == 3
+    assert dll.fmi2Terminate(c) == 3
+    f.reset()
+    s.start(stop_time=10.0)
+    f.doStep(0.0, 0.01)
+    f.terminate()
+    f.freeFMUstate(before)
+    s.free()
 
 
 def test_null_arguments_and_unsupported_functions_are_errors(unpacked):

@@ -14,13 +14,13 @@ from fmu_helpers import Slave, esc_scenario, start_values
 
 
 class Coupling:
-    def __init__(self, unpacked, controller_parameters, robot_parameters):
+    def __init__(self, unpacked, controller_parameters, robot_parameters, field_parameters):
         self.controller = Slave(unpacked["EscController"], "controller")
         self.robot = Slave(unpacked["Unicycle"], "robot")
         self.field = Slave(unpacked["Objective"], "field")
         self.controller.start(**controller_parameters)
         self.robot.start(**robot_parameters)
-        self.field.start()
+        self.field.start(**field_parameters)
         self.slaves = (self.controller, self.robot, self.field)
 
     def step(self, t, dt):
@@ -41,13 +41,14 @@ class Coupling:
             s.free()
 
 
-def run_both(unpacked, steps, loop_overrides=None):
-    scenario = esc_scenario("table2")
+def run_both(unpacked, steps, loop_overrides=None, preset="table2", field=None):
+    scenario = esc_scenario(preset) | (loop_overrides or {})
     period = 1.0 / scenario["control.rate_hz"]
     controller_parameters = start_values(unpacked["EscController"].md, scenario)
-    coupling = Coupling(unpacked, controller_parameters, {"robot.x0": 1.6, "robot.y0": -1.4})
+    robot = {k: scenario[k] for k in ("robot.x0", "robot.y0", "robot.theta0")}
+    coupling = Coupling(unpacked, controller_parameters, robot, field or {})
     loop = Slave(unpacked["EscUnicycle"], "loop")
-    loop.start(**(start_values(unpacked["EscUnicycle"].md, scenario) | (loop_overrides or {})))
+    loop.start(**start_values(unpacked["EscUnicycle"].md, scenario))
     gaps, distances = [], []
     for k in range(steps):
         t = k * period
@@ -56,7 +57,7 @@ def run_both(unpacked, steps, loop_overrides=None):
         loop.fmu.doStep(t, dt)
         x, y = coupling.pose()
         gaps.append(np.max(np.abs(np.subtract((x, y), loop.get("x", "y")))))
-        distances.append(np.hypot(x - 1.0, y + 2.0))
+        distances.append(np.hypot(x - scenario["objective.xd"], y - scenario["objective.yd"]))
     coupling.free()
     loop.free()
     return np.array(gaps), np.array(distances), period
@@ -76,3 +77,20 @@ def test_coupled_fmus_match_the_sampled_loop_and_converge_with_burger_limits(unp
 def test_coupled_fmus_match_the_default_sampled_grid_at_first(unpacked):
     gaps, _, period = run_both(unpacked, 500)
     assert gaps.max() <= 1e-9
+
+
+def test_coupled_fmus_run_the_bounded_law_like_the_loop(unpacked):
+    """EscController with law.order = bounded (Burger limits, 50 Hz, error feedback) on the
+    Gaussian light: the same trajectory as EscUnicycle's sampled loop, the sensor ideal on both
+    sides, and within 0.05 m of the lamp by 60 s."""
+    scenario = esc_scenario("burger-light-gaussian")
+    assert scenario["law.order"] == "bounded"
+    ideal = {"measurement.sample_rate_hz": 0.0, "measurement.delay": 0.0, "measurement.delay_jitter": 0.0}
+    field = {k: scenario[k] for k in scenario if k.startswith("objective.")}
+    field = start_values(unpacked["Objective"].md, field)
+    period = 1.0 / scenario["control.rate_hz"]
+    gaps, distances, _ = run_both(
+        unpacked, int(round(60 / period)), ideal | {"sim.step": period}, "burger-light-gaussian", field
+    )
+    assert gaps.max() <= 1e-9
+    assert distances[0] > 0.8 and distances[-1] < 0.05

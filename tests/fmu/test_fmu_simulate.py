@@ -86,3 +86,22 @@ def test_external_objective_matches_the_internal_one(unpacked):
     assert worst <= 1e-9
     internal.free()
     external.free()
+
+
+def test_bounded_burger_preset_reproduces_esc_simulate(fmus, tmp_path):
+    """The bounded law with the jittered 50 Hz odometry (law.order = bounded, its gains, the
+    sensor's rate and jitter): the same rows as `esc simulate --preset burger-light-flat`, and
+    the robot within 0.05 m of the lamp within 60 s."""
+    md = read_model_description(str(fmus["EscUnicycle"]))
+    scenario = esc_scenario("burger-light-flat")
+    assert scenario["law.order"] == "bounded" and scenario["measurement.delay_jitter"] > 0
+    cli = esc_simulate(tmp_path, "burger-light-flat", "sim.t_end=60", "sim.output_interval=0.125")
+    result = simulate_fmu(
+        str(fmus["EscUnicycle"]),
+        stop_time=60.0,
+        output_interval=0.125,
+        start_values=start_values(md, scenario),
+    )
+    assert_same_rows(result, cli)
+    assert np.max(np.abs(result["v"])) <= 0.22
+    assert result["distance"][-1] < 0.05

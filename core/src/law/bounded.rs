@@ -5,7 +5,8 @@
 //!
 //! * warm-up, the first dither period: `φ = 0` and `G` = the mean of `|ΔJ/Δt|` so far;
 //! * then, at each sample: `G ← G + (|ΔJ|/Δt − G) · min(Δt/T_g, 1)`,
-//!   `φ ← φ + κ ΔJ / max(G, G_min)` (taken mod 2π).
+//!   `φ ← φ + κ ΔJ / max(G, G_min)` (taken mod 2π), where ΔJ is first clipped to
+//!   `±c_clip · max(G, G_min) · Δt` when c_clip > 0.
 //!
 //! With a constant gain k = κ/G this is the bounded-update-rate extremum seeker
 //! (Scheinker & Krstić), a Lie bracket of the generating functions sin(kJ), cos(kJ)
@@ -33,6 +34,9 @@ pub struct BoundedLaw {
     pub gradient_time: f64,
     /// G_min, J/s: the floor of G.
     pub gradient_floor: f64,
+    /// c_clip: after the warm-up each ΔJ is clipped to `±c_clip · max(G, G_min) · Δt`
+    /// (0: no clip).
+    pub increment_clip: f64,
 }
 
 /// What the law remembers between samples.
@@ -61,6 +65,7 @@ impl BoundedLaw {
                     state.rate = state.warmup_total / (t - start);
                 }
             } else if dt > 0.0 {
+                let dj = self.clip(dj, state.rate, dt);
                 let weight = (dt / self.gradient_time).min(1.0);
                 state.rate += (dj.abs() / dt - state.rate) * weight;
                 let normaliser = state.rate.max(self.gradient_floor).max(f64::MIN_POSITIVE);
@@ -69,6 +74,16 @@ impl BoundedLaw {
         }
         state.previous = Some((t, j));
         self.speed_amplitude * (self.dither_frequency * t + state.phase).sin()
+    }
+
+    /// `ΔJ` clipped to `±c_clip · max(G, G_min) · Δt`.
+    fn clip(&self, dj: f64, rate: f64, dt: f64) -> f64 {
+        if self.increment_clip > 0.0 {
+            let bound = self.increment_clip * rate.max(self.gradient_floor) * dt;
+            dj.clamp(-bound, bound)
+        } else {
+            dj
+        }
     }
 
     /// One dither period.
@@ -103,6 +118,7 @@ mod tests {
             phase_gain: 7.54,
             gradient_time: 1.0,
             gradient_floor: 0.0,
+            increment_clip: 0.0,
         }
     }
 

@@ -4,7 +4,7 @@
 //! communication step, is the measurement: the controller samples it every control period
 //! (`1/control.rate_hz` sampled, the internal step continuous) and the robot moves by exact arcs.
 
-use super::scenario_parameters::{gains, parameters, scenario, BOUNDED_LAW_KEYS};
+use super::scenario_parameters::{gains, parameters, scenario, BOUNDED_LAW_KEYS, LATER_LAW_KEYS};
 use crate::model::{DefaultExperiment, Kind, ModelInfo, Running, StepEnd, Value, Values, Variable};
 use esc_core::objective::Field;
 use esc_core::scenario::ControlMode;
@@ -105,6 +105,8 @@ pub fn info() -> ModelInfo {
     variables.extend(parameters(&table1, BOUNDED_LAW_KEYS, next));
     let next = variables.len() as u32;
     variables.extend(parameters(&table1, SENSOR_KEYS, next));
+    let next = variables.len() as u32;
+    variables.extend(parameters(&table1, LATER_LAW_KEYS, next));
     ModelInfo {
         identifier: "EscUnicycle",
         description: "Extremum-seeking source seeking by a unicycle: the closed loop of a scenario",

@@ -96,6 +96,10 @@ fn describe(key: &str) -> (Kind, &'static str) {
             "bounded: time constant T_g of the running mean G of |dJ/dt|",
         ),
         "law.gradient_floor" => (REAL, "bounded: floor G_min of G, J/s (0: none)"),
+        "law.increment_clip" => (
+            REAL,
+            "bounded: each change of J clipped to +-(this G dt) before it enters G and phi (0: none)",
+        ),
         "filter.enabled" => (Kind::Boolean, "High-pass filter J~ = J - e h, dh/dt = J - e h"),
         "filter.e" => (real("rad/s"), "High-pass filter constant e"),
         "filter.h0" => (REAL, "Initial filter state h(0)"),
@@ -173,6 +177,9 @@ pub const BOUNDED_LAW_KEYS: &[&str] = &[
     "law.gradient_time",
     "law.gradient_floor",
 ];
+
+/// Keys added after the bounded law's and the sensor's: last in every FMU.
+pub const LATER_LAW_KEYS: &[&str] = &["law.increment_clip"];
 
 /// The parameters for scenario keys `keys`, numbered from `first_vr`, starting at the values of `s`.
 pub fn parameters(s: &Scenario, keys: &[&'static str], first_vr: u32) -> Vec<Variable> {
