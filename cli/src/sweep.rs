@@ -294,7 +294,7 @@ fn plan(args: &SweepArgs, base: &Scenario) -> Result<Plan> {
             .filter(|v| !v.is_empty())
             .map(|v| Point {
                 labels: vec![v.to_string()],
-                assignments: vec![(key.clone(), parse_value(v))],
+                assignments: vec![(key.clone(), esc_core::scenario::parse_value(v))],
             })
             .collect::<Vec<_>>();
         if points.is_empty() {
@@ -461,14 +461,6 @@ fn value_for(base: &Scenario, key: &str, v: f64) -> toml::Value {
     } else {
         toml::Value::Float(v)
     }
-}
-
-fn parse_value(raw: &str) -> toml::Value {
-    format!("v = {raw}")
-        .parse::<toml::Table>()
-        .ok()
-        .and_then(|mut t| t.remove("v"))
-        .unwrap_or_else(|| toml::Value::String(raw.to_string()))
 }
 
 fn ring(text: &str) -> Result<(f64, usize)> {

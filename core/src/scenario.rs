@@ -643,7 +643,9 @@ fn section_of<'a>(doc: &'a mut toml::Table, section: &str) -> &'a mut toml::Tabl
         .expect("scenario sections are tables")
 }
 
-fn parse_value(raw: &str) -> toml::Value {
+/// A `--set` value as TOML: a number, boolean, quoted string or array, else the bare text as a
+/// string (`law.order=third`).
+pub fn parse_value(raw: &str) -> toml::Value {
     format!("v = {raw}")
         .parse::<toml::Table>()
         .ok()

@@ -142,3 +142,95 @@ def test_both_robots_reach_their_targets(tmp_path, processes):
             s.undeclare()
     finally:
         peer.close()
+
+
+BOUNDED_T_END = 60.0
+BOUNDED_SIM = """
+flavour = "ros2dds"
+speedup = 20.0
+step = 0.02
+t_end = {t_end}
+lockstep_hz = 50.0
+
+[[robots]]
+namespace = "tb3_0"
+model = "burger"
+odom_rate_hz = 50.0
+sensor = "float32"
+sensor_topic = "light"
+sensor_rate_hz = 50.0
+preset = "burger-light-flat"
+
+[[robots]]
+namespace = "tb3_1"
+model = "burger"
+odom_rate_hz = 50.0
+sensor = "float32"
+sensor_topic = "light"
+sensor_rate_hz = 50.0
+preset = "burger-light-gaussian"
+"""
+
+BOUNDED_NODE = """
+flavour = "ros2dds"
+use_sim_time = true
+
+[[robots]]
+namespace = "tb3_0"
+model = "burger"
+measurement = "float32"
+measurement_topic = "light"
+rate_hz = 50.0
+preset = "burger-light-flat"
+
+[[robots]]
+namespace = "tb3_1"
+model = "burger"
+measurement = "float32"
+measurement_topic = "light"
+rate_hz = 50.0
+preset = "burger-light-gaussian"
+"""
+
+
+def test_the_bounded_law_drives_both_lights_through_the_node(tmp_path, processes):
+    """The presets of "Beyond the paper" (law.order = bounded) in esc-node against esc-robot-sim:
+    from 0.85 m, each robot within 0.05 m of the lamp at 60 s (the core reaches it in 16.7 s and
+    11.3 s with 5-25 ms of pose age)."""
+    port = free_port()
+    endpoint = f"tcp/127.0.0.1:{port}"
+    (tmp_path / "sim.toml").write_text(BOUNDED_SIM.format(t_end=BOUNDED_T_END))
+    (tmp_path / "node.toml").write_text(BOUNDED_NODE)
+    last = {}
+    lock = threading.Lock()
+
+    def odom(sample):
+        with lock:
+            last[str(sample.key_expr)] = bytes(sample.payload.to_bytes())
+
+    peer = zenoh.open(zenoh_peer_config(connect=[endpoint]))
+    try:
+        sim = processes([binary("esc-robot-sim"), "--config", str(tmp_path / "sim.toml"), *net_flags(listen=[endpoint])])
+        time.sleep(0.5)
+        subs = [peer.declare_subscriber(k, odom) for k in ("tb3_0/odom", "tb3_1/odom")]
+        node = processes([binary("esc-node"), "--config", str(tmp_path / "node.toml"), *net_flags(connect=[endpoint])])
+        deadline = time.monotonic() + BOUNDED_T_END / 20 * 10 + 60
+        while sim.proc.poll() is None:
+            assert time.monotonic() < deadline, "the simulation did not finish in time"
+            assert node.proc.poll() is None, node.stop()
+            time.sleep(0.5)
+        code, _, err = sim.stop()
+        assert code == 0, err
+        with lock:
+            ends = {k: TS.deserialize_cdr(v, "nav_msgs/msg/Odometry") for k, v in last.items()}
+        for key in ("tb3_0/odom", "tb3_1/odom"):
+            m = ends[key]
+            t = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+            p = m.pose.pose.position
+            print(f"{key}: t = {t:.3f}, ({p.x:.4f}, {p.y:.4f}), {math.dist((p.x, p.y), LAMP):.4f} m from the lamp")
+            assert abs(t - BOUNDED_T_END) < 1e-6, t
+            assert math.dist((p.x, p.y), LAMP) < 0.05, (key, p.x, p.y, err)
+        for s in subs:
+            s.undeclare()
+    finally:
+        peer.close()

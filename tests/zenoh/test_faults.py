@@ -31,8 +31,9 @@ preset = "table2"
 """
 
 
-def odometry(x, y):
+def odometry(x, y, orientation=(0.0, 0.0, 0.0, 1.0)):
     z = np.zeros(36)
+    qx, qy, qz, qw = orientation
     v = lambda: T["geometry_msgs/msg/Vector3"](x=0.0, y=0.0, z=0.0)
     return bytes(
         TS.serialize_cdr(
@@ -42,7 +43,7 @@ def odometry(x, y):
                 pose=T["geometry_msgs/msg/PoseWithCovariance"](
                     pose=T["geometry_msgs/msg/Pose"](
                         position=T["geometry_msgs/msg/Point"](x=x, y=y, z=0.0),
-                        orientation=T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0),
+                        orientation=T["geometry_msgs/msg/Quaternion"](x=qx, y=qy, z=qz, w=qw),
                     ),
                     covariance=z,
                 ),
@@ -142,6 +143,58 @@ def test_stale_odom_malformed_flood_and_nan(tmp_path, processes):
         after = [c for c in robot.drain() if c[0] > t_nan + PERIOD + 0.03]
         assert after and all(c[1] == 0.0 and c[2] == 0.0 for c in after)
         assert robot.telemetry[-1]["state"] == "fault"
+    finally:
+        robot.close()
+
+
+def rss_mb(pid):
+    for line in open(f"/proc/{pid}/status"):
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024
+    raise AssertionError("no VmRSS")
+
+
+def test_invalid_orientation_trailing_bytes_and_oversized_samples(tmp_path, processes):
+    """Every input checked: a quaternion with an infinite part, or one that is no rotation,
+    is a fault (zero velocity); a valid odometry followed by trailing bytes, or a sample larger
+    than any message the node reads, is rejected and counted; a flood of 900 kB samples (under
+    zenoh's 1 MiB cap, which the node sets) and of 2 MiB ones (over it) leaves the node's memory
+    within 20 MB of where it was."""
+    robot, node = start(tmp_path, processes)
+    try:
+        for orientation in [(0.0, 0.0, math.inf, 1.0), (0.0, 0.0, 0.1, math.inf), (0.0, 0.0, 2.0, 0.0)]:
+            robot.stream(0.5)
+            assert any(c[1] != 0.0 for c in robot.drain()), "a valid pose drives the robot"
+            for _ in range(10):
+                robot.odom.put(odometry(1.6, -1.4, orientation))
+                time.sleep(PERIOD)
+            t_bad = time.monotonic()
+            time.sleep(0.3)
+            after = [c for c in robot.drain() if c[0] > t_bad + PERIOD + 0.03]
+            assert after and all(c[1] == 0.0 and c[2] == 0.0 for c in after), orientation
+            assert robot.telemetry[-1]["state"] == "fault", orientation
+        # Stale first, so that only rejections change.
+        time.sleep(TIMEOUT + 0.5)
+        robot.drain()
+        good = odometry(1.6, -1.4)
+        before = robot.telemetry[-1]["rejected"]
+        rss0 = rss_mb(node.proc.pid)
+        for tail in (b"\x01", b"\x00" * 4, bytes(500_000)):
+            robot.odom.put(good + tail)
+        for _ in range(20):
+            robot.odom.put(good + bytes(900_000))
+        for _ in range(3):
+            robot.odom.put(good + bytes(2 << 20))
+        time.sleep(1.0)
+        assert node.proc.poll() is None, "esc-node died on oversized input"
+        last = robot.telemetry[-1]
+        # The 2 MiB samples never reach the node; every other one is rejected by it.
+        assert last["rejected"] - before == 23, last
+        assert last["state"] == "stale"
+        assert all(c[1] == 0.0 and c[2] == 0.0 for c in robot.drain())
+        rss1 = rss_mb(node.proc.pid)
+        print(f"esc-node RSS {rss0:.1f} MB before the floods, {rss1:.1f} MB after")
+        assert rss1 - rss0 < 20, (rss0, rss1)
     finally:
         robot.close()
 

@@ -26,7 +26,15 @@ pub enum CdrError {
     MissingNul { field: &'static str },
     #[error("`{field}` is not UTF-8")]
     NotUtf8 { field: &'static str },
+    #[error("{extra} bytes after the end of the message (at most 3 zero bytes of padding may follow)")]
+    TrailingBytes { extra: usize },
+    #[error("{len} bytes: larger than any message the node reads ({MAX_SAMPLE_BYTES} bytes at most)")]
+    TooLarge { len: usize },
 }
+
+/// The largest sample the node decodes. Its largest message, an Odometry, is 732 bytes with
+/// empty frame names; this leaves the two names about 1.6 kB each.
+pub const MAX_SAMPLE_BYTES: usize = 4096;
 
 use serde::{Deserialize, Serialize};
 
@@ -140,6 +148,16 @@ impl<'a> Reader<'a> {
         Ok(f64::from_le_bytes(a))
     }
 
+    /// Succeeds when nothing but up to 3 zero bytes (the padding to a 4-byte boundary) is left.
+    pub fn finish(self) -> Result<(), CdrError> {
+        let rest = &self.body[self.pos.min(self.body.len())..];
+        if rest.len() <= 3 && rest.iter().all(|&b| b == 0) {
+            Ok(())
+        } else {
+            Err(CdrError::TrailingBytes { extra: rest.len() })
+        }
+    }
+
     pub fn string(&mut self, field: &'static str) -> Result<String, CdrError> {
         let length = self.u32(field)?;
         if length == 0 {
@@ -172,8 +190,15 @@ pub trait Message: Sized {
         w.finish()
     }
 
+    /// Decodes a whole sample: at most [`MAX_SAMPLE_BYTES`], nothing after the message.
     fn from_cdr(sample: &[u8]) -> Result<Self, CdrError> {
-        Self::read(&mut Reader::new(sample)?)
+        if sample.len() > MAX_SAMPLE_BYTES {
+            return Err(CdrError::TooLarge { len: sample.len() });
+        }
+        let mut reader = Reader::new(sample)?;
+        let message = Self::read(&mut reader)?;
+        reader.finish()?;
+        Ok(message)
     }
 }
 
@@ -294,6 +319,13 @@ impl Quaternion {
         }
     }
 
+    /// Every component finite and the norm within 1 % of 1: a rotation.
+    pub fn is_rotation(&self) -> bool {
+        let parts = [self.x, self.y, self.z, self.w];
+        let norm = parts.iter().map(|v| v * v).sum::<f64>().sqrt();
+        parts.iter().all(|v| v.is_finite()) && (norm - 1.0).abs() <= 0.01
+    }
+
     /// The heading about z.
     pub fn yaw(&self) -> f64 {
         (2.0 * (self.w * self.z + self.x * self.y)).atan2(1.0 - 2.0 * (self.y * self.y + self.z * self.z))
@@ -308,6 +340,17 @@ pub struct Pose {
 }
 
 impl Pose {
+    /// The planar pose (x, y, heading), or NaN in every part unless all seven numbers are
+    /// finite and the orientation is a rotation.
+    pub fn planar(&self) -> (f64, f64, f64) {
+        let p = &self.position;
+        if [p.x, p.y, p.z].iter().all(|v| v.is_finite()) && self.orientation.is_rotation() {
+            (p.x, p.y, self.orientation.yaw())
+        } else {
+            (f64::NAN, f64::NAN, f64::NAN)
+        }
+    }
+
     fn write(&self, w: &mut Writer) {
         self.position.write(w);
         let q = &self.orientation;
@@ -579,6 +622,67 @@ impl Message for Clock {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn odometry_bytes() -> Vec<u8> {
+        Odometry {
+            header: Header::new(Time { sec: 1, nanosec: 2 }, "odom"),
+            child_frame_id: "base_footprint".into(),
+            ..Odometry::default()
+        }
+        .to_cdr()
+    }
+
+    #[test]
+    fn trailing_bytes_beyond_the_padding_are_rejected() {
+        let good = odometry_bytes();
+        assert!(Odometry::from_cdr(&good).is_ok());
+        for pad in 1..=3 {
+            let padded = [good.clone(), vec![0; pad]].concat();
+            assert!(Odometry::from_cdr(&padded).is_ok(), "{pad} zero bytes of padding");
+        }
+        for tail in [vec![1], vec![0; 4], vec![0; 1 << 20]] {
+            let n = tail.len();
+            let long = [good.clone(), tail].concat();
+            let e = Odometry::from_cdr(&long).unwrap_err();
+            let expected = if long.len() > MAX_SAMPLE_BYTES {
+                CdrError::TooLarge { len: long.len() }
+            } else {
+                CdrError::TrailingBytes { extra: n }
+            };
+            assert_eq!(e, expected);
+        }
+        // A TwistStamped read as a Twist (the bridge does not check types): 76 bytes, refused.
+        let stamped = TwistStamped::default().to_cdr();
+        assert!(Twist::from_cdr(&stamped).is_err());
+    }
+
+    #[test]
+    fn a_pose_is_planar_only_with_finite_parts_and_a_rotation() {
+        let pose = |q: Quaternion| Pose {
+            position: Vector3 {
+                x: 1.0,
+                y: 2.0,
+                z: 0.0,
+            },
+            orientation: q,
+        };
+        let (x, y, theta) = pose(Quaternion::from_yaw(0.7)).planar();
+        assert_eq!((x, y), (1.0, 2.0));
+        assert!((theta - 0.7).abs() < 1e-12);
+        let q = |x, y, z, w| Quaternion { x, y, z, w };
+        for bad in [
+            q(0.0, 0.0, f64::INFINITY, 1.0),
+            q(0.0, 0.0, 0.1, f64::INFINITY),
+            q(0.0, 0.0, f64::NAN, 1.0),
+            q(0.0, 0.0, 2.0, 0.0),
+            q(0.0, 0.0, 0.0, 0.0),
+        ] {
+            assert!(pose(bad).planar().0.is_nan(), "{bad:?}");
+        }
+        let mut high = pose(Quaternion::default());
+        high.position.z = f64::INFINITY;
+        assert!(high.planar().2.is_nan());
+    }
 
     #[test]
     fn sizes_match_the_ros_layouts() {

@@ -2,7 +2,9 @@
 //! rate loop that runs the core controller and publishes cmd_vel, telemetry, the enable switch,
 //! the parameter queryable and the liveliness token.
 
-use crate::cdr::{Float32, Float64, Header, Message, Odometry, PoseStamped, Time, Twist, TwistStamped};
+use crate::cdr::{
+    Float32, Float64, Header, Message, Odometry, PoseStamped, Time, Twist, TwistStamped, MAX_SAMPLE_BYTES,
+};
 use crate::clock::{ClockSample, NodeClock, SimClock};
 use crate::config::{CmdVelType, MeasurementSource, PoseSource, ValidRobot};
 use crate::control::{RobotControl, Step};
@@ -42,20 +44,19 @@ pub struct RobotNode {
     _graph: Vec<LivelinessToken>,
 }
 
+/// The robot's pose; NaN (a fault: zero velocity) unless the message's pose is finite and its
+/// orientation a rotation.
+fn planar_pose(pose: &crate::cdr::Pose) -> Pose {
+    let (x, y, theta) = pose.planar();
+    Pose { x, y, theta }
+}
+
 fn pose_of_odometry(o: &Odometry) -> Pose {
-    Pose {
-        x: o.pose.pose.position.x,
-        y: o.pose.pose.position.y,
-        theta: o.pose.pose.orientation.yaw(),
-    }
+    planar_pose(&o.pose.pose)
 }
 
 fn pose_of_stamped(p: &PoseStamped) -> Pose {
-    Pose {
-        x: p.pose.position.x,
-        y: p.pose.position.y,
-        theta: p.pose.orientation.yaw(),
-    }
+    planar_pose(&p.pose)
 }
 
 /// Subscribes `key`, decoding `M` and handing it to `take` with the arrival time; samples that
@@ -78,7 +79,9 @@ where
         .callback(move |sample| {
             let now = clock.now();
             let attachment = sample.attachment().map(|a| a.to_bytes());
-            let decoded = admits(flavour, attachment.as_deref())
+            // The size first: an oversized sample is never copied.
+            let fits = sample.payload().len() <= MAX_SAMPLE_BYTES;
+            let decoded = (fits && admits(flavour, attachment.as_deref()))
                 .then(|| M::from_cdr(&sample.payload().to_bytes()).ok())
                 .flatten();
             let mut c = lock(&control);

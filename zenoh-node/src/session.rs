@@ -72,7 +72,22 @@ pub fn zenoh_config(file: Option<&Path>, flags: &SessionFlags) -> Result<zenoh::
     if flags.no_multicast_scouting {
         set(&mut config, "scouting/multicast/enabled", "false".into())?;
     }
+    cap_message_size(&mut config)?;
     Ok(config)
+}
+
+/// The largest message zenoh reassembles for the node: 1 MiB, unless the configuration sets
+/// its own. zenoh's default (1 GiB) lets one peer's samples on `odom` grow the node by gigabytes
+/// before the node can refuse them.
+pub const MAX_MESSAGE_SIZE: usize = 1 << 20;
+const MAX_MESSAGE_SIZE_KEY: &str = "transport/link/rx/max_message_size";
+
+fn cap_message_size(config: &mut zenoh::Config) -> Result<(), SessionError> {
+    let default = zenoh::Config::default().get_json(MAX_MESSAGE_SIZE_KEY).ok();
+    if config.get_json(MAX_MESSAGE_SIZE_KEY).ok() == default {
+        set(config, MAX_MESSAGE_SIZE_KEY, MAX_MESSAGE_SIZE.to_string())?;
+    }
+    Ok(())
 }
 
 pub async fn open(config: zenoh::Config) -> Result<zenoh::Session, SessionError> {
@@ -85,5 +100,23 @@ pub(crate) fn declare_error(key: &str, e: impl std::fmt::Display) -> SessionErro
     SessionError::Declare {
         key: key.to_string(),
         reason: e.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_message_size_is_capped_unless_the_file_sets_it() {
+        let capped = zenoh_config(None, &SessionFlags::default()).unwrap();
+        assert_eq!(
+            capped.get_json(MAX_MESSAGE_SIZE_KEY).unwrap(),
+            MAX_MESSAGE_SIZE.to_string()
+        );
+        let mut own = zenoh::Config::default();
+        own.insert_json5(MAX_MESSAGE_SIZE_KEY, "65536").unwrap();
+        cap_message_size(&mut own).unwrap();
+        assert_eq!(own.get_json(MAX_MESSAGE_SIZE_KEY).unwrap(), "65536");
     }
 }

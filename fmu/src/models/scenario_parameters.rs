@@ -206,7 +206,14 @@ fn parameter(doc: &toml::Table, key: &'static str, vr: u32) -> Variable {
                 x
             })
         }
-        (Kind::Integer, Some(v)) => Value::Integer(v.as_integer().expect("an integer") as i32),
+        (Kind::Integer, Some(v)) => {
+            let i = v.as_integer().expect("an integer");
+            // An FMI Integer is 32 bits: a start beyond it is a table error, never a wrap.
+            Value::Integer(
+                i32::try_from(i)
+                    .unwrap_or_else(|_| panic!("the start of `{key}`, {i}, does not fit an FMI Integer")),
+            )
+        }
         (Kind::Boolean, Some(v)) => Value::Boolean(v.as_bool().expect("a boolean")),
         (Kind::Enumeration(e), Some(v)) => {
             Value::Integer(e.value_of(v.as_str().expect("a string")).expect("a listed item"))
