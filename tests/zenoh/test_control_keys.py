@@ -62,6 +62,10 @@ def test_params_and_liveliness(tmp_path, processes):
         assert not ok and "law.epsilon" in reason and "not tunable" in reason
         ok, reason = get("tb3_0/esc/params?law.c=-3")
         assert not ok and "law.c" in reason and "-3" in reason
+        ok, reason = get("tb3_0/esc/params?law.c=1e308")
+        assert not ok and "law.c" in reason and "safe range [1, 100]" in reason, reason
+        ok, reason = get("tb3_0/esc/params?law.a=1")
+        assert not ok and "law.a" in reason and "safe range" in reason, reason
         ok, params = get("tb3_0/esc/params?law.c=25")
         assert ok and params["law.c"] == 25.0
         # The next command uses c = 25.

@@ -31,14 +31,15 @@ preset = "table2"
 """
 
 
-def odometry(x, y, orientation=(0.0, 0.0, 0.0, 1.0)):
+def odometry(x, y, orientation=(0.0, 0.0, 0.0, 1.0), stamp=0.0):
     z = np.zeros(36)
     qx, qy, qz, qw = orientation
+    sec, nanosec = int(stamp // 1), int(round((stamp % 1) * 1e9)) % 1_000_000_000
     v = lambda: T["geometry_msgs/msg/Vector3"](x=0.0, y=0.0, z=0.0)
     return bytes(
         TS.serialize_cdr(
             T["nav_msgs/msg/Odometry"](
-                header=T["std_msgs/msg/Header"](stamp=T["builtin_interfaces/msg/Time"](sec=0, nanosec=0), frame_id="odom"),
+                header=T["std_msgs/msg/Header"](stamp=T["builtin_interfaces/msg/Time"](sec=sec, nanosec=nanosec), frame_id="odom"),
                 child_frame_id="base_footprint",
                 pose=T["geometry_msgs/msg/PoseWithCovariance"](
                     pose=T["geometry_msgs/msg/Pose"](
@@ -88,12 +89,12 @@ class Robot:
         self.session.close()
 
 
-def start(tmp_path, processes):
+def start(tmp_path, processes, config=NODE):
     port = free_port()
     endpoint = f"tcp/127.0.0.1:{port}"
     robot = Robot(endpoint)
     cfg = tmp_path / "node.toml"
-    cfg.write_text(NODE)
+    cfg.write_text(config)
     node = processes([binary("esc-node"), "--config", str(cfg), *net_flags(connect=[endpoint])])
     wait_for(lambda: not robot.commands.empty(), 20, "the first cmd_vel")
     return robot, node
@@ -195,6 +196,38 @@ def test_invalid_orientation_trailing_bytes_and_oversized_samples(tmp_path, proc
         rss1 = rss_mb(node.proc.pid)
         print(f"esc-node RSS {rss0:.1f} MB before the floods, {rss1:.1f} MB after")
         assert rss1 - rss0 < 20, (rss0, rss1)
+    finally:
+        robot.close()
+
+
+def test_stamps_outside_the_window_are_refused_and_the_pose_age_is_reported(tmp_path, processes):
+    """With `stamp_max_age = 0.5`: poses stamped now drive the robot and their age (UNIX time −
+    stamp) is in the telemetry; a replayed pose 5 s old, one stamped 5 s ahead and the extreme
+    stamps ±2^31 s are refused and counted, and the robot stops as on stale odometry."""
+    robot, node = start(tmp_path, processes, NODE + "stamp_max_age = 0.5\n")
+    try:
+        end = time.monotonic() + 1.0
+        while time.monotonic() < end:
+            robot.odom.put(odometry(1.6, -1.4, stamp=time.time() - 0.011))
+            time.sleep(PERIOD)
+        assert any(c[1] != 0.0 for c in robot.drain())
+        t = robot.telemetry[-1]
+        assert 0.009 < t["pose_age_median"] < 0.1 and t["pose_age_p99"] >= t["pose_age_median"], t
+        before = robot.telemetry[-1]
+        stamps = [time.time() - 5.0, time.time() + 5.0, 2.0**31 - 1, -(2.0**31)]
+        end = time.monotonic() + TIMEOUT + 0.5
+        k = 0
+        while time.monotonic() < end:
+            robot.odom.put(odometry(1.6, -1.4, stamp=stamps[k % 4]))
+            k += 1
+            time.sleep(PERIOD)
+        time.sleep(0.2)
+        last = robot.telemetry[-1]
+        assert last["stamp_rejected"] - before["stamp_rejected"] == k, (k, last)
+        assert last["rejected"] - before["rejected"] == k
+        assert last["state"] == "stale"
+        late = [c for c in robot.drain() if c[0] > end - 0.4]
+        assert late and all(c[1] == 0.0 and c[2] == 0.0 for c in late)
     finally:
         robot.close()
 

@@ -24,6 +24,19 @@ impl NodeClock {
     }
 }
 
+impl NodeClock {
+    /// The time header stamps are compared with: the UNIX time for the wall clock (ROS stamps
+    /// are), the clock topic's time with `use_sim_time`.
+    pub fn stamp_now(&self) -> f64 {
+        match self {
+            NodeClock::Wall(_) => std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(f64::NAN, |d| d.as_secs_f64()),
+            NodeClock::Sim(_) => self.now(),
+        }
+    }
+}
+
 /// A clock sample and when it arrived.
 #[derive(Debug, Clone, Copy)]
 pub struct ClockSample {

@@ -230,6 +230,12 @@ pub struct RobotConfig {
     /// The loop's known delay from pose to executed command, s: the law is evaluated this far
     /// ahead so that the dither phase the robot executes is the one the law meant.
     pub loop_delay: f64,
+    /// A pose whose header stamp is more than this before the node's clock is rejected and
+    /// counted, s (0: stamps are not checked). The clock is the UNIX time, or the clock topic's
+    /// with `use_sim_time`: the robot's clock must agree with it.
+    pub stamp_max_age: f64,
+    /// With `stamp_max_age`: a pose stamped more than this after the node's clock is rejected, s.
+    pub stamp_max_future: f64,
     /// The core preset the scenario starts from.
     pub preset: String,
     /// Core scenario keys by section over the preset.
@@ -251,6 +257,8 @@ impl Default for RobotConfig {
             stale_timeout: 0.5,
             enabled: true,
             loop_delay: 0.0,
+            stamp_max_age: 0.0,
+            stamp_max_future: 0.05,
             preset: "table2".into(),
             scenario: ScenarioOverrides::new(),
         }
@@ -280,6 +288,14 @@ impl RobotConfig {
         }
         if !(self.loop_delay.is_finite() && (0.0..=1.0).contains(&self.loop_delay)) {
             return Err(invalid(f("loop_delay"), self.loop_delay, "must be in [0, 1] s"));
+        }
+        for (key, value) in [
+            ("stamp_max_age", self.stamp_max_age),
+            ("stamp_max_future", self.stamp_max_future),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(invalid(f(key), value, "must be a finite number >= 0 s"));
+            }
         }
         check_name(&f("namespace"), &self.namespace, true)?;
         check_name(&f("cmd_vel_topic"), &self.cmd_vel_topic, false)?;

@@ -44,6 +44,34 @@ pub struct Counters {
     pub rejected: u64,
     /// Steps that found their input stale.
     pub stale: u64,
+    /// Of `rejected`, the poses whose header stamp was outside the window.
+    pub stamp_rejected: u64,
+}
+
+/// The ages of the latest poses (node clock − header stamp), s.
+#[derive(Debug, Clone, Default)]
+pub struct Ages {
+    recent: std::collections::VecDeque<f64>,
+}
+
+impl Ages {
+    /// How many ages the statistics cover.
+    pub const WINDOW: usize = 500;
+
+    pub fn push(&mut self, age: f64) {
+        if self.recent.len() == Self::WINDOW {
+            self.recent.pop_front();
+        }
+        self.recent.push_back(age);
+    }
+
+    /// The `q`-quantile (nearest rank) of the recent ages, if any.
+    pub fn quantile(&self, q: f64) -> Option<f64> {
+        let mut sorted: Vec<f64> = self.recent.iter().copied().collect();
+        sorted.sort_by(f64::total_cmp);
+        let rank = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len().max(1));
+        sorted.get(rank - 1).copied()
+    }
 }
 
 /// The result of one step, for the publisher and the telemetry.
@@ -76,6 +104,11 @@ pub struct RobotControl {
     pub measurement: Option<Latest<f64>>,
     pub counters: Counters,
     pub state: State,
+    /// The ages of the poses that carried a stamp.
+    pub pose_ages: Ages,
+    /// `(max_age, max_future)`: a pose stamped more than `max_age` before the node's clock or
+    /// more than `max_future` after it is rejected (None: stamps are not checked).
+    pub stamp_window: Option<(f64, f64)>,
     last_t: Option<f64>,
 }
 
@@ -92,6 +125,8 @@ impl RobotControl {
             measurement: None,
             counters: Counters::default(),
             state: State::Waiting,
+            pose_ages: Ages::default(),
+            stamp_window: None,
             last_t: None,
         }
     }
@@ -107,6 +142,22 @@ impl RobotControl {
             value: pose,
             arrived: now,
         });
+    }
+
+    /// A pose stamped `age` seconds before the node's clock arrived at `now`: its age is
+    /// recorded, and outside the stamp window it is rejected and counted.
+    pub fn stamped_pose_arrived(&mut self, pose: Pose, now: f64, age: f64) {
+        if let Some((max_age, max_future)) = self.stamp_window {
+            if !(age.is_finite() && (-max_future..=max_age).contains(&age)) {
+                self.counters.rejected += 1;
+                self.counters.stamp_rejected += 1;
+                return;
+            }
+        }
+        if age.is_finite() {
+            self.pose_ages.push(age);
+        }
+        self.pose_arrived(pose, now);
     }
 
     pub fn measurement_arrived(&mut self, j: f64, now: f64) {
@@ -261,6 +312,26 @@ mod tests {
         assert_eq!(s.state, State::Stale);
         r.pose_arrived(at(1.6, -1.4), 0.01);
         assert_eq!(r.step(0.02).state, State::Running);
+    }
+
+    #[test]
+    fn pose_ages_give_quantiles_and_the_window_rejects_old_and_future_stamps() {
+        let mut r = burger();
+        for k in 1..=100 {
+            r.stamped_pose_arrived(at(1.6, -1.4), 1.0, 0.001 * f64::from(k));
+        }
+        assert_eq!(r.pose_ages.quantile(0.5), Some(0.05));
+        assert_eq!(r.pose_ages.quantile(0.99), Some(0.099));
+        r.stamp_window = Some((0.5, 0.05));
+        let before = r.counters;
+        for age in [0.6, -0.1, f64::NAN, 2f64.powi(31)] {
+            r.stamped_pose_arrived(at(9.0, 9.0), 2.0, age);
+        }
+        assert_eq!(r.counters.stamp_rejected, 4);
+        assert_eq!(r.counters.rejected, before.rejected + 4);
+        assert_eq!(r.pose.unwrap().value.x, 1.6, "a rejected pose is not taken");
+        r.stamped_pose_arrived(at(1.5, -1.4), 2.0, 0.02);
+        assert_eq!(r.pose.unwrap().value.x, 1.5);
     }
 
     #[test]

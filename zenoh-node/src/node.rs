@@ -72,12 +72,12 @@ async fn subscribe<M, F>(
 ) -> Result<Subscriber<()>, SessionError>
 where
     M: Message + 'static,
-    F: Fn(&mut RobotControl, M, f64) + Send + Sync + 'static,
+    F: Fn(&mut RobotControl, M, f64, f64) + Send + Sync + 'static,
 {
     session
         .declare_subscriber(key.clone())
         .callback(move |sample| {
-            let now = clock.now();
+            let (now, stamp_now) = (clock.now(), clock.stamp_now());
             let attachment = sample.attachment().map(|a| a.to_bytes());
             // The size first: an oversized sample is never copied.
             let fits = sample.payload().len() <= MAX_SAMPLE_BYTES;
@@ -86,7 +86,7 @@ where
                 .flatten();
             let mut c = lock(&control);
             match decoded {
-                Some(m) => take(&mut c, m, now),
+                Some(m) => take(&mut c, m, now, stamp_now),
                 None => c.rejected(),
             }
         })
@@ -162,6 +162,7 @@ impl RobotNode {
         let ns = cfg.namespace.trim_matches('/').to_string();
         let mut state = RobotControl::new(&robot.scenario, cfg.measurement, cfg.stale_timeout, cfg.enabled);
         state.lead = cfg.loop_delay;
+        state.stamp_window = (cfg.stamp_max_age > 0.0).then_some((cfg.stamp_max_age, cfg.stamp_max_future));
         let control = Arc::new(Mutex::new(state));
         let cmd_name = topic_name(&ns, &cfg.cmd_vel_topic);
         let cmd_vel = match cfg.cmd_vel_type {
@@ -188,7 +189,10 @@ impl RobotNode {
                     key,
                     control.clone(),
                     clock.clone(),
-                    |c, m, now| c.pose_arrived(pose_of_odometry(&m), now),
+                    |c, m, now, stamp_now| {
+                        let age = stamp_now - m.header.stamp.seconds();
+                        c.stamped_pose_arrived(pose_of_odometry(&m), now, age)
+                    },
                 )
                 .await?
             }
@@ -200,7 +204,10 @@ impl RobotNode {
                     key,
                     control.clone(),
                     clock.clone(),
-                    |c, m, now| c.pose_arrived(pose_of_stamped(&m), now),
+                    |c, m, now, stamp_now| {
+                        let age = stamp_now - m.header.stamp.seconds();
+                        c.stamped_pose_arrived(pose_of_stamped(&m), now, age)
+                    },
                 )
                 .await?
             }
@@ -217,7 +224,7 @@ impl RobotNode {
                         key,
                         control.clone(),
                         clock.clone(),
-                        |c, m, now| c.measurement_arrived(f64::from(m.data), now),
+                        |c, m, now, _| c.measurement_arrived(f64::from(m.data), now),
                     )
                     .await?,
                 );
@@ -231,7 +238,7 @@ impl RobotNode {
                         key,
                         control.clone(),
                         clock.clone(),
-                        |c, m, now| c.measurement_arrived(m.data, now),
+                        |c, m, now, _| c.measurement_arrived(m.data, now),
                     )
                     .await?,
                 );
@@ -312,7 +319,7 @@ impl RobotNode {
         let (step, record) = {
             let mut c = lock(&self.control);
             let step = c.step(t);
-            (step, Telemetry::new(&step, &c.counters, c.enabled))
+            (step, Telemetry::new(&step, &c.counters, &c.pose_ages, c.enabled))
         };
         self.publish_command(step.v, step.omega, t);
         let commanded = Instant::now();
@@ -321,6 +328,23 @@ impl RobotNode {
     }
 
     /// Zero velocity, a few times (the robot keeps the last command it hears).
+    /// The pose age's median and 99th percentile, for the log.
+    pub fn pose_age_summary(&self) -> String {
+        let c = lock(&self.control);
+        let ms = |q: f64| {
+            c.pose_ages
+                .quantile(q)
+                .map_or("-".to_string(), |a| format!("{:.1} ms", 1e3 * a))
+        };
+        format!(
+            "{}: pose age (node clock − header stamp) median {}, p99 {}; {} poses refused for their stamp",
+            self.namespace,
+            ms(0.5),
+            ms(0.99),
+            c.counters.stamp_rejected
+        )
+    }
+
     pub fn stop(&self, t: f64) {
         for _ in 0..3 {
             self.publish_command(0.0, 0.0, t);
@@ -393,6 +417,7 @@ pub fn run(nodes: &[RobotNode], clock: &NodeClock, shutdown: &AtomicBool, priori
 fn stop_all(nodes: &[RobotNode], t: f64) {
     for node in nodes {
         node.stop(t);
+        eprintln!("esc-node: {}", node.pose_age_summary());
     }
 }
 

@@ -1,6 +1,10 @@
 //! `<ns>/esc/params`: a queryable that answers the robot's parameters (json) and accepts
 //! validated updates of the tunable ones, `law.a` and `law.c`, as selector parameters
 //! (`tb3_0/esc/params?law.c=20;law.a=0.01`); any other key is refused with the reason.
+//!
+//! A tunable gain stays within its safe range: a tenth to ten times the configured value, and
+//! no condition of `esc check` may fail that passes at the configured gains (for the quartic,
+//! Theorem 1's Ω bound grows with c a³). A refusal names the range.
 
 use crate::control::RobotControl;
 use crate::node::lock;
@@ -12,6 +16,66 @@ use zenoh::Wait;
 
 /// The keys that may change while the robot runs.
 pub const TUNABLE: &[&str] = &["law.a", "law.c"];
+
+/// How far a tunable gain may move from its configured value, either way.
+pub const SAFE_FACTOR: f64 = 10.0;
+
+fn gain(s: &Scenario, key: &str) -> f64 {
+    match key {
+        "law.a" => s.law.a,
+        _ => s.law.c,
+    }
+}
+
+/// The names of `esc check`'s failing conditions.
+fn failing(s: &Scenario) -> Vec<&'static str> {
+    esc_core::tuning::check(s)
+        .conditions
+        .iter()
+        .filter(|c| c.status == esc_core::tuning::Status::Fail)
+        .map(|c| c.name)
+        .collect()
+}
+
+/// `next` if its gains are within [`SAFE_FACTOR`] of `configured`'s and it fails no condition
+/// of `esc check` that `configured` passes.
+fn within_safe_range(configured: &Scenario, next: Scenario) -> Result<Scenario, String> {
+    for key in TUNABLE {
+        let (base, value) = (gain(configured, key), gain(&next, key));
+        let (low, high) = (base / SAFE_FACTOR, base * SAFE_FACTOR);
+        if !(low..=high).contains(&value) {
+            return Err(format!(
+                "`{key}` = {value}: outside its safe range [{low}, {high}] (a tenth to ten times \
+                 the configured {base})"
+            ));
+        }
+    }
+    let before = failing(configured);
+    let new: Vec<&str> = failing(&next)
+        .into_iter()
+        .filter(|c| !before.contains(c))
+        .collect();
+    if new.is_empty() {
+        Ok(next)
+    } else {
+        Err(format!(
+            "law.a = {}, law.c = {}: `esc check` fails {} with these gains",
+            next.law.a,
+            next.law.c,
+            new.join(", ")
+        ))
+    }
+}
+
+/// Applies `law.a=…;law.c=…` to `scenario` if every key is tunable and the result validates
+/// and stays within the safe range around `configured`.
+pub fn update_within(
+    configured: &Scenario,
+    scenario: &Scenario,
+    assignments: &[(String, String)],
+) -> Result<Scenario, String> {
+    within_safe_range(configured, update(scenario, assignments)?)
+}
 
 /// Applies `law.a=…;law.c=…` to `scenario` if every key is tunable and the result validates.
 pub fn update(scenario: &Scenario, assignments: &[(String, String)]) -> Result<Scenario, String> {
@@ -47,6 +111,7 @@ pub async fn declare(
     scenario: Scenario,
     control: Arc<Mutex<RobotControl>>,
 ) -> Result<Queryable<()>, SessionError> {
+    let configured = scenario.clone();
     let scenario = Mutex::new(scenario);
     session
         .declare_queryable(key.clone())
@@ -60,7 +125,7 @@ pub async fn declare(
             let answer = if assignments.is_empty() {
                 Ok(current.clone())
             } else {
-                update(&current, &assignments)
+                update_within(&configured, &current, &assignments)
             };
             let sent = match answer {
                 Ok(next) => {
@@ -99,5 +164,20 @@ mod tests {
             .unwrap_err()
             .contains("not a number"));
         assert!(describe(&s, true).contains("\"law.c\":10"));
+    }
+
+    #[test]
+    fn gains_outside_the_safe_range_are_refused_with_the_range() {
+        let s = preset("table2").unwrap();
+        let set = |k: &str, v: &str| update_within(&s, &s, &[(k.into(), v.into())]);
+        assert_eq!(set("law.c", "100").unwrap().law.c, 100.0);
+        assert_eq!(set("law.a", "0.001121").unwrap().law.a, 0.001121);
+        let e = set("law.c", "1e308").unwrap_err();
+        assert!(e.contains("law.c") && e.contains("[1, 100]"), "{e}");
+        let e = set("law.a", "0.2").unwrap_err();
+        assert!(e.contains("law.a") && e.contains("safe range"), "{e}");
+        // Within the factor, but the dither alone would exceed the Burger's 0.22 m/s.
+        let e = set("law.a", "0.1").unwrap_err();
+        assert!(e.contains("dither_speed"), "{e}");
     }
 }

@@ -1,7 +1,7 @@
-//! `<ns>/esc/telemetry`: one CBOR map per control step (t, x, y, J, J̃, h, v, omega, state
-//! and the message counters).
+//! `<ns>/esc/telemetry`: one CBOR map per control step (t, x, y, J, J̃, h, v, omega, state,
+//! the message counters and the pose age's median and 99th percentile over the last 500 poses).
 
-use crate::control::{Counters, Step};
+use crate::control::{Ages, Counters, Step};
 use serde::{Deserialize, Serialize};
 
 /// A telemetry record as published (field names are the CBOR map keys).
@@ -22,10 +22,17 @@ pub struct Telemetry {
     pub received: u64,
     pub rejected: u64,
     pub stale: u64,
+    #[serde(default)]
+    pub stamp_rejected: u64,
+    /// Node clock − header stamp of the recent poses, s (None before a stamped pose).
+    #[serde(default)]
+    pub pose_age_median: Option<f64>,
+    #[serde(default)]
+    pub pose_age_p99: Option<f64>,
 }
 
 impl Telemetry {
-    pub fn new(step: &Step, counters: &Counters, enabled: bool) -> Self {
+    pub fn new(step: &Step, counters: &Counters, ages: &Ages, enabled: bool) -> Self {
         Self {
             t: step.t,
             x: step.x,
@@ -40,6 +47,9 @@ impl Telemetry {
             received: counters.received,
             rejected: counters.rejected,
             stale: counters.stale,
+            stamp_rejected: counters.stamp_rejected,
+            pose_age_median: ages.quantile(0.5),
+            pose_age_p99: ages.quantile(0.99),
         }
     }
 
@@ -74,8 +84,12 @@ mod tests {
             received: 3,
             rejected: 1,
             stale: 0,
+            stamp_rejected: 1,
         };
-        let t = Telemetry::new(&step, &c, true);
+        let mut ages = Ages::default();
+        ages.push(0.011);
+        let t = Telemetry::new(&step, &c, &ages, true);
+        assert_eq!(t.pose_age_p99, Some(0.011));
         assert_eq!(Telemetry::from_cbor(&t.to_cbor()).unwrap(), t);
     }
 }
