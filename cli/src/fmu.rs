@@ -1,5 +1,6 @@
 //! `esc fmu build`: the four FMI 2.0 co-simulation FMUs, packaged around the fmu crate's
-//! shared library.
+//! shared library, and the composed loop `EscLoop.ssp`; `esc fmu merge`: one multi-platform FMU
+//! from the builds of several hosts.
 
 use anyhow::{Context, Result};
 use std::path::PathBuf;
@@ -12,8 +13,22 @@ pub struct FmuArgs {
 
 #[derive(clap::Subcommand)]
 enum FmuCommand {
-    /// Package EscUnicycle, EscController, Unicycle and Objective as .fmu archives
+    /// Package EscUnicycle, EscController, Unicycle and Objective as .fmu archives, and the
+    /// loop EscController + Unicycle + Objective as EscLoop.ssp
     Build(BuildArgs),
+    /// Join the binaries/ of the same FMU built on several hosts into one multi-platform FMU
+    Merge(MergeArgs),
+}
+
+#[derive(clap::Args)]
+struct MergeArgs {
+    /// The .fmu files: the same FMU (identical modelDescription.xml) built on different hosts
+    #[arg(value_name = "FMU", num_args = 2.., required = true)]
+    inputs: Vec<PathBuf>,
+
+    /// The merged .fmu to write
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
 }
 
 #[derive(clap::Args)]
@@ -22,7 +37,8 @@ struct BuildArgs {
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
 
-    /// The built libesc_fmu.so [default: the one this build of esc came with]
+    /// The built library (libesc_fmu.so, libesc_fmu.dylib, esc_fmu.dll) [default: the one this
+    /// build of esc came with]
     #[arg(long, value_name = "PATH")]
     library: Option<PathBuf>,
 
@@ -32,7 +48,24 @@ struct BuildArgs {
 }
 
 pub fn run(args: FmuArgs) -> Result<()> {
-    let FmuCommand::Build(args) = args.command;
+    match args.command {
+        FmuCommand::Build(args) => build(args),
+        FmuCommand::Merge(args) => merge(args),
+    }
+}
+
+fn merge(args: MergeArgs) -> Result<()> {
+    let folders = esc_fmu::merge::merge(&args.inputs, &args.out)
+        .with_context(|| format!("cannot merge into {}", args.out.display()))?;
+    println!(
+        "wrote {} (binaries/ for {})",
+        args.out.display(),
+        folders.join(", ")
+    );
+    Ok(())
+}
+
+fn build(args: BuildArgs) -> Result<()> {
     let program = std::env::current_exe().context("cannot locate the esc executable")?;
     let (default_library, default_out) = esc_fmu::package::default_paths(&program);
     let library = args.library.unwrap_or(default_library);

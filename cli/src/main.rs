@@ -15,6 +15,7 @@ mod simulate;
 mod source;
 mod sweep;
 mod sweep_plot;
+mod sweep_shard;
 mod tune;
 
 #[derive(Parser)]
@@ -40,6 +41,7 @@ enum Command {
     Scenario(scenario::ScenarioArgs),
     Check(check::CheckArgs),
     Tune(tune::TuneArgs),
+    #[command(args_conflicts_with_subcommands = true)]
     Sweep(sweep::SweepArgs),
     /// Build the FMI 2.0 co-simulation FMUs
     Fmu(fmu::FmuArgs),

@@ -4,6 +4,7 @@
 use crate::progress::Bars;
 use crate::source::ScenarioSource;
 use crate::sweep_plot;
+use crate::sweep_shard::{self, parse_shard, Manifest, MergeArgs, Part, Shard};
 use anyhow::{anyhow, bail, Context, Result};
 use esc_core::law::Order;
 use esc_core::lbs::{floquet_rate, quartic_gains};
@@ -17,6 +18,7 @@ use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 use std::time::Instant;
 
 /// Run a scenario many times over varied keys, in parallel, and tabulate and plot the results.
@@ -85,6 +87,22 @@ pub struct SweepArgs {
     /// Output directory [default: sweeps/<preset name, or the scenario file's stem>]
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+
+    /// Run only the K-th of N equal slices of the run list (e.g. 2/3), appending each finished
+    /// run's row to DIR/sweep.part-K-of-N.csv; the same command again resumes it. `esc sweep
+    /// merge` joins the parts into sweep.csv and the plots
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    pub shard: Option<Shard>,
+
+    #[command(subcommand)]
+    pub command: Option<SweepCommand>,
+}
+
+#[derive(clap::Subcommand)]
+pub enum SweepCommand {
+    /// Join the parts of a sharded sweep into exactly the sweep.csv and plots the unsharded
+    /// sweep writes
+    Merge(MergeArgs),
 }
 
 /// One value of a dimension: what the CSV shows and what it sets.
@@ -120,6 +138,9 @@ pub struct Record {
 pub const SWEEP_CSV: &str = "sweep.csv";
 
 pub fn run(args: SweepArgs) -> Result<()> {
+    if let Some(SweepCommand::Merge(merge)) = args.command {
+        return sweep_shard::merge(merge);
+    }
     let (name, base) = args.source.resolve()?;
     let plan = plan(&args, &base)?;
     let dir = args
@@ -130,6 +151,21 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let threads = args.threads.unwrap_or_else(num_threads);
     if threads == 0 {
         bail!("--threads 0: must be at least 1");
+    }
+    if let Some(shard) = args.shard {
+        if args.compare_threads {
+            bail!("--compare-threads runs the whole sweep twice; it does not combine with --shard");
+        }
+        let manifest = Manifest {
+            name: name.clone(),
+            scenario: base.to_toml(),
+            columns: plan.columns.clone(),
+            rings: !args.ic_ring.is_empty(),
+            runs: plan.runs.len(),
+            shard: shard.index,
+            shards: shard.count,
+        };
+        return run_shard(&plan, &base, &manifest, &dir, args.delay_aware, threads);
     }
     let bars = Bars::for_stdout();
     let mut text = String::new();
@@ -187,6 +223,61 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let mut out = std::io::stdout().lock();
     out.write_all(text.as_bytes())?;
     out.flush()?;
+    Ok(())
+}
+
+/// Runs the shard's runs that its part does not hold yet, appending each row when it is done.
+fn run_shard(
+    plan: &Plan,
+    base: &Scenario,
+    manifest: &Manifest,
+    dir: &Path,
+    delay_aware: bool,
+    threads: usize,
+) -> Result<()> {
+    let shard = Shard {
+        index: manifest.shard,
+        count: manifest.shards,
+    };
+    let range = shard.range(plan.runs.len());
+    let part = Part::open(dir, manifest)?;
+    let todo: Vec<usize> = range.clone().filter(|i| !part.done.contains(i)).collect();
+    let resumed = range.len() - todo.len();
+    let part = Mutex::new(part);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("starting the worker threads")?;
+    let bars = Bars::for_stdout();
+    let progress = bars.count_progress(
+        &format!("{} shard {}/{}", manifest.name, shard.index, shard.count),
+        todo.len() as u64,
+    );
+    let started = Instant::now();
+    pool.install(|| {
+        todo.par_iter().try_for_each(|&i| -> Result<()> {
+            let row = csv_row(i, &run_one(base, &plan.runs[i], delay_aware)?);
+            part.lock()
+                .map_err(|_| anyhow!("a worker panicked"))?
+                .append(&row)?;
+            progress.inc(1);
+            Ok(())
+        })
+    })?;
+    progress.finish_and_clear();
+    println!(
+        "{}: shard {}/{}: runs {}..{} of {}; {resumed} already done, {} run in {:.2} s; wrote {}",
+        manifest.name,
+        shard.index,
+        shard.count,
+        range.start,
+        range.end,
+        plan.runs.len(),
+        todo.len(),
+        started.elapsed().as_secs_f64(),
+        dir.join(format!("sweep.part-{}-of-{}.csv", shard.index, shard.count))
+            .display()
+    );
     Ok(())
 }
 
@@ -496,7 +587,8 @@ fn ring(text: &str) -> Result<(f64, usize)> {
     ))
 }
 
-fn write_csv(path: &Path, columns: &[String], records: &[Record]) -> Result<()> {
+/// The first line of `sweep.csv`.
+pub fn csv_header(columns: &[String]) -> String {
     let mut text = String::from("run,");
     for c in columns {
         text.push_str(c);
@@ -507,34 +599,43 @@ fn write_csv(path: &Path, columns: &[String], records: &[Record]) -> Result<()> 
          time_to_0.01,max_abs_v,steps,measured_rate,averaged_rate,theorem1_rate,final_distance_instantaneous,\
          time_to_0.01_instantaneous\n",
     );
+    text
+}
+
+/// Run `i`'s line of `sweep.csv`, newline included.
+pub fn csv_row(i: usize, r: &Record) -> String {
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
+    let s = &r.summary;
+    let reason = s.divergence.map_or("", |d| match d.reason {
+        DivergenceReason::NonFinite => "non_finite",
+        DivergenceReason::TooFar => "too_far",
+    });
+    format!(
+        "{i},{}{},{},{},{reason},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+        r.labels.iter().map(|l| format!("{l},")).collect::<String>(),
+        r.x0,
+        r.y0,
+        s.diverged,
+        opt(s.divergence.map(|d| d.time)),
+        s.final_time,
+        s.final_x,
+        s.final_y,
+        s.final_distance,
+        opt(s.time_to_tolerance),
+        s.max_abs_v,
+        s.steps,
+        opt(r.measured_rate),
+        opt(r.averaged_rate),
+        opt(r.theorem1_rate),
+        s.final_distance_instantaneous,
+        opt(s.time_to_tolerance_instantaneous)
+    )
+}
+
+fn write_csv(path: &Path, columns: &[String], records: &[Record]) -> Result<()> {
+    let mut text = csv_header(columns);
     for (i, r) in records.iter().enumerate() {
-        let s = &r.summary;
-        let reason = s.divergence.map_or("", |d| match d.reason {
-            DivergenceReason::NonFinite => "non_finite",
-            DivergenceReason::TooFar => "too_far",
-        });
-        writeln!(
-            text,
-            "{i},{}{},{},{},{reason},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            r.labels.iter().map(|l| format!("{l},")).collect::<String>(),
-            r.x0,
-            r.y0,
-            s.diverged,
-            opt(s.divergence.map(|d| d.time)),
-            s.final_time,
-            s.final_x,
-            s.final_y,
-            s.final_distance,
-            opt(s.time_to_tolerance),
-            s.max_abs_v,
-            s.steps,
-            opt(r.measured_rate),
-            opt(r.averaged_rate),
-            opt(r.theorem1_rate),
-            s.final_distance_instantaneous,
-            opt(s.time_to_tolerance_instantaneous)
-        )?;
+        text.push_str(&csv_row(i, r));
     }
     std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))
 }

@@ -384,3 +384,86 @@ fn sweep_names_bad_keys_and_ranges() {
         );
     }
 }
+
+/// `--shard 1/3`, `2/3`, `3/3` and `esc sweep merge` give the unsharded sweep's sweep.csv and
+/// plots byte for byte; a shard cut short (its last row lost, a row half written) resumes
+/// without redoing the runs it holds.
+#[test]
+fn sharded_sweep_merges_into_the_unsharded_files_and_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |p: &str| dir.path().join(p).to_str().unwrap().to_string();
+    let args = [
+        "--preset",
+        "table1",
+        "--set",
+        "sim.t_end=0.5",
+        "--grid",
+        "law.c=0.5,0.6,0.7",
+        "--ic-ring",
+        "radius=0.85,n=4",
+    ];
+    let ok = |output: std::process::Output| {
+        assert!(output.status.success(), "{}{}", stdout(&output), stderr(&output));
+        stdout(&output)
+    };
+    ok(sweep(
+        &[&args[..], &["--out", &path("full")]].concat(),
+        dir.path(),
+    ));
+    for k in 1..=3 {
+        let shard = format!("{k}/3");
+        let out = path(&format!("host{k}"));
+        ok(sweep(
+            &[&args[..], &["--shard", &shard, "--out", &out]].concat(),
+            dir.path(),
+        ));
+    }
+    // Shard 2 interrupted: its last row lost and the one before half written.
+    let part = dir.path().join("host2/sweep.part-2-of-3.csv");
+    let text = std::fs::read_to_string(&part).unwrap();
+    let mut lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 1 + 4, "the header and runs 4..8");
+    lines.pop();
+    let half = lines.pop().unwrap();
+    let cut = format!("{}\n{}", lines.join("\n"), &half[..half.len() / 2]);
+    std::fs::write(&part, cut).unwrap();
+    let resumed = ok(sweep(
+        &[&args[..], &["--shard", "2/3", "--out", &path("host2")]].concat(),
+        dir.path(),
+    ));
+    assert!(resumed.contains("2 already done, 2 run"), "{resumed}");
+    let merged = esc(
+        &[
+            "sweep",
+            "merge",
+            &path("host1"),
+            &path("host2"),
+            &path("host3"),
+            "--out",
+            &path("merged"),
+        ],
+        dir.path(),
+    );
+    ok(merged);
+    for file in [
+        "sweep.csv",
+        "time_to_0.01.svg",
+        "final_distance.svg",
+        "success_rate.svg",
+        "ic_map.svg",
+    ] {
+        let (a, b) = (
+            dir.path().join("full").join(file),
+            dir.path().join("merged").join(file),
+        );
+        assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap(), "{file}");
+    }
+    // A missing shard is named, not merged.
+    let partial = esc(&["sweep", "merge", &path("host1"), &path("host3")], dir.path());
+    assert!(!partial.status.success());
+    assert!(
+        stderr(&partial).contains("every shard must be there once"),
+        "{}",
+        stderr(&partial)
+    );
+}

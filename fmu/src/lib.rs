@@ -5,10 +5,14 @@
 //! * [`models`]: one adapter per FMU over `esc-core` (`EscUnicycle`, `EscController`,
 //!   `Unicycle`, `Objective`), each with its variable table.
 //! * [`description`]: modelDescription.xml and documentation/index.html from a table.
-//! * [`package`]: the `.fmu` archives.
+//! * [`package`]: the `.fmu` archives, their platform folders.
+//! * [`merge`]: one multi-platform `.fmu` from the builds of several hosts.
+//! * [`ssp`]: `EscLoop.ssp`, the composed loop as an SSP 1.0 package.
 
 pub mod description;
 pub mod fmi2;
+pub mod merge;
 pub mod model;
 pub mod models;
 pub mod package;
+pub mod ssp;

@@ -1,0 +1,428 @@
+//! `EscLoop.ssp`: the closed loop EscController → Unicycle → Objective → EscController as an SSP
+//! 1.0 package, so that an SSP master runs it from the archive alone.
+//!
+//! * `SystemStructure.ssd`: the three FMUs (under `resources/`), their connections, the default
+//!   experiment (with the fixed step in an OSP annotation, which libcosim reads) and one
+//!   parameter binding, `resources/table1.ssv`: the set every master applies.
+//! * `resources/<set>.ssv` for each preset of [`PARAMETER_SETS`] (`table2-burger` as
+//!   `table2_burger`): every component's parameters at the preset's values, through the same
+//!   key → variable mapping as the FMUs' start values (an infinite limit as 0).
+//! * `<set>.ssd` for every other set: the same system bound to that set, with that preset's
+//!   experiment (SSP's variant SSDs; libcosim loads one when given its path in an extracted copy).
+//!
+//! SSP applies *every* binding of a component, later ones over earlier ones, so each SSD binds
+//! exactly one set. libcosim takes a component's first binding as its default set and aborts on
+//! `ssv:Enumeration`, and ignores FMI 2.0 Enumeration variables: enumeration-valued parameters are
+//! written as `ssv:Integer` (the item's number, as FMI 2.0 sets them), which fmpy applies and
+//! libcosim skips with a warning.
+
+use crate::model::{Causality, Kind, ModelInfo, Value, Variable};
+use crate::models::scenario_parameters::parameters;
+use esc_core::scenario::ControlMode;
+use esc_core::{preset, Scenario};
+use std::fmt::Write as _;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+use zip::write::SimpleFileOptions;
+use zip::CompressionMethod;
+
+/// The archive's file name.
+pub const FILE_NAME: &str = "EscLoop.ssp";
+
+/// The components, named as their FMUs' model identifiers.
+pub const COMPONENTS: [&str; 3] = ["EscController", "Unicycle", "Objective"];
+
+/// `(start element, start connector, end element, end connector)`: output → input.
+pub const CONNECTIONS: [(&str, &str, &str, &str); 5] = [
+    ("Unicycle", "x", "Objective", "x"),
+    ("Unicycle", "y", "Objective", "y"),
+    ("Objective", "J", "EscController", "J"),
+    ("EscController", "v", "Unicycle", "v"),
+    ("EscController", "omega", "Unicycle", "omega"),
+];
+
+/// The presets shipped as parameter sets; the first is the default.
+pub const PARAMETER_SETS: [&str; 3] = ["table1", "table2", "table2-burger"];
+
+/// A fixed-step master delays the loop by up to two steps, so in continuous mode the step is a
+/// fiftieth of the dither period (table1, ε = 1 ms: 2e-5 s ends 7 mm from the source at 20 s in
+/// libcosim, 4e-5 s 0.3 m, 1e-4 s diverges).
+const STEPS_PER_DITHER_PERIOD: f64 = 50.0;
+
+/// ... and a sampled preset's controller samples five times per control period (table2 in
+/// libcosim at 1200 s: 0.70 m from the source at 10 ms, 0.60 m at 5 ms, 0.10 m at 2 ms).
+const STEPS_PER_CONTROL_PERIOD: f64 = 5.0;
+
+const SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
+const SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
+const SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+const OSP: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
+
+/// The parameter set name of a preset: SSP names without `-`.
+pub fn set_name(preset: &str) -> String {
+    preset.replace('-', "_")
+}
+
+/// The communication step for a preset: a fifth of its control period when it is sampled
+/// (EscController samples J once per step), else ε / 50.
+pub fn communication_step(s: &Scenario) -> f64 {
+    match s.control.mode {
+        ControlMode::Sampled => 1.0 / (STEPS_PER_CONTROL_PERIOD * s.control.rate_hz),
+        ControlMode::Continuous => s.law.epsilon / STEPS_PER_DITHER_PERIOD,
+    }
+}
+
+fn scenario_of(name: &str) -> Scenario {
+    preset(name).unwrap_or_else(|e| panic!("`{name}` is a preset: {e}"))
+}
+
+fn components() -> Vec<ModelInfo> {
+    COMPONENTS
+        .iter()
+        .map(|id| {
+            crate::models::all()
+                .into_iter()
+                .find(|info| info.identifier == *id)
+                .unwrap_or_else(|| panic!("no model `{id}`"))
+        })
+        .collect()
+}
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Shortest text that reads back as the same f64.
+fn number(x: f64) -> String {
+    assert!(x.is_finite(), "an SSP file cannot hold {x}");
+    format!("{x:?}")
+}
+
+/// One parameter of a set: its name, the FMU variable's kind and the preset's value.
+struct Parameter {
+    name: &'static str,
+    kind: Kind,
+    value: Value,
+}
+
+/// The parameters of every component at the values of `s`, each name once, in component order.
+fn parameter_values(s: &Scenario) -> Vec<Parameter> {
+    let mut out: Vec<Parameter> = Vec::new();
+    for info in components() {
+        for v in info
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Parameter)
+        {
+            if out.iter().any(|p| p.name == v.name) {
+                continue;
+            }
+            let at_preset = &parameters(s, &[v.name], v.value_reference)[0];
+            out.push(Parameter {
+                name: v.name,
+                kind: v.kind,
+                value: at_preset.start.expect("a parameter has a start value"),
+            });
+        }
+    }
+    out
+}
+
+fn ssv_value(p: &Parameter) -> String {
+    match (p.kind, p.value) {
+        (Kind::Enumeration(e), Value::Integer(i)) => format!(
+            "<!-- {} = \"{}\" (FMI 2.0 Enumeration {}): its item number -->\n      <ssv:Integer value=\"{i}\"/>",
+            p.name,
+            e.item(i).unwrap_or("?"),
+            e.name
+        ),
+        (_, Value::Real(x)) => format!(r#"<ssv:Real value="{}"/>"#, number(x)),
+        (_, Value::Integer(i)) => format!(r#"<ssv:Integer value="{i}"/>"#),
+        (_, Value::Boolean(b)) => format!(r#"<ssv:Boolean value="{b}"/>"#),
+    }
+}
+
+/// `resources/<set>.ssv` for a preset.
+pub fn parameter_set(preset_name: &str) -> String {
+    let s = scenario_of(preset_name);
+    let mut x = String::new();
+    writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#).unwrap();
+    writeln!(
+        x,
+        r#"<ssv:ParameterSet xmlns:ssv="{SSV}" version="1.0" name="{}" description="esc preset `{}`: every parameter of EscController, Unicycle and Objective">"#,
+        set_name(preset_name),
+        escape(preset_name)
+    )
+    .unwrap();
+    writeln!(x, "  <ssv:Parameters>").unwrap();
+    for p in parameter_values(&s) {
+        writeln!(x, r#"    <ssv:Parameter name="{}">"#, escape(p.name)).unwrap();
+        writeln!(x, "      {}", ssv_value(&p)).unwrap();
+        writeln!(x, "    </ssv:Parameter>").unwrap();
+    }
+    writeln!(x, "  </ssv:Parameters>").unwrap();
+    writeln!(x, "</ssv:ParameterSet>").unwrap();
+    x
+}
+
+fn connector_type(v: &Variable) -> &'static str {
+    match v.kind {
+        Kind::Real { .. } => "<ssc:Real/>",
+        Kind::Integer | Kind::Enumeration(_) => "<ssc:Integer/>",
+        Kind::Boolean => "<ssc:Boolean/>",
+    }
+}
+
+fn write_component(x: &mut String, info: &ModelInfo, set: &str) {
+    writeln!(
+        x,
+        r#"      <ssd:Component name="{id}" type="application/x-fmu-sharedlibrary" source="resources/{id}.fmu">"#,
+        id = info.identifier
+    )
+    .unwrap();
+    writeln!(x, "        <ssd:Connectors>").unwrap();
+    for v in &info.variables {
+        let kind = match v.causality {
+            Causality::Input => "input",
+            Causality::Output => "output",
+            _ => continue,
+        };
+        writeln!(
+            x,
+            r#"          <ssd:Connector name="{}" kind="{kind}">{}</ssd:Connector>"#,
+            escape(v.name),
+            connector_type(v)
+        )
+        .unwrap();
+    }
+    writeln!(x, "        </ssd:Connectors>").unwrap();
+    writeln!(x, "        <ssd:ParameterBindings>").unwrap();
+    writeln!(
+        x,
+        r#"          <ssd:ParameterBinding source="resources/{set}.ssv"/>"#
+    )
+    .unwrap();
+    writeln!(x, "        </ssd:ParameterBindings>").unwrap();
+    writeln!(x, "      </ssd:Component>").unwrap();
+}
+
+fn write_default_experiment(x: &mut String, s: &Scenario) {
+    writeln!(
+        x,
+        r#"  <ssd:DefaultExperiment startTime="0.0" stopTime="{}">"#,
+        number(s.sim.t_end)
+    )
+    .unwrap();
+    writeln!(x, "    <ssd:Annotations>").unwrap();
+    writeln!(x, r#"      <ssc:Annotation type="com.opensimulationplatform">"#).unwrap();
+    writeln!(x, "        <osp:Algorithm>").unwrap();
+    writeln!(
+        x,
+        r#"          <osp:FixedStepAlgorithm baseStepSize="{}"/>"#,
+        number(communication_step(s))
+    )
+    .unwrap();
+    writeln!(x, "        </osp:Algorithm>").unwrap();
+    writeln!(x, "      </ssc:Annotation>").unwrap();
+    writeln!(x, "    </ssd:Annotations>").unwrap();
+    writeln!(x, "  </ssd:DefaultExperiment>").unwrap();
+}
+
+/// A `SystemStructure.ssd` (or variant) of the loop bound to the parameter set of `preset_name`.
+pub fn system_structure(preset_name: &str) -> String {
+    let s = scenario_of(preset_name);
+    let set = set_name(preset_name);
+    let mut x = String::new();
+    writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#).unwrap();
+    writeln!(
+        x,
+        r#"<ssd:SystemStructureDescription xmlns:ssd="{SSD}" xmlns:ssc="{SSC}" xmlns:ssv="{SSV}" xmlns:osp="{OSP}" version="1.0" name="EscLoop" description="ESC source seeking: EscController, Unicycle and Objective in closed loop, parameter set {set}" generationTool="esc-fmu">"#
+    )
+    .unwrap();
+    writeln!(
+        x,
+        r#"  <ssd:System name="EscLoop" description="The robot seeks the minimum of J; preset `{}`">"#,
+        escape(preset_name)
+    )
+    .unwrap();
+    writeln!(x, "    <ssd:Elements>").unwrap();
+    for info in components() {
+        write_component(&mut x, &info, &set);
+    }
+    writeln!(x, "    </ssd:Elements>").unwrap();
+    writeln!(x, "    <ssd:Connections>").unwrap();
+    for (start, start_connector, end, end_connector) in CONNECTIONS {
+        writeln!(
+            x,
+            r#"      <ssd:Connection startElement="{start}" startConnector="{start_connector}" endElement="{end}" endConnector="{end_connector}"/>"#
+        )
+        .unwrap();
+    }
+    writeln!(x, "    </ssd:Connections>").unwrap();
+    writeln!(x, "  </ssd:System>").unwrap();
+    write_default_experiment(&mut x, &s);
+    writeln!(x, "</ssd:SystemStructureDescription>").unwrap();
+    x
+}
+
+/// Every file of the archive but the FMUs: `(name, text)`.
+pub fn descriptions() -> Vec<(String, String)> {
+    let mut files = vec![(
+        "SystemStructure.ssd".to_string(),
+        system_structure(PARAMETER_SETS[0]),
+    )];
+    for name in &PARAMETER_SETS[1..] {
+        files.push((format!("{}.ssd", set_name(name)), system_structure(name)));
+    }
+    for name in PARAMETER_SETS {
+        files.push((format!("resources/{}.ssv", set_name(name)), parameter_set(name)));
+    }
+    files
+}
+
+fn read_component(fmu_dir: &Path, id: &str) -> io::Result<Vec<u8>> {
+    let path = fmu_dir.join(format!("{id}.fmu"));
+    std::fs::read(&path).map_err(|e| {
+        io::Error::new(
+            e.kind(),
+            format!(
+                "cannot read {}: {e} (write the FMUs first with `esc fmu build`)",
+                path.display()
+            ),
+        )
+    })
+}
+
+/// Writes `EscLoop.ssp` into `fmu_dir` around the component FMUs already there.
+pub fn write_loop(fmu_dir: &Path) -> io::Result<PathBuf> {
+    let fmus = COMPONENTS
+        .iter()
+        .map(|id| Ok((format!("resources/{id}.fmu"), read_component(fmu_dir, id)?)))
+        .collect::<io::Result<Vec<_>>>()?;
+    let path = fmu_dir.join(FILE_NAME);
+    let mut zip = zip::ZipWriter::new(std::fs::File::create(&path)?);
+    let text = SimpleFileOptions::default()
+        .compression_method(CompressionMethod::Deflated)
+        .unix_permissions(0o644);
+    let stored = text.compression_method(CompressionMethod::Stored);
+    for (name, contents) in descriptions() {
+        zip.start_file(name, text).map_err(io::Error::other)?;
+        zip.write_all(contents.as_bytes())?;
+    }
+    for (name, bytes) in fmus {
+        zip.start_file(name, stored).map_err(io::Error::other)?;
+        zip.write_all(&bytes)?;
+    }
+    zip.finish().map_err(io::Error::other)?;
+    Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn variable<'a>(info: &'a ModelInfo, name: &str) -> Option<&'a Variable> {
+        info.variables.iter().find(|v| v.name == name)
+    }
+
+    #[test]
+    fn connections_join_outputs_to_inputs_of_the_named_fmus() {
+        let infos = components();
+        let find = |id: &str| infos.iter().find(|i| i.identifier == id).unwrap();
+        for (start, start_connector, end, end_connector) in CONNECTIONS {
+            let out = variable(find(start), start_connector).unwrap();
+            let input = variable(find(end), end_connector).unwrap();
+            assert_eq!(out.causality, Causality::Output, "{start}.{start_connector}");
+            assert_eq!(input.causality, Causality::Input, "{end}.{end_connector}");
+        }
+        let inputs: Vec<_> = CONNECTIONS.iter().map(|c| (c.2, c.3)).collect();
+        for info in &infos {
+            for v in info.variables.iter().filter(|v| v.causality == Causality::Input) {
+                assert!(
+                    inputs.contains(&(info.identifier, v.name)),
+                    "{}.{} is fed",
+                    info.identifier,
+                    v.name
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn each_set_holds_every_parameter_of_every_component_once() {
+        let values = parameter_values(&scenario_of("table1"));
+        for info in components() {
+            for v in info
+                .variables
+                .iter()
+                .filter(|v| v.causality == Causality::Parameter)
+            {
+                assert_eq!(
+                    values.iter().filter(|p| p.name == v.name).count(),
+                    1,
+                    "{}",
+                    v.name
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn sets_take_the_presets_values_an_infinite_limit_as_zero() {
+        let table1 = parameter_set("table1");
+        assert!(table1.contains(r#"name="table1""#));
+        assert!(table1.contains("<ssv:Parameter name=\"law.epsilon\">\n      <ssv:Real value=\"0.001\"/>"));
+        assert!(table1.contains("<ssv:Parameter name=\"robot.v_max\">\n      <ssv:Real value=\"0.0\"/>"));
+        assert!(
+            table1.contains("<ssv:Parameter name=\"filter.enabled\">\n      <ssv:Boolean value=\"false\"/>")
+        );
+        let burger = parameter_set("table2-burger");
+        assert!(burger.contains(r#"name="table2_burger""#));
+        assert!(burger.contains("<ssv:Parameter name=\"law.c\">\n      <ssv:Real value=\"55.0\"/>"));
+        assert!(burger.contains("control.quantisation = \"error-feedback\""));
+        assert!(burger.contains("<ssv:Integer value=\"2\"/>"));
+        assert!(
+            !burger.contains("ssv:Enumeration"),
+            "libcosim aborts on ssv:Enumeration"
+        );
+    }
+
+    #[test]
+    fn each_ssd_binds_one_set_and_the_default_is_table1() {
+        let files = descriptions();
+        let ssd = &files.iter().find(|(n, _)| n == "SystemStructure.ssd").unwrap().1;
+        assert_eq!(ssd.matches("<ssd:ParameterBinding ").count(), COMPONENTS.len());
+        assert_eq!(
+            ssd.matches(r#"source="resources/table1.ssv""#).count(),
+            COMPONENTS.len()
+        );
+        for name in ["table2.ssd", "table2_burger.ssd", "resources/table2_burger.ssv"] {
+            assert!(files.iter().any(|(n, _)| n == name), "{name}");
+        }
+    }
+
+    #[test]
+    fn the_step_is_a_fiftieth_of_the_dither_period_or_a_fifth_of_the_control_period() {
+        assert_eq!(communication_step(&scenario_of("table1")), 2e-5);
+        assert_eq!(communication_step(&scenario_of("table2")), 0.002);
+        assert_eq!(communication_step(&scenario_of("table2-burger")), 0.001);
+        let ssd = system_structure("table1");
+        assert!(
+            ssd.contains(r#"<osp:FixedStepAlgorithm baseStepSize="2e-5"/>"#),
+            "{ssd}"
+        );
+        assert!(ssd.contains(r#"<ssd:DefaultExperiment startTime="0.0" stopTime="100.0">"#));
+    }
+
+    #[test]
+    fn the_ssd_declares_the_ssp_namespaces_and_version() {
+        let ssd = system_structure("table1");
+        for ns in [SSD, SSC, SSV] {
+            assert!(ssd.contains(ns), "{ns}");
+        }
+        assert!(ssd.contains(r#"version="1.0""#));
+    }
+}
