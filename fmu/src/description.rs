@@ -3,15 +3,19 @@
 use crate::model::{Causality, Initial, Kind, ModelInfo, Value, Variability, Variable};
 use std::fmt::Write;
 
-/// The log categories every model offers, with what they carry.
-pub const LOG_CATEGORIES: [(&str, &str); 4] = [
-    ("logEvents", "Calls that change the instance's state"),
+/// The log categories every model offers, with what they carry: the one table the model
+/// description and the logger (which indexes it by [`crate::fmi2`]'s `Category`) read.
+pub const LOG_CATEGORIES: [(&std::ffi::CStr, &str); 4] = [
+    (c"logEvents", "Calls that change the instance's state"),
     (
-        "logStatusWarning",
+        c"logStatusWarning",
         "Calls that returned fmi2Warning or fmi2Discard",
     ),
-    ("logStatusError", "Calls that returned fmi2Error, with the reason"),
-    ("logAll", "Every message"),
+    (
+        c"logStatusError",
+        "Calls that returned fmi2Error, with the reason",
+    ),
+    (c"logAll", "Every message"),
 ];
 
 /// `(name, base units as (SI exponent name, exponent))`.
@@ -89,6 +93,12 @@ fn index_of(info: &ModelInfo, name: &str) -> usize {
 
 /// The model's modelDescription.xml.
 pub fn model_description(info: &ModelInfo) -> String {
+    render(info, &info.guid())
+}
+
+/// modelDescription.xml with `guid` in its place; with an empty one, the stable serialisation
+/// of the model that [`ModelInfo::guid`] hashes.
+pub(crate) fn render(info: &ModelInfo, guid: &str) -> String {
     let mut x = String::new();
     let w = &mut x;
     writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#).unwrap();
@@ -96,7 +106,6 @@ pub fn model_description(info: &ModelInfo) -> String {
         w,
         r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{d}" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
         id = info.identifier,
-        guid = info.guid(),
         d = escape(info.description),
     )
     .unwrap();
@@ -153,6 +162,7 @@ pub fn model_description(info: &ModelInfo) -> String {
     }
     writeln!(w, "  <LogCategories>").unwrap();
     for (name, description) in LOG_CATEGORIES {
+        let name = name.to_str().expect("ASCII category names");
         writeln!(
             w,
             r#"    <Category name="{name}" description="{}"/>"#,

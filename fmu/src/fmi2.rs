@@ -119,8 +119,6 @@ enum Category {
     All = 3,
 }
 
-const CATEGORY_NAMES: [&CStr; 4] = [c"logEvents", c"logStatusWarning", c"logStatusError", c"logAll"];
-
 struct Logger {
     callback:
         unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, Fmi2Status, Fmi2String, Fmi2String, ...),
@@ -141,7 +139,7 @@ impl Logger {
                 self.environment,
                 self.name.as_ptr(),
                 status,
-                CATEGORY_NAMES[category as usize].as_ptr(),
+                LOG_CATEGORIES[category as usize].0.as_ptr(),
                 c"%s".as_ptr(),
                 text.as_ptr(),
             )
@@ -646,10 +644,16 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
         let mut enabled = instance.logger.enabled;
         for &name in names {
             let name = text(name).unwrap_or_default();
-            match LOG_CATEGORIES.iter().position(|(n, _)| *n == name) {
+            match LOG_CATEGORIES
+                .iter()
+                .position(|(n, _)| n.to_str() == Ok(name.as_str()))
+            {
                 Some(i) => enabled[i] = on,
                 None => {
-                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
+                    let known: Vec<&str> = LOG_CATEGORIES
+                        .iter()
+                        .filter_map(|(n, _)| n.to_str().ok())
+                        .collect();
                     return instance.fail(
                         "fmi2SetDebugLogging",
                         &format!(
@@ -1262,4 +1266,27 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     with_instance(c, "fmi2GetStringStatus", MASK_STATUS, |instance| {
         no_such_status(instance, "fmi2GetStringStatus", kind)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_category_indexes_its_name_in_the_one_table() {
+        let names: Vec<&str> = [
+            Category::Events,
+            Category::StatusWarning,
+            Category::StatusError,
+            Category::All,
+        ]
+        .iter()
+        .map(|&c| LOG_CATEGORIES[c as usize].0.to_str().unwrap())
+        .collect();
+        assert_eq!(
+            names,
+            ["logEvents", "logStatusWarning", "logStatusError", "logAll"]
+        );
+        assert_eq!(LOG_CATEGORIES.len(), Category::All as usize + 1);
+    }
 }

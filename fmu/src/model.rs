@@ -294,12 +294,11 @@ pub struct ModelInfo {
 }
 
 impl ModelInfo {
-    /// Stable across builds: a hash of the identifier and of every field of the table.
+    /// Stable across builds and compilers: a hash of the model's modelDescription.xml without
+    /// its GUID (every variable, type, unit, start, description and the default experiment, in
+    /// the standard's own serialisation), so any change of the interface changes it.
     pub fn guid(&self) -> String {
-        let mut text = format!("{}|{}|{:?}", self.identifier, self.description, self.experiment);
-        for v in &self.variables {
-            text.push_str(&format!("|{v:?}"));
-        }
+        let text = crate::description::render(self, "");
         let a = fnv1a(0xcbf2_9ce4_8422_2325, text.as_bytes());
         let b = fnv1a(0x6c62_272e_07bb_0142, text.as_bytes());
         format!(

@@ -55,3 +55,22 @@ def test_default_experiment_of_the_loop_is_table_1(fmus):
     start = {v.name: v.start for v in md.modelVariables}
     assert (float(start["law.a"]), float(start["law.c"]), float(start["law.epsilon"])) == (0.5, 0.5, 0.001)
     assert (float(start["robot.x0"]), float(start["robot.y0"])) == (1.6, -1.4)
+
+
+def fnv1a(seed, data):
+    h = seed
+    for b in data:
+        h = ((h ^ b) * 0x0100_0000_01B3) % (1 << 64)
+    return h
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_guid_is_the_hash_of_the_description_without_it(model):
+    """The GUID is FNV-1a (two seeds) of modelDescription.xml with guid="": a stable
+    serialisation, so it changes exactly when the interface does."""
+    text = (ROOT / "modelDescription" / f"{model}.xml").read_text()
+    guid = read_model_description(str(ROOT / "modelDescription" / f"{model}.xml")).guid
+    blank = text.replace(f'guid="{guid}"', 'guid=""', 1).encode()
+    a, b = fnv1a(0xCBF29CE484222325, blank), fnv1a(0x6C62272E07BB0142, blank)
+    expected = f"{{{a >> 32:08x}-{(a >> 16) & 0xFFFF:04x}-{a & 0xFFFF:04x}-{b >> 48:04x}-{b & 0xFFFFFFFFFFFF:012x}}}"
+    assert guid == expected
