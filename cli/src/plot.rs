@@ -1,4 +1,6 @@
-//! `trajectory.svg`: the three panels of the paper's Figure 3, x(t), y(t) and the path.
+//! `trajectory.svg`: the three panels of the paper's Figure 3, x(t), y(t) and the path, and the
+//! orbit centre's distance to the target on a log scale (exponential convergence is a straight
+//! line there). Each polyline keeps only the points that move it by a pixel.
 
 use anyhow::{Context, Result};
 use plotters::coord::types::RangedCoordf64;
@@ -8,11 +10,11 @@ use plotters::prelude::*;
 use std::ops::Range;
 use std::path::Path;
 
-/// One law's trajectory as (t, x, y) points, already thinned for plotting.
+/// One law's trajectory as (t, x, y, distance of the orbit centre) points.
 pub struct Trace {
     pub label: String,
     pub color: RGBColor,
-    pub points: Vec<[f64; 3]>,
+    pub points: Vec<[f64; 4]>,
 }
 
 pub struct Figure<'a> {
@@ -27,7 +29,7 @@ pub const FIRST_ORDER_COLOR: RGBColor = RGBColor(214, 39, 40);
 pub const BOUNDED_COLOR: RGBColor = RGBColor(148, 103, 189);
 const START_COLOR: RGBColor = RGBColor(44, 160, 44);
 
-const SIZE: (u32, u32) = (1500, 540);
+const SIZE: (u32, u32) = (2000, 540);
 const FONT: &str = "sans-serif";
 
 pub fn write_svg(path: &Path, figure: &Figure) -> Result<()> {
@@ -40,7 +42,7 @@ fn draw(svg: &mut String, figure: &Figure) -> Result<()> {
     let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
     root.fill(&WHITE)?;
     let body = root.titled(&figure.title, (FONT, 22))?;
-    let panels = body.split_evenly((1, 3));
+    let panels = body.split_evenly((1, 4));
     let t_end = figure
         .traces
         .iter()
@@ -65,6 +67,7 @@ fn draw(svg: &mut String, figure: &Figure) -> Result<()> {
         "target y_d",
     )?;
     path_panel(&panels[2], figure)?;
+    distance_panel(&panels[3], figure, t_end)?;
     root.present()?;
     Ok(())
 }
@@ -100,7 +103,7 @@ fn time_panel(
     for trace in figure.traces {
         chart
             .draw_series(LineSeries::new(
-                trace.points.iter().map(|p| (p[0], p[column])),
+                pixel_steps(&chart, trace.points.iter().map(|p| (p[0], p[column]))),
                 trace.color.stroke_width(2),
             ))?
             .label(&trace.label)
@@ -144,7 +147,7 @@ fn path_panel(area: &DrawingArea<SVGBackend, Shift>, figure: &Figure) -> Result<
     for trace in figure.traces {
         chart
             .draw_series(LineSeries::new(
-                trace.points.iter().map(|p| (p[1], p[2])),
+                pixel_steps(&chart, trace.points.iter().map(|p| (p[1], p[2]))),
                 trace.color.stroke_width(1),
             ))?
             .label(&trace.label)
@@ -160,6 +163,72 @@ fn path_panel(area: &DrawingArea<SVGBackend, Shift>, figure: &Figure) -> Result<
         .legend(|(x, y)| Cross::new((x + 10, y), 5, BLACK.stroke_width(2)));
     let marks = [figure.start, figure.target];
     legend(&mut chart, points().map(|p| (p[1], p[2])).chain(marks))
+}
+
+/// The orbit centre's distance to the target against time, log scale, with the 0.01 m line.
+fn distance_panel(area: &DrawingArea<SVGBackend, Shift>, figure: &Figure, t_end: f64) -> Result<()> {
+    let distances = figure.traces.iter().flat_map(|t| t.points.iter().map(|p| p[3]));
+    let positive = distances.filter(|d| d.is_finite() && *d > 0.0);
+    let (low, high) = positive.fold((TOLERANCE, TOLERANCE), |(lo, hi), d| (lo.min(d), hi.max(d)));
+    let mut chart = ChartBuilder::on(area)
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(
+            0.0..t_end.max(f64::MIN_POSITIVE),
+            (low.max(1e-12) * 0.5..high * 2.0).log_scale(),
+        )?;
+    chart
+        .configure_mesh()
+        .x_desc("t [s]")
+        .y_desc("orbit centre to target [m]")
+        .axis_desc_style((FONT, 16))
+        .label_style((FONT, 13))
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()?;
+    let floor = low.max(1e-12) * 0.5;
+    for trace in figure.traces {
+        let points = trace.points.iter().map(|p| (p[0], p[3].max(floor)));
+        chart.draw_series(LineSeries::new(
+            pixel_steps(&chart, points),
+            trace.color.stroke_width(2),
+        ))?;
+    }
+    chart.draw_series(DashedLineSeries::new(
+        [(0.0, TOLERANCE), (t_end, TOLERANCE)],
+        8,
+        5,
+        BLACK.stroke_width(1),
+    ))?;
+    Ok(())
+}
+
+/// The distance `time_to_0.01` refers to.
+const TOLERANCE: f64 = esc_core::simulate::CONVERGENCE_TOLERANCE;
+
+/// The points that land on another pixel of `chart` than the point kept before them, and the
+/// last one: what the SVG can show of a polyline (a converged run repeats its pixels for
+/// thousands of rows).
+fn pixel_steps<X: Ranged<ValueType = f64>, Y: Ranged<ValueType = f64>>(
+    chart: &ChartContext<'_, SVGBackend<'_>, Cartesian2d<X, Y>>,
+    points: impl Iterator<Item = (f64, f64)>,
+) -> Vec<(f64, f64)> {
+    let mut kept: Vec<(f64, f64)> = Vec::new();
+    let mut last_pixel = None;
+    let mut last_point = None;
+    for p in points {
+        let pixel = chart.backend_coord(&p);
+        if last_pixel != Some(pixel) {
+            kept.push(p);
+            last_pixel = Some(pixel);
+            last_point = None;
+        } else {
+            last_point = Some(p);
+        }
+    }
+    kept.extend(last_point);
+    kept
 }
 
 fn legend_line(color: RGBColor) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
@@ -227,4 +296,44 @@ fn equal_spans(x: Range<f64>, y: Range<f64>) -> (Range<f64>, Range<f64>) {
         mid - 0.5 * span..mid + 0.5 * span
     };
     (centred(x), centred(y))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 100 000 rows of a run that converges monotonically: no polyline keeps more points than
+    /// its panel has pixels along both axes (a curve that only falls visits at most that many).
+    #[test]
+    fn polylines_keep_what_the_pixels_show() {
+        let points: Vec<[f64; 4]> = (0..100_000)
+            .map(|k| {
+                let t = 1e-3 * f64::from(k);
+                let d = 0.85 * (-0.5 * t).exp();
+                [t, 1.0 + d, -2.0 + 0.5 * d, d]
+            })
+            .collect();
+        let traces = [Trace {
+            label: "test".into(),
+            color: THIRD_ORDER_COLOR,
+            points,
+        }];
+        let figure = Figure {
+            title: "test".into(),
+            start: (1.85, -2.0),
+            target: (1.0, -2.0),
+            traces: &traces,
+        };
+        let mut svg = String::new();
+        draw(&mut svg, &figure).unwrap();
+        let lengths: Vec<usize> = svg
+            .split("<polyline")
+            .skip(1)
+            .filter_map(|p| p.split("points=\"").nth(1)?.split('"').next())
+            .map(|pts| pts.split_whitespace().count())
+            .collect();
+        let longest = lengths.iter().copied().max().unwrap();
+        assert!(longest > 100 && longest <= 1000, "{lengths:?}");
+        assert!(svg.len() < 120_000, "{} bytes", svg.len());
+    }
 }

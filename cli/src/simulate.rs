@@ -29,7 +29,8 @@ const PLOT_POINTS: usize = 4000;
 ///                   final_distance and time_to_0.01 (of the averaged position), their
 ///                   _instantaneous versions (of the robot), max_abs_v,
 ///                   steps, wall_seconds, and divergence, final_time, law_order, scenario, set
-///   trajectory.svg  x(t), y(t) and the path y(x), as in the paper's Figure 3
+///   trajectory.svg  x(t), y(t) and the path y(x), as in the paper's Figure 3, and the
+///                   orbit centre's distance to the target on a log scale
 ///   scenario.toml   the resolved scenario (`esc simulate --scenario DIR/scenario.toml` repeats the run)
 /// A diverged run is a result: its files are written and the exit status is 0.
 #[derive(clap::Args)]
@@ -174,7 +175,7 @@ struct Outcome {
     summary: Summary,
     wall_seconds: f64,
     target: (f64, f64),
-    plot_points: Vec<[f64; 3]>,
+    plot_points: Vec<[f64; 4]>,
 }
 
 /// Runs `scenario` to `sim.t_end` (or divergence), writing `dir/trajectory.csv` as it goes.
@@ -199,7 +200,8 @@ fn simulate(scenario: &Scenario, dir: &Path, bars: &Bars, label: &str) -> Result
         let row = sim.sample();
         summary.add(&row);
         csv.write(&row)?;
-        let point = [row.time, row.x, row.y];
+        let (xd, yd) = sim.target();
+        let point = [row.time, row.x, row.y, (row.x_avg - xd).hypot(row.y_avg - yd)];
         if index % stride == 0 {
             plot_points.push(point);
         }
