@@ -46,10 +46,11 @@ impl Bars {
         let Some(multi) = &self.multi else {
             return ProgressBar::hidden();
         };
-        let style =
-            ProgressStyle::with_template("{prefix:>20} [{bar:40}] {pos}/{len} runs, {elapsed} (eta {eta})")
-                .expect("the template is valid")
-                .progress_chars("=> ");
+        let style = ProgressStyle::with_template(
+            "{prefix:>20} [{bar:40}] {pos}/{len} runs, {per_sec}, {elapsed} (eta {eta})",
+        )
+        .expect("the template is valid")
+        .progress_chars("=> ");
         multi.add(
             ProgressBar::new(total)
                 .with_style(style)

@@ -14,7 +14,8 @@
 
 use crate::description::LOG_CATEGORIES;
 use crate::model::{
-    start_values, BaseType, Causality, Kind, ModelInfo, Running, StepEnd, Value, Values, Variability,
+    restore_state, start_values, BaseType, Causality, Kind, ModelError, ModelInfo, Running, StepEnd, Value,
+    Values, Variability,
 };
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -200,7 +201,7 @@ impl Instance {
         self.machine.time - self.machine.start_time
     }
 
-    fn build(&mut self) -> Result<Box<dyn Running>, String> {
+    fn build(&mut self) -> Result<Box<dyn Running>, ModelError> {
         let values = Values {
             variables: &self.info.variables,
             data: &mut self.machine.data,
@@ -210,7 +211,7 @@ impl Instance {
 
     /// Brings the outputs up to date; before initialisation ends they come from a model built
     /// from the current values.
-    fn refresh_outputs(&mut self) -> Result<(), String> {
+    fn refresh_outputs(&mut self) -> Result<(), ModelError> {
         if self.outputs_fresh {
             return Ok(());
         }
@@ -371,20 +372,19 @@ impl Instance {
         }))
     }
 
-    fn deserialize(&mut self, bytes: &[u8]) -> Result<Snapshot, String> {
+    fn deserialize(&mut self, bytes: &[u8]) -> Result<Snapshot, ModelError> {
         #[derive(serde::Deserialize)]
         struct Saved {
             guid: String,
             machine: Machine,
             running: Option<Vec<u8>>,
         }
-        let value = esc_core::snapshot::open(bytes).map_err(|e| e.to_string())?;
-        let saved: Saved = serde_json::from_value(value).map_err(|e| format!("not an FMU state: {e}"))?;
+        let saved: Saved = restore_state(bytes)?;
         if saved.guid != self.guid {
-            return Err(format!(
-                "a state of the FMU with GUID {}, not of this one",
-                saved.guid
-            ));
+            return Err(ModelError::OtherFmu {
+                found: saved.guid,
+                expected: self.guid.clone(),
+            });
         }
         let types_match = saved.machine.data.len() == self.info.variables.len()
             && saved
@@ -394,7 +394,9 @@ impl Instance {
                 .zip(&self.info.variables)
                 .all(|(value, v)| value_base(*value) == v.kind.base());
         if !types_match {
-            return Err("its values do not fit this model's variables".into());
+            return Err(ModelError::ForeignState(
+                "its values do not fit this model's variables".into(),
+            ));
         }
         let mut machine = saved.machine;
         let running = match saved.running {
@@ -1167,7 +1169,7 @@ fn do_step(instance: &mut Instance, current: f64, step: f64) -> Fmi2Status {
             );
             Fmi2Status::Discard
         }
-        Err(reason) => instance.fail(F, &reason),
+        Err(reason) => instance.fail(F, &reason.to_string()),
     }
 }
 

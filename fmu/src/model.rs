@@ -2,6 +2,8 @@
 //! model built from the table's current values. The FMI layer ([`crate::fmi2`]) owns everything
 //! else (state machine, argument checks, logging).
 
+pub use crate::error::ModelError;
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -212,7 +214,33 @@ pub struct Values<'a> {
     pub data: &'a mut [Value],
 }
 
+/// A Real variable of a table, resolved once when a model is built (a name that is not in the
+/// table fails there, in every model's build test, never in a step).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RealVar(usize);
+
 impl Values<'_> {
+    /// The Real variable `name`.
+    pub fn real_var(&self, name: &str) -> RealVar {
+        let i = self.index(name);
+        assert!(
+            matches!(self.variables[i].kind, Kind::Real { .. }),
+            "`{name}` is not a Real"
+        );
+        RealVar(i)
+    }
+
+    pub fn get(&self, var: RealVar) -> f64 {
+        match self.data[var.0] {
+            Value::Real(x) => x,
+            other => unreachable!("a RealVar points at a Real, found {other:?}"),
+        }
+    }
+
+    pub fn set(&mut self, var: RealVar, x: f64) {
+        self.data[var.0] = Value::Real(x);
+    }
+
     pub fn index(&self, name: &str) -> usize {
         self.variables
             .iter()
@@ -240,11 +268,6 @@ impl Values<'_> {
             other => panic!("`{name}` is not a Boolean: {other:?}"),
         }
     }
-
-    pub fn set_real(&mut self, name: &str, x: f64) {
-        let i = self.index(name);
-        self.data[i] = Value::Real(x);
-    }
 }
 
 /// How a step ended.
@@ -260,20 +283,45 @@ pub enum StepEnd {
 
 /// A model running from the values it was built with. Times are model times: seconds since
 /// the experiment's start time.
-pub trait Running: Send {
+pub trait Running: Send + BoxedClone {
     /// Advances from `from` to `to` with the inputs in `values` held over the interval.
-    fn step(&mut self, values: &Values, from: f64, to: f64) -> Result<StepEnd, String>;
+    fn step(&mut self, values: &Values, from: f64, to: f64) -> Result<StepEnd, ModelError>;
     /// Writes every output for time `now` into `values`.
     fn outputs(&mut self, values: &mut Values, now: f64);
-    /// Takes over changed tunable parameters; an error leaves the model as it was.
-    fn tune(&mut self, values: &Values) -> Result<(), String>;
-    /// The dynamic state as bytes, for a model built from the same values.
+    /// Takes over changed tunable parameters; an error leaves the model as it was. Default:
+    /// nothing is tunable.
+    fn tune(&mut self, _values: &Values) -> Result<(), ModelError> {
+        Ok(())
+    }
+    /// The dynamic state as bytes, for a model built from the same values ([`save_state`]).
     fn save(&self) -> Vec<u8>;
-    fn restore(&mut self, bytes: &[u8]) -> Result<(), String>;
+    /// Restores what [`Running::save`] gave ([`restore_state`]).
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError>;
+}
+
+/// Every cloneable model can be copied behind the trait object (FMU states hold copies).
+pub trait BoxedClone {
     fn boxed_clone(&self) -> Box<dyn Running>;
 }
 
-pub type Build = fn(&Values) -> Result<Box<dyn Running>, String>;
+impl<T: Running + Clone + 'static> BoxedClone for T {
+    fn boxed_clone(&self) -> Box<dyn Running> {
+        Box::new(self.clone())
+    }
+}
+
+/// `state` as a checksummed snapshot: what every model's [`Running::save`] returns.
+pub fn save_state(state: &impl Serialize) -> Vec<u8> {
+    esc_core::snapshot::seal(&serde_json::to_value(state).expect("a model state always serialises"))
+}
+
+/// The state [`save_state`] sealed, or why the bytes are not one of this model.
+pub fn restore_state<S: DeserializeOwned>(bytes: &[u8]) -> Result<S, ModelError> {
+    let value = esc_core::snapshot::open(bytes)?;
+    serde_json::from_value(value).map_err(|e| ModelError::ForeignState(e.to_string()))
+}
+
+pub type Build = fn(&Values) -> Result<Box<dyn Running>, ModelError>;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DefaultExperiment {

@@ -4,7 +4,10 @@
 //! holds them between samples. The defaults are the paper's Table 2 robot experiment.
 
 use super::scenario_parameters::{gains, parameters, scenario, BOUNDED_LAW_KEYS, LATER_LAW_KEYS};
-use crate::model::{DefaultExperiment, ModelInfo, Running, StepEnd, Values, Variable};
+use crate::model::{
+    restore_state, save_state, DefaultExperiment, ModelError, ModelInfo, RealVar, Running, StepEnd, Values,
+    Variable,
+};
 use esc_core::controller::ControllerState;
 use esc_core::unicycle::Command;
 use esc_core::{preset, Controller, Scenario};
@@ -87,10 +90,16 @@ pub fn info() -> ModelInfo {
     }
 }
 
-fn build(values: &Values) -> Result<Box<dyn Running>, String> {
+fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {
     let s = scenario(&table2(), values)?;
     Ok(Box::new(EscController {
         controller: Controller::from_scenario(&s),
+        io: [
+            values.real_var("J"),
+            values.real_var("v"),
+            values.real_var("omega"),
+            values.real_var("h"),
+        ],
     }))
 }
 
@@ -99,6 +108,8 @@ fn build(values: &Values) -> Result<Box<dyn Running>, String> {
 #[derive(Clone)]
 struct EscController {
     controller: Controller,
+    /// J (input), v, omega, h (outputs).
+    io: [RealVar; 4],
 }
 
 impl EscController {
@@ -110,19 +121,20 @@ impl EscController {
 }
 
 impl Running for EscController {
-    fn step(&mut self, values: &Values, from: f64, _to: f64) -> Result<StepEnd, String> {
-        self.controller = self.sampled(from, values.real("J")).0;
+    fn step(&mut self, values: &Values, from: f64, _to: f64) -> Result<StepEnd, ModelError> {
+        self.controller = self.sampled(from, values.get(self.io[0])).0;
         Ok(StepEnd::Completed)
     }
 
     fn outputs(&mut self, values: &mut Values, now: f64) {
-        let (next, command) = self.sampled(now, values.real("J"));
-        values.set_real("v", command.v);
-        values.set_real("omega", command.omega);
-        values.set_real("h", next.filter_state());
+        let [j, v, omega, h] = self.io;
+        let (next, command) = self.sampled(now, values.get(j));
+        values.set(v, command.v);
+        values.set(omega, command.omega);
+        values.set(h, next.filter_state());
     }
 
-    fn tune(&mut self, values: &Values) -> Result<(), String> {
+    fn tune(&mut self, values: &Values) -> Result<(), ModelError> {
         let (a, c) = gains(values)?;
         self.controller.law.a = a;
         self.controller.law.c = c;
@@ -130,28 +142,35 @@ impl Running for EscController {
     }
 
     fn save(&self) -> Vec<u8> {
-        esc_core::snapshot::seal(&serde_json::json!({
-            "controller": self.controller.state(), "a": self.controller.law.a, "c": self.controller.law.c,
-        }))
+        save_state(&SavedController::of(&self.controller))
     }
 
-    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
-        #[derive(serde::Deserialize)]
-        struct Saved {
-            controller: ControllerState,
-            a: f64,
-            c: f64,
-        }
-        let value = esc_core::snapshot::open(bytes).map_err(|e| e.to_string())?;
-        let saved: Saved =
-            serde_json::from_value(value).map_err(|e| format!("not a state of this model: {e}"))?;
-        self.controller.set_state(saved.controller);
-        self.controller.law.a = saved.a;
-        self.controller.law.c = saved.c;
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+        restore_state::<SavedController>(bytes)?.into(&mut self.controller);
         Ok(())
     }
+}
 
-    fn boxed_clone(&self) -> Box<dyn Running> {
-        Box::new(self.clone())
+/// A controller's state and its tunable gains, as both controller FMUs save them.
+#[derive(serde::Serialize, serde::Deserialize)]
+pub(crate) struct SavedController {
+    controller: ControllerState,
+    a: f64,
+    c: f64,
+}
+
+impl SavedController {
+    pub(crate) fn of(controller: &Controller) -> Self {
+        Self {
+            controller: controller.state(),
+            a: controller.law.a,
+            c: controller.law.c,
+        }
+    }
+
+    pub(crate) fn into(self, controller: &mut Controller) {
+        controller.set_state(self.controller);
+        controller.law.a = self.a;
+        controller.law.c = self.c;
     }
 }

@@ -4,8 +4,12 @@
 //! communication step, is the measurement: the controller samples it every control period
 //! (`1/control.rate_hz` sampled, the internal step continuous) and the robot moves by exact arcs.
 
+use super::esc_controller::SavedController;
 use super::scenario_parameters::{gains, parameters, scenario, BOUNDED_LAW_KEYS, LATER_LAW_KEYS};
-use crate::model::{DefaultExperiment, Kind, ModelInfo, Running, StepEnd, Value, Values, Variable};
+use crate::model::{
+    restore_state, save_state, DefaultExperiment, Kind, ModelError, ModelInfo, RealVar, Running, StepEnd,
+    Value, Values, Variable,
+};
 use esc_core::objective::Field;
 use esc_core::scenario::ControlMode;
 use esc_core::unicycle::{Command, Limits, Pose};
@@ -128,19 +132,52 @@ pub fn info() -> ModelInfo {
     }
 }
 
-fn build(values: &Values) -> Result<Box<dyn Running>, String> {
+fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {
     let s = scenario(&Scenario::default(), values)?;
     let omega = Limits::limit(s.law.omega, s.robot.omega_max, s.robot.omega_quantum);
     let target = s.objective().target();
+    let outputs = Outputs::resolve(values);
     if values.boolean("use_external_objective") {
-        Ok(Box::new(ExternalLoop::new(&s, values.real("J_external"), target)))
+        let j_external = values.real_var("J_external");
+        let j0 = values.get(j_external);
+        Ok(Box::new(ExternalLoop::new(&s, j0, target, outputs, j_external)))
     } else {
-        let simulation = Simulation::new(&s).map_err(|e| e.to_string())?;
+        let simulation = Simulation::new(&s)?;
         Ok(Box::new(Internal {
             simulation,
             omega,
             target,
+            outputs,
         }))
+    }
+}
+
+/// The outputs x, y, theta, v, omega, J, J_measured, h, distance, resolved once.
+#[derive(Clone, Copy)]
+struct Outputs([RealVar; 9]);
+
+impl Outputs {
+    const NAMES: [&'static str; 9] = [
+        "x",
+        "y",
+        "theta",
+        "v",
+        "omega",
+        "J",
+        "J_measured",
+        "h",
+        "distance",
+    ];
+
+    fn resolve(values: &Values) -> Self {
+        Self(Self::NAMES.map(|name| values.real_var(name)))
+    }
+
+    /// Writes the nine values in [`Outputs::NAMES`] order.
+    fn write(&self, values: &mut Values, xs: [f64; 9]) {
+        for (var, x) in self.0.into_iter().zip(xs) {
+            values.set(var, x);
+        }
     }
 }
 
@@ -153,10 +190,11 @@ struct Internal {
     simulation: Simulation,
     omega: f64,
     target: (f64, f64),
+    outputs: Outputs,
 }
 
 impl Running for Internal {
-    fn step(&mut self, _values: &Values, _from: f64, to: f64) -> Result<StepEnd, String> {
+    fn step(&mut self, _values: &Values, _from: f64, to: f64) -> Result<StepEnd, ModelError> {
         self.simulation.advance_to(to);
         Ok(match self.simulation.divergence() {
             None => StepEnd::Completed,
@@ -169,22 +207,22 @@ impl Running for Internal {
 
     fn outputs(&mut self, values: &mut Values, _now: f64) {
         let s = self.simulation.sample();
-        for (name, x) in [
-            ("x", s.x),
-            ("y", s.y),
-            ("theta", s.theta),
-            ("v", s.v),
-            ("omega", self.omega),
-            ("J", s.j),
-            ("J_measured", s.j_measured),
-            ("h", s.h),
-            ("distance", distance(s.x, s.y, self.target)),
-        ] {
-            values.set_real(name, x);
-        }
+        let distance = distance(s.x, s.y, self.target);
+        let xs = [
+            s.x,
+            s.y,
+            s.theta,
+            s.v,
+            self.omega,
+            s.j,
+            s.j_measured,
+            s.h,
+            distance,
+        ];
+        self.outputs.write(values, xs);
     }
 
-    fn tune(&mut self, values: &Values) -> Result<(), String> {
+    fn tune(&mut self, values: &Values) -> Result<(), ModelError> {
         let (a, c) = gains(values)?;
         self.simulation.set_gains(a, c);
         Ok(())
@@ -194,12 +232,8 @@ impl Running for Internal {
         self.simulation.save_state()
     }
 
-    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
-        self.simulation.restore_state(bytes).map_err(|e| e.to_string())
-    }
-
-    fn boxed_clone(&self) -> Box<dyn Running> {
-        Box::new(self.clone())
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+        Ok(self.simulation.restore_state(bytes)?)
     }
 }
 
@@ -211,6 +245,8 @@ struct ExternalLoop {
     target: (f64, f64),
     max_distance: f64,
     dynamic: ExternalState,
+    outputs: Outputs,
+    j_external: RealVar,
 }
 
 #[derive(Clone, serde::Serialize, serde::Deserialize)]
@@ -223,7 +259,7 @@ struct ExternalState {
 }
 
 impl ExternalLoop {
-    fn new(s: &Scenario, j0: f64, target: (f64, f64)) -> Self {
+    fn new(s: &Scenario, j0: f64, target: (f64, f64), outputs: Outputs, j_external: RealVar) -> Self {
         let controller = Controller::from_scenario(s);
         Self {
             dynamic: ExternalState {
@@ -244,6 +280,8 @@ impl ExternalLoop {
             },
             target,
             max_distance: s.divergence_bound(),
+            outputs,
+            j_external,
         }
     }
 
@@ -264,8 +302,8 @@ impl ExternalLoop {
 }
 
 impl Running for ExternalLoop {
-    fn step(&mut self, values: &Values, _from: f64, to: f64) -> Result<StepEnd, String> {
-        let j = values.real("J_external");
+    fn step(&mut self, values: &Values, _from: f64, to: f64) -> Result<StepEnd, ModelError> {
+        let j = values.get(self.j_external);
         let snap = 1e-9 * self.period;
         loop {
             let sample_time = self.dynamic.next_sample as f64 * self.period;
@@ -295,22 +333,24 @@ impl Running for ExternalLoop {
 
     fn outputs(&mut self, values: &mut Values, _now: f64) {
         let d = &self.dynamic;
-        for (name, x) in [
-            ("x", d.pose.x),
-            ("y", d.pose.y),
-            ("theta", d.pose.theta),
-            ("v", d.command.v),
-            ("omega", d.command.omega),
-            ("J", d.last_measured),
-            ("J_measured", d.last_measured),
-            ("h", self.controller.filter_state()),
-            ("distance", distance(d.pose.x, d.pose.y, self.target)),
-        ] {
-            values.set_real(name, x);
-        }
+        let (pose, command) = (d.pose, d.command);
+        let distance = distance(pose.x, pose.y, self.target);
+        let h = self.controller.filter_state();
+        let xs = [
+            pose.x,
+            pose.y,
+            pose.theta,
+            command.v,
+            command.omega,
+            d.last_measured,
+            d.last_measured,
+            h,
+            distance,
+        ];
+        self.outputs.write(values, xs);
     }
 
-    fn tune(&mut self, values: &Values) -> Result<(), String> {
+    fn tune(&mut self, values: &Values) -> Result<(), ModelError> {
         let (a, c) = gains(values)?;
         self.controller.law.a = a;
         self.controller.law.c = c;
@@ -318,32 +358,23 @@ impl Running for ExternalLoop {
     }
 
     fn save(&self) -> Vec<u8> {
-        let value = serde_json::json!({
-            "dynamic": self.dynamic, "controller": self.controller.state(),
-            "a": self.controller.law.a, "c": self.controller.law.c,
-        });
-        esc_core::snapshot::seal(&value)
+        save_state(&SavedExternal {
+            dynamic: self.dynamic.clone(),
+            controller: SavedController::of(&self.controller),
+        })
     }
 
-    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
-        #[derive(serde::Deserialize)]
-        struct Saved {
-            dynamic: ExternalState,
-            controller: esc_core::controller::ControllerState,
-            a: f64,
-            c: f64,
-        }
-        let value = esc_core::snapshot::open(bytes).map_err(|e| e.to_string())?;
-        let saved: Saved =
-            serde_json::from_value(value).map_err(|e| format!("not a state of this model: {e}"))?;
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+        let saved: SavedExternal = restore_state(bytes)?;
         self.dynamic = saved.dynamic;
-        self.controller.set_state(saved.controller);
-        self.controller.law.a = saved.a;
-        self.controller.law.c = saved.c;
+        saved.controller.into(&mut self.controller);
         Ok(())
     }
+}
 
-    fn boxed_clone(&self) -> Box<dyn Running> {
-        Box::new(self.clone())
-    }
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedExternal {
+    dynamic: ExternalState,
+    #[serde(flatten)]
+    controller: SavedController,
 }

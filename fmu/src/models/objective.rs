@@ -2,7 +2,10 @@
 //! power or a light sensor's reading), evaluated at the inputs of the same instant.
 
 use super::scenario_parameters::{parameters, scenario};
-use crate::model::{DefaultExperiment, ModelInfo, Running, StepEnd, Values, Variable};
+use crate::model::{
+    restore_state, save_state, DefaultExperiment, ModelError, ModelInfo, RealVar, Running, StepEnd, Values,
+    Variable,
+};
 use esc_core::objective::{Field, Objective};
 use esc_core::Scenario;
 
@@ -48,43 +51,36 @@ pub fn info() -> ModelInfo {
     }
 }
 
-fn build(values: &Values) -> Result<Box<dyn Running>, String> {
+fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {
     let s = scenario(&Scenario::default(), values)?;
     Ok(Box::new(ObjectiveField {
         objective: s.objective(),
+        io: [values.real_var("x"), values.real_var("y"), values.real_var("J")],
     }))
 }
 
 #[derive(Clone)]
 struct ObjectiveField {
     objective: Objective,
+    /// x, y (inputs), J (output).
+    io: [RealVar; 3],
 }
 
 impl Running for ObjectiveField {
-    fn step(&mut self, _values: &Values, _from: f64, _to: f64) -> Result<StepEnd, String> {
+    fn step(&mut self, _values: &Values, _from: f64, _to: f64) -> Result<StepEnd, ModelError> {
         Ok(StepEnd::Completed)
     }
 
     fn outputs(&mut self, values: &mut Values, _now: f64) {
-        let j = self.objective.value(values.real("x"), values.real("y"));
-        values.set_real("J", j);
-    }
-
-    fn tune(&mut self, _values: &Values) -> Result<(), String> {
-        Ok(())
+        let [x, y, j] = self.io;
+        values.set(j, self.objective.value(values.get(x), values.get(y)));
     }
 
     fn save(&self) -> Vec<u8> {
-        esc_core::snapshot::seal(&serde_json::Value::Null)
+        save_state(&())
     }
 
-    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
-        esc_core::snapshot::open(bytes)
-            .map(|_| ())
-            .map_err(|e| e.to_string())
-    }
-
-    fn boxed_clone(&self) -> Box<dyn Running> {
-        Box::new(self.clone())
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+        restore_state::<()>(bytes)
     }
 }

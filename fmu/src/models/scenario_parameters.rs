@@ -4,7 +4,7 @@
 //! FMI forbids INF in modelDescription.xml, so a limit of 0 stands for "no limit" (the scenario's
 //! `inf`), and `sim.step = 0` for the scenario's automatic step.
 
-use crate::model::{EnumType, Kind, Value, Values, Variable};
+use crate::model::{EnumType, Kind, ModelError, Value, Values, Variable};
 use esc_core::Scenario;
 
 pub static LAW_ORDER: EnumType = EnumType {
@@ -230,7 +230,7 @@ fn parameter(doc: &toml::Table, key: &'static str, vr: u32) -> Variable {
 
 /// `base` with every scenario-key parameter of `values` over it, validated; the error names the
 /// key and the value.
-pub fn scenario(base: &Scenario, values: &Values) -> Result<Scenario, String> {
+pub fn scenario(base: &Scenario, values: &Values) -> Result<Scenario, ModelError> {
     let known = Scenario::known_keys();
     let mut overrides = Vec::new();
     for (variable, value) in values.variables.iter().zip(values.data.iter()) {
@@ -245,7 +245,13 @@ pub fn scenario(base: &Scenario, values: &Values) -> Result<Scenario, String> {
             (Kind::Real { .. }, Value::Real(x)) => toml::Value::Float(x),
             (Kind::Enumeration(e), Value::Integer(i)) => match e.item(i) {
                 Some(item) => toml::Value::String(item.to_string()),
-                None => return Err(format!("`{}` = {i}: not an item of {}", variable.name, e.name)),
+                None => {
+                    return Err(ModelError::Parameter {
+                        key: variable.name.to_string(),
+                        value: i.to_string(),
+                        reason: format!("not an item of {}", e.name),
+                    })
+                }
             },
             (_, Value::Integer(i)) => toml::Value::Integer(i64::from(i)),
             (_, Value::Boolean(b)) => toml::Value::Boolean(b),
@@ -263,16 +269,20 @@ pub fn scenario(base: &Scenario, values: &Values) -> Result<Scenario, String> {
     }
     match doc.try_into::<Scenario>() {
         Ok(s) if s.validate().is_ok() => Ok(s),
-        _ => base.with_overrides(overrides).map_err(|e| e.to_string()),
+        _ => Ok(base.with_overrides(overrides)?),
     }
 }
 
 /// The tunable gains `law.a`, `law.c` of `values`, checked as the scenario checks them.
-pub fn gains(values: &Values) -> Result<(f64, f64), String> {
+pub fn gains(values: &Values) -> Result<(f64, f64), ModelError> {
     let (a, c) = (values.real("law.a"), values.real("law.c"));
     for (key, x) in [("law.a", a), ("law.c", c)] {
         if !(x.is_finite() && x > 0.0) {
-            return Err(format!("`{key}` = {x}: must be a finite number > 0"));
+            return Err(ModelError::Parameter {
+                key: key.to_string(),
+                value: x.to_string(),
+                reason: "must be a finite number > 0".to_string(),
+            });
         }
     }
     Ok((a, c))

@@ -3,7 +3,10 @@
 //! and the pose moves along the exact arc.
 
 use super::scenario_parameters::{parameters, scenario};
-use crate::model::{DefaultExperiment, ModelInfo, Running, StepEnd, Values, Variable};
+use crate::model::{
+    restore_state, save_state, DefaultExperiment, ModelError, ModelInfo, RealVar, Running, StepEnd, Values,
+    Variable,
+};
 use esc_core::unicycle::{Command, Limits, Pose};
 use esc_core::Scenario;
 
@@ -57,9 +60,16 @@ pub fn info() -> ModelInfo {
     }
 }
 
-fn build(values: &Values) -> Result<Box<dyn Running>, String> {
+fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {
     let s = scenario(&Scenario::default(), values)?;
     Ok(Box::new(Unicycle {
+        io: [
+            values.real_var("v"),
+            values.real_var("omega"),
+            values.real_var("x"),
+            values.real_var("y"),
+            values.real_var("theta"),
+        ],
         limits: s.limits(),
         pose: Pose {
             x: s.robot.x0,
@@ -71,15 +81,17 @@ fn build(values: &Values) -> Result<Box<dyn Running>, String> {
 
 #[derive(Clone)]
 struct Unicycle {
+    /// v, omega (inputs), x, y, theta (outputs).
+    io: [RealVar; 5],
     limits: Limits,
     pose: Pose,
 }
 
 impl Running for Unicycle {
-    fn step(&mut self, values: &Values, from: f64, to: f64) -> Result<StepEnd, String> {
+    fn step(&mut self, values: &Values, from: f64, to: f64) -> Result<StepEnd, ModelError> {
         let command = self.limits.apply(Command {
-            v: values.real("v"),
-            omega: values.real("omega"),
+            v: values.get(self.io[0]),
+            omega: values.get(self.io[1]),
         });
         let pose = self.pose.advanced(command, to - from);
         if !(pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite()) {
@@ -93,32 +105,23 @@ impl Running for Unicycle {
     }
 
     fn outputs(&mut self, values: &mut Values, _now: f64) {
-        values.set_real("x", self.pose.x);
-        values.set_real("y", self.pose.y);
-        values.set_real("theta", self.pose.theta);
-    }
-
-    fn tune(&mut self, _values: &Values) -> Result<(), String> {
-        Ok(())
+        let [_, _, x, y, theta] = self.io;
+        values.set(x, self.pose.x);
+        values.set(y, self.pose.y);
+        values.set(theta, self.pose.theta);
     }
 
     fn save(&self) -> Vec<u8> {
-        esc_core::snapshot::seal(&serde_json::json!({ "pose": self.pose }))
+        save_state(&Saved { pose: self.pose })
     }
 
-    fn restore(&mut self, bytes: &[u8]) -> Result<(), String> {
-        #[derive(serde::Deserialize)]
-        struct Saved {
-            pose: Pose,
-        }
-        let value = esc_core::snapshot::open(bytes).map_err(|e| e.to_string())?;
-        let saved: Saved =
-            serde_json::from_value(value).map_err(|e| format!("not a state of this model: {e}"))?;
-        self.pose = saved.pose;
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+        self.pose = restore_state::<Saved>(bytes)?.pose;
         Ok(())
     }
+}
 
-    fn boxed_clone(&self) -> Box<dyn Running> {
-        Box::new(self.clone())
-    }
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Saved {
+    pose: Pose,
 }

@@ -1,0 +1,28 @@
+//! Why a model cannot be built, stepped, tuned or restored: the message the FMI layer logs with
+//! fmi2Error.
+
+use esc_core::scenario::ScenarioError;
+use esc_core::snapshot::SnapshotError;
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    /// The parameters do not make a valid scenario (the key and the value are named).
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// A saved state that is corrupt, of another version or of another simulation.
+    #[error(transparent)]
+    Snapshot(#[from] SnapshotError),
+    /// A saved state whose payload is not this model's.
+    #[error("not a state of this model: {0}")]
+    ForeignState(String),
+    /// A parameter outside its range.
+    #[error("`{key}` = {value}: {reason}")]
+    Parameter {
+        key: String,
+        value: String,
+        reason: String,
+    },
+    /// A state of another FMU.
+    #[error("a state of the FMU with GUID {found}, not of this one ({expected})")]
+    OtherFmu { found: String, expected: String },
+}
