@@ -14,8 +14,6 @@ mod scenario;
 mod simulate;
 mod source;
 mod sweep;
-mod sweep_plot;
-mod sweep_shard;
 mod tune;
 
 #[derive(Parser)]

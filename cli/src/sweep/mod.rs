@@ -1,20 +1,30 @@
 //! `esc sweep`: many runs of a scenario over grids, ranges, random draws, seeds and rings of
 //! starting points, in parallel.
+//!
+//! * [`plan`]: the run list, the product of every dimension; the run index fixes each run.
+//! * [`record`]: a finished run and its `sweep.csv` row (written and read back).
+//! * [`plot`]: the sweep's SVGs.
+//! * [`shard`]: `--shard K/N` parts and `esc sweep merge`.
+
+mod plan;
+mod plot;
+mod record;
+mod shard;
 
 use crate::progress::Bars;
 use crate::source::ScenarioSource;
-use crate::sweep_plot;
-use crate::sweep_shard::{self, parse_shard, Manifest, MergeArgs, Part, Shard};
 use anyhow::{anyhow, bail, Context, Result};
 use esc_core::law::Order;
 use esc_core::lbs::{floquet_rate, quartic_gains};
-use esc_core::measurement::NoiseSource;
 use esc_core::objective::EvenPower;
 use esc_core::scenario::ObjectiveKind;
-use esc_core::simulate::DivergenceReason;
 use esc_core::tuning::{delay_design, effective_delay, executed_turn_rate, fitted_rate, theorem1_rate};
-use esc_core::{Scenario, Summary};
+use esc_core::Scenario;
+use plan::{plan, Plan, Point};
 use rayon::prelude::*;
+use record::{csv_row, write_csv};
+pub use record::{Record, SWEEP_CSV};
+use shard::{parse_shard, Manifest, MergeArgs, Part, Shard};
 use std::fmt::Write as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -105,41 +115,9 @@ pub enum SweepCommand {
     Merge(MergeArgs),
 }
 
-/// One value of a dimension: what the CSV shows and what it sets.
-#[derive(Clone)]
-struct Point {
-    labels: Vec<String>,
-    assignments: Vec<(String, toml::Value)>,
-}
-
-struct Dimension {
-    columns: Vec<String>,
-    points: Vec<Point>,
-}
-
-/// A run to do: its index and the assignments of each dimension's point.
-struct Plan {
-    columns: Vec<String>,
-    runs: Vec<Point>,
-}
-
-/// One finished run.
-#[derive(Clone, PartialEq)]
-pub struct Record {
-    pub labels: Vec<String>,
-    pub x0: f64,
-    pub y0: f64,
-    pub summary: Summary,
-    pub measured_rate: Option<f64>,
-    pub averaged_rate: Option<f64>,
-    pub theorem1_rate: Option<f64>,
-}
-
-pub const SWEEP_CSV: &str = "sweep.csv";
-
 pub fn run(args: SweepArgs) -> Result<()> {
     if let Some(SweepCommand::Merge(merge)) = args.command {
-        return sweep_shard::merge(merge);
+        return shard::merge(merge);
     }
     let (name, base) = args.source.resolve()?;
     let plan = plan(&args, &base)?;
@@ -206,7 +184,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         n = records.len()
     )?;
     write_csv(&dir.join(SWEEP_CSV), &plan.columns, &records)?;
-    let plots = sweep_plot::write_all(
+    let plots = plot::write_all(
         &dir,
         &name,
         &plan.columns,
@@ -359,283 +337,4 @@ fn run_one(base: &Scenario, point: &Point, delay_aware: bool) -> Result<Record> 
         averaged_rate,
         theorem1_rate: theorem1,
     })
-}
-
-fn plan(args: &SweepArgs, base: &Scenario) -> Result<Plan> {
-    let known = Scenario::known_keys();
-    let key_of = |option: &str, text: &str| -> Result<(String, String)> {
-        let (key, rest) = text
-            .split_once('=')
-            .ok_or_else(|| anyhow!("{option} {text}: expected KEY=..., e.g. {}", example(option)))?;
-        let key = key.trim().to_string();
-        if !known.contains(&key) {
-            bail!(
-                "{option} {text}: `{key}` is not a scenario key; the sections and keys are listed by \
-                 `esc scenario table1`"
-            );
-        }
-        Ok((key, rest.trim().to_string()))
-    };
-    let mut dimensions = Vec::new();
-    for text in &args.grid {
-        let (key, values) = key_of("--grid", text)?;
-        let points = values
-            .split(',')
-            .map(str::trim)
-            .filter(|v| !v.is_empty())
-            .map(|v| Point {
-                labels: vec![v.to_string()],
-                assignments: vec![(key.clone(), esc_core::scenario::parse_value(v))],
-            })
-            .collect::<Vec<_>>();
-        if points.is_empty() {
-            bail!("--grid {text}: no values; list them as {key}=V1,V2,...");
-        }
-        dimensions.push(Dimension {
-            columns: vec![key],
-            points,
-        });
-    }
-    for text in &args.range {
-        let (key, spec) = key_of("--range", text)?;
-        let parts: Vec<&str> = spec.split(':').collect();
-        let bad = || {
-            anyhow!(
-                "--range {text}: expected {key}=START:STOP:N with finite START, STOP and an integer N ≥ 1"
-            )
-        };
-        let [start, stop, n] = parts[..] else {
-            return Err(bad());
-        };
-        let (start, stop) = (number(start).ok_or_else(bad)?, number(stop).ok_or_else(bad)?);
-        let n: usize = n.trim().parse().ok().filter(|n| *n >= 1).ok_or_else(bad)?;
-        let points = (0..n)
-            .map(|i| {
-                let v = if n == 1 {
-                    start
-                } else {
-                    start + (stop - start) * i as f64 / (n - 1) as f64
-                };
-                Point {
-                    labels: vec![format!("{v}")],
-                    assignments: vec![(key.clone(), value_for(base, &key, v))],
-                }
-            })
-            .collect();
-        dimensions.push(Dimension {
-            columns: vec![key],
-            points,
-        });
-    }
-    if !args.uniform.is_empty() {
-        let mut bounds = Vec::new();
-        for text in &args.uniform {
-            let (key, spec) = key_of("--uniform", text)?;
-            let bad = || anyhow!("--uniform {text}: expected {key}=LOW:HIGH with finite LOW ≤ HIGH");
-            let (low, high) = spec.split_once(':').ok_or_else(bad)?;
-            let (low, high) = (number(low).ok_or_else(bad)?, number(high).ok_or_else(bad)?);
-            if low > high {
-                return Err(bad());
-            }
-            bounds.push((key, low, high));
-        }
-        if args.draws == 0 {
-            bail!("--draws 0: must be at least 1");
-        }
-        let mut rng = NoiseSource::new(args.draw_seed);
-        let points = (0..args.draws)
-            .map(|_| {
-                let values: Vec<(String, f64)> = bounds
-                    .iter()
-                    .map(|(key, low, high)| (key.clone(), low + (high - low) * rng.uniform()))
-                    .collect();
-                Point {
-                    labels: values.iter().map(|(_, v)| format!("{v}")).collect(),
-                    assignments: values
-                        .iter()
-                        .map(|(k, v)| (k.clone(), value_for(base, k, *v)))
-                        .collect(),
-                }
-            })
-            .collect();
-        dimensions.push(Dimension {
-            columns: bounds.into_iter().map(|b| b.0).collect(),
-            points,
-        });
-    }
-    if let Some(n) = args.seeds {
-        if n == 0 {
-            bail!("--seeds 0: must be at least 1");
-        }
-        dimensions.push(Dimension {
-            columns: vec!["measurement.seed".to_string()],
-            points: (1..=n)
-                .map(|seed| Point {
-                    labels: vec![seed.to_string()],
-                    assignments: vec![("measurement.seed".to_string(), toml::Value::Integer(seed as i64))],
-                })
-                .collect(),
-        });
-    }
-    if !args.ic_ring.is_empty() {
-        let mut points = Vec::new();
-        for text in &args.ic_ring {
-            let (radius, n) = ring(text)?;
-            for k in 0..n {
-                let angle = 360.0 * k as f64 / n as f64;
-                let (sin, cos) = angle.to_radians().sin_cos();
-                let (x0, y0) = (base.objective.xd + radius * cos, base.objective.yd + radius * sin);
-                points.push(Point {
-                    labels: vec![format!("{radius}"), format!("{angle}")],
-                    assignments: vec![
-                        ("robot.x0".to_string(), toml::Value::Float(x0)),
-                        ("robot.y0".to_string(), toml::Value::Float(y0)),
-                    ],
-                });
-            }
-        }
-        dimensions.push(Dimension {
-            columns: vec!["ring_radius".to_string(), "ring_angle_deg".to_string()],
-            points,
-        });
-    }
-    if dimensions.is_empty() {
-        bail!("nothing to sweep: give --grid, --range, --uniform, --seeds or --ic-ring");
-    }
-    let mut runs = vec![Point {
-        labels: Vec::new(),
-        assignments: Vec::new(),
-    }];
-    for d in &dimensions {
-        runs = runs
-            .iter()
-            .flat_map(|run| {
-                d.points.iter().map(move |p| Point {
-                    labels: run.labels.iter().chain(&p.labels).cloned().collect(),
-                    assignments: run.assignments.iter().chain(&p.assignments).cloned().collect(),
-                })
-            })
-            .collect();
-    }
-    // Every run's values are checked before any runs, so a bad value is reported at once.
-    for run in &runs {
-        base.with_overrides(run.assignments.clone())
-            .with_context(|| format!("in the sweep's values ({})", run.labels.join(", ")))?;
-    }
-    Ok(Plan {
-        columns: dimensions.into_iter().flat_map(|d| d.columns).collect(),
-        runs,
-    })
-}
-
-fn example(option: &str) -> &'static str {
-    match option {
-        "--grid" => "--grid law.epsilon=0.001,0.002",
-        "--range" => "--range measurement.delay=0:0.25:51",
-        _ => "--uniform measurement.delay=0:0.25",
-    }
-}
-
-fn number(text: &str) -> Option<f64> {
-    text.trim().parse::<f64>().ok().filter(|v| v.is_finite())
-}
-
-/// An integer key (measurement.seed, law.kappa, objective.power) takes a rounded value.
-fn value_for(base: &Scenario, key: &str, v: f64) -> toml::Value {
-    let doc = toml::Table::try_from(base).expect("a scenario always serialises");
-    let is_integer = key
-        .split_once('.')
-        .and_then(|(s, k)| doc.get(s)?.get(k).map(|x| x.is_integer()))
-        .unwrap_or(false);
-    if is_integer {
-        toml::Value::Integer(v.round() as i64)
-    } else {
-        toml::Value::Float(v)
-    }
-}
-
-fn ring(text: &str) -> Result<(f64, usize)> {
-    let bad = |why: &str| anyhow!("--ic-ring {text}: {why}; expected radius=R,n=N, e.g. radius=0.85,n=16");
-    let (mut radius, mut n) = (None, None);
-    for part in text.split(',') {
-        let (k, v) = part
-            .split_once('=')
-            .ok_or_else(|| bad("each part is name=value"))?;
-        match k.trim() {
-            "radius" => {
-                radius = Some(
-                    number(v)
-                        .filter(|r| *r > 0.0)
-                        .ok_or_else(|| bad("radius must be > 0"))?,
-                )
-            }
-            "n" => {
-                n = Some(
-                    v.trim()
-                        .parse::<usize>()
-                        .ok()
-                        .filter(|n| *n >= 1)
-                        .ok_or_else(|| bad("n must be an integer ≥ 1"))?,
-                )
-            }
-            other => return Err(bad(&format!("unknown part `{other}`"))),
-        }
-    }
-    Ok((
-        radius.ok_or_else(|| bad("radius is missing"))?,
-        n.ok_or_else(|| bad("n is missing"))?,
-    ))
-}
-
-/// The first line of `sweep.csv`.
-pub fn csv_header(columns: &[String]) -> String {
-    let mut text = String::from("run,");
-    for c in columns {
-        text.push_str(c);
-        text.push(',');
-    }
-    text.push_str(
-        "robot.x0,robot.y0,diverged,divergence_reason,divergence_time,final_time,final_x,final_y,final_distance,\
-         time_to_0.01,max_abs_v,steps,measured_rate,averaged_rate,theorem1_rate,final_distance_instantaneous,\
-         time_to_0.01_instantaneous\n",
-    );
-    text
-}
-
-/// Run `i`'s line of `sweep.csv`, newline included.
-pub fn csv_row(i: usize, r: &Record) -> String {
-    let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
-    let s = &r.summary;
-    let reason = s.divergence.map_or("", |d| match d.reason {
-        DivergenceReason::NonFinite => "non_finite",
-        DivergenceReason::TooFar => "too_far",
-    });
-    format!(
-        "{i},{}{},{},{},{reason},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-        r.labels.iter().map(|l| format!("{l},")).collect::<String>(),
-        r.x0,
-        r.y0,
-        s.diverged,
-        opt(s.divergence.map(|d| d.time)),
-        s.final_time,
-        s.final_x,
-        s.final_y,
-        s.final_distance,
-        opt(s.time_to_tolerance),
-        s.max_abs_v,
-        s.steps,
-        opt(r.measured_rate),
-        opt(r.averaged_rate),
-        opt(r.theorem1_rate),
-        s.final_distance_instantaneous,
-        opt(s.time_to_tolerance_instantaneous)
-    )
-}
-
-fn write_csv(path: &Path, columns: &[String], records: &[Record]) -> Result<()> {
-    let mut text = csv_header(columns);
-    for (i, r) in records.iter().enumerate() {
-        text.push_str(&csv_row(i, r));
-    }
-    std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))
 }

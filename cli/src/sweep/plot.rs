@@ -1,7 +1,7 @@
 //! The plots of `esc sweep`: outcomes against the first varied key, and a map of starting points.
 
+use super::record::Record;
 use crate::plot::padded;
-use crate::sweep::Record;
 use anyhow::{Context, Result};
 use esc_core::Scenario;
 use plotters::prelude::*;

@@ -8,11 +8,10 @@
 //! `merge` checks that the parts belong to one sweep and cover every run once, and writes the
 //! `sweep.csv` and plots the unsharded sweep writes, byte for byte.
 
-use crate::sweep::{csv_header, Record, SWEEP_CSV};
-use crate::sweep_plot;
+use super::plot as sweep_plot;
+use super::record::{csv_header, parse_record, SWEEP_CSV};
 use anyhow::{anyhow, bail, Context, Result};
-use esc_core::simulate::{Divergence, DivergenceReason};
-use esc_core::{Scenario, Summary};
+use esc_core::Scenario;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -245,58 +244,6 @@ pub fn merge(args: MergeArgs) -> Result<()> {
         plots.join(", ")
     );
     Ok(())
-}
-
-/// A `sweep.csv` row back as the record the plots read (every number round-trips exactly).
-fn parse_record(line: &str, labels: usize) -> Result<Record> {
-    let fields: Vec<&str> = line.split(',').collect();
-    let bad = || anyhow!("bad sweep row `{line}`");
-    if fields.len() != 1 + labels + 17 {
-        return Err(bad());
-    }
-    let f = &fields[1 + labels..];
-    let number = |s: &str| s.parse::<f64>().map_err(|_| bad());
-    let optional = |s: &str| {
-        if s.is_empty() {
-            Ok(None)
-        } else {
-            number(s).map(Some)
-        }
-    };
-    let reason = match f[3] {
-        "" => None,
-        "non_finite" => Some(DivergenceReason::NonFinite),
-        "too_far" => Some(DivergenceReason::TooFar),
-        _ => return Err(bad()),
-    };
-    let divergence = match (reason, optional(f[4])?) {
-        (Some(reason), Some(time)) => Some(Divergence { time, reason }),
-        _ => None,
-    };
-    Ok(Record {
-        labels: fields[1..1 + labels].iter().map(|s| s.to_string()).collect(),
-        x0: number(f[0])?,
-        y0: number(f[1])?,
-        summary: Summary {
-            diverged: f[2].parse().map_err(|_| bad())?,
-            divergence,
-            final_time: number(f[5])?,
-            final_x: number(f[6])?,
-            final_y: number(f[7])?,
-            // Not in sweep.csv, and no plot reads them.
-            final_x_avg: f64::NAN,
-            final_y_avg: f64::NAN,
-            final_distance: number(f[8])?,
-            time_to_tolerance: optional(f[9])?,
-            max_abs_v: number(f[10])?,
-            steps: f[11].parse().map_err(|_| bad())?,
-            final_distance_instantaneous: number(f[15])?,
-            time_to_tolerance_instantaneous: optional(f[16])?,
-        },
-        measured_rate: optional(f[12])?,
-        averaged_rate: optional(f[13])?,
-        theorem1_rate: optional(f[14])?,
-    })
 }
 
 #[cfg(test)]
