@@ -1,0 +1,108 @@
+//! What a run reports: the final state, divergence, and the time to the tolerance of the
+//! orbit centre and of the robot.
+
+use super::*;
+
+
+/// A run's outcome, as `summary.json` reports it. Distances and `time_to_0.01` are of the
+/// orbit centre (the position averaged over the last dither period, what the averaged model
+/// describes); the `_instantaneous` fields are of the robot's own position, which also swings
+/// with the dither. `final_x`, `final_y` are the robot's final position.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Summary {
+    pub diverged: bool,
+    pub divergence: Option<Divergence>,
+    pub final_time: f64,
+    pub final_x: f64,
+    pub final_y: f64,
+    pub final_x_avg: f64,
+    pub final_y_avg: f64,
+    pub final_distance: f64,
+    /// First output time after which the orbit centre stays within [`CONVERGENCE_TOLERANCE`].
+    #[serde(rename = "time_to_0.01")]
+    pub time_to_tolerance: Option<f64>,
+    pub final_distance_instantaneous: f64,
+    #[serde(rename = "time_to_0.01_instantaneous")]
+    pub time_to_tolerance_instantaneous: Option<f64>,
+    pub max_abs_v: f64,
+    pub steps: u64,
+}
+
+/// The distance (m) `time_to_0.01` refers to.
+pub const CONVERGENCE_TOLERANCE: f64 = 0.01;
+
+/// The first time after which a distance stays below [`CONVERGENCE_TOLERANCE`].
+#[derive(Debug, Clone, Copy, Default)]
+struct InsideSince(Option<f64>);
+
+impl InsideSince {
+    fn add(&mut self, time: f64, distance: f64) {
+        if distance < CONVERGENCE_TOLERANCE {
+            self.0.get_or_insert(time);
+        } else {
+            self.0 = None;
+        }
+    }
+}
+
+/// Accumulates a [`Summary`] from the output samples of a run.
+#[derive(Debug, Clone)]
+pub struct SummaryBuilder {
+    target: (f64, f64),
+    centre_inside: InsideSince,
+    robot_inside: InsideSince,
+    last: Option<Sample>,
+}
+
+impl SummaryBuilder {
+    pub fn new(target: (f64, f64)) -> Self {
+        Self {
+            target,
+            centre_inside: InsideSince::default(),
+            robot_inside: InsideSince::default(),
+            last: None,
+        }
+    }
+
+    fn distance(&self, x: f64, y: f64) -> f64 {
+        (x - self.target.0).hypot(y - self.target.1)
+    }
+
+    pub fn add(&mut self, s: &Sample) {
+        self.centre_inside.add(s.time, self.distance(s.x_avg, s.y_avg));
+        self.robot_inside.add(s.time, self.distance(s.x, s.y));
+        self.last = Some(*s);
+    }
+
+    pub fn finish(&self, sim: &Simulation) -> Summary {
+        let last = self.last.unwrap_or(Sample {
+            time: 0.0,
+            x: f64::NAN,
+            y: f64::NAN,
+            theta: 0.0,
+            j: 0.0,
+            j_measured: 0.0,
+            v: 0.0,
+            h: 0.0,
+            x_avg: f64::NAN,
+            y_avg: f64::NAN,
+        });
+        let divergence = sim.divergence();
+        let converged = |inside: InsideSince| if divergence.is_some() { None } else { inside.0 };
+        Summary {
+            diverged: divergence.is_some(),
+            divergence,
+            final_time: last.time,
+            final_x: last.x,
+            final_y: last.y,
+            final_x_avg: last.x_avg,
+            final_y_avg: last.y_avg,
+            final_distance: self.distance(last.x_avg, last.y_avg),
+            time_to_tolerance: converged(self.centre_inside),
+            final_distance_instantaneous: self.distance(last.x, last.y),
+            time_to_tolerance_instantaneous: converged(self.robot_inside),
+            max_abs_v: sim.max_abs_v(),
+            steps: sim.steps(),
+        }
+    }
+}
