@@ -2,7 +2,6 @@
 
 use super::*;
 
-
 /// The continuous loop: state (x − xd, y − yd, h) under RK4, the heading θ0 + Ω t and the
 /// dither advanced by rotations. Monomorphised per field, measurement path, filter and limits,
 /// so the step has no dispatch and no branch on configuration.
@@ -351,7 +350,11 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
         Ok(())
     }
 }
-pub(super) fn continuous<F: Field + Clone + Send + 'static>(s: &Scenario, field: F, guard: Guard) -> Box<dyn Engine> {
+pub(super) fn continuous<F: Field + Clone + Send + 'static>(
+    s: &Scenario,
+    field: F,
+    guard: Guard,
+) -> Box<dyn Engine> {
     let j0 = field.value(s.robot.x0, s.robot.y0);
     let chain = measurement_chain(s, j0);
     let limited = s.limits() != Limits::NONE;

@@ -3,7 +3,6 @@
 
 use super::*;
 
-
 /// The sampled-data loop: the controller at `k·T`, commands held, the plant advanced along a
 /// grid of `T/n` (where the delay line records J) by exact arcs.
 #[derive(Clone)]

@@ -3,7 +3,6 @@
 
 use super::*;
 
-
 /// A run's outcome, as `summary.json` reports it. Distances and `time_to_0.01` are of the
 /// orbit centre (the position averaged over the last dither period, what the averaged model
 /// describes); the `_instantaneous` fields are of the robot's own position, which also swings
