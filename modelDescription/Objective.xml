@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Objective" guid="{2e71fd24-1579-a63c-f519-9b3783b09fb7}" description="Objective field J(x, y) for source seeking: quartic, quadratic, even power or light" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Objective" guid="{8872ea90-93ff-ee7c-2ba5-24a3aa1c7b75}" description="Objective field J(x, y) for source seeking: quartic, quadratic, even power or light" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Objective" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -88,6 +88,14 @@
     <!-- 15 -->
     <ScalarVariable name="J" valueReference="14" causality="output" variability="continuous" initial="calculated" description="Objective J(x, y)">
       <Real/>
+    </ScalarVariable>
+    <!-- 16 -->
+    <ScalarVariable name="objective.kind_item" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.kind (1 = quartic, 2 = quadratic, 3 = power, 4 = light) for masters that ignore Enumeration variables; 0: objective.kind decides">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- 17 -->
+    <ScalarVariable name="objective.profile_item" valueReference="16" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.profile (1 = flat-top, 2 = gaussian) for masters that ignore Enumeration variables; 0: objective.profile decides">
+      <Integer start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -17,7 +17,7 @@
 //! libcosim skips with a warning.
 
 use crate::model::{Causality, Kind, ModelInfo, Value, Variable};
-use crate::models::scenario_parameters::parameters;
+use crate::models::scenario_parameters::{parameters, ITEM_ALIASES};
 use esc_core::scenario::ControlMode;
 use esc_core::{preset, Scenario};
 use std::fmt::Write as _;
@@ -120,7 +120,12 @@ fn parameter_values(s: &Scenario) -> Vec<Parameter> {
             if out.iter().any(|p| p.name == v.name) {
                 continue;
             }
-            let at_preset = &parameters(s, &[v.name], v.value_reference)[0];
+            // An item alias carries its enumeration's item number: libcosim sets it.
+            let key = ITEM_ALIASES
+                .iter()
+                .find(|(_, alias)| *alias == v.name)
+                .map_or(v.name, |(key, _)| key);
+            let at_preset = &parameters(s, &[key], v.value_reference)[0];
             out.push(Parameter {
                 name: v.name,
                 kind: v.kind,

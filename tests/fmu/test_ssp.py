@@ -190,6 +190,10 @@ def test_libcosim_loads_a_variant_ssd_with_its_set(ssp, tmp_path):
     assert (c, v_quantum) == (55.0, 0.01)
     (v_max,) = observer.last_real_values(index["Unicycle"], [vr["Unicycle"]["robot.v_max"]])
     assert v_max == 0.22
+    # libcosim ignores the Enumeration control.quantisation; its Integer alias carries
+    # table2-burger's error-feedback (item 2) into the controller.
+    (item,) = observer.last_integer_values(index["EscController"], [controller["control.quantisation_item"]])
+    assert item == 2
 
 
 def test_libcosim_takes_the_step_from_the_packages_annotation(ssp, archive):

@@ -3,7 +3,7 @@
 //! feedthrough), held over the step that follows, exactly as the sampled loop of `esc simulate`
 //! holds them between samples. The defaults are the paper's Table 2 robot experiment.
 
-use super::scenario_parameters::{gains, parameters, scenario, BOUNDED_LAW_KEYS, LATER_LAW_KEYS};
+use super::scenario_parameters::{gains, item_aliases, parameters, scenario, BOUNDED_LAW_KEYS, LATER_LAW_KEYS};
 use crate::model::{
     restore_state, save_state, DefaultExperiment, ModelError, ModelInfo, RealVar, Running, StepEnd, Values,
     Variable,
@@ -70,6 +70,8 @@ pub fn info() -> ModelInfo {
     variables.extend(parameters(&defaults, BOUNDED_LAW_KEYS, next));
     let next = variables.len() as u32;
     variables.extend(parameters(&defaults, LATER_LAW_KEYS, next));
+    let next = variables.len() as u32;
+    variables.extend(item_aliases(SCENARIO_KEYS, next));
     ModelInfo {
         identifier: "EscController",
         description: "Extremum-seeking controller: measured J to unicycle speed and turn-rate commands",

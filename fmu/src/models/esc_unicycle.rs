@@ -5,7 +5,7 @@
 //! (`1/control.rate_hz` sampled, the internal step continuous) and the robot moves by exact arcs.
 
 use super::esc_controller::SavedController;
-use super::scenario_parameters::{gains, parameters, scenario, BOUNDED_LAW_KEYS, LATER_LAW_KEYS};
+use super::scenario_parameters::{gains, item_aliases, parameters, scenario, BOUNDED_LAW_KEYS, LATER_LAW_KEYS};
 use crate::model::{
     restore_state, save_state, DefaultExperiment, Kind, ModelError, ModelInfo, RealVar, Running, StepEnd,
     Value, Values, Variable,
@@ -111,6 +111,8 @@ pub fn info() -> ModelInfo {
     variables.extend(parameters(&table1, SENSOR_KEYS, next));
     let next = variables.len() as u32;
     variables.extend(parameters(&table1, LATER_LAW_KEYS, next));
+    let next = variables.len() as u32;
+    variables.extend(item_aliases(SCENARIO_KEYS, next));
     ModelInfo {
         identifier: "EscUnicycle",
         description: "Extremum-seeking source seeking by a unicycle: the closed loop of a scenario",

@@ -1,7 +1,7 @@
 //! `Objective`: the field J(x, y) the robot minimises (the paper's quartic, a quadratic, an even
 //! power or a light sensor's reading), evaluated at the inputs of the same instant.
 
-use super::scenario_parameters::{parameters, scenario};
+use super::scenario_parameters::{item_aliases, parameters, scenario};
 use crate::model::{
     restore_state, save_state, DefaultExperiment, ModelError, ModelInfo, RealVar, Running, StepEnd, Values,
     Variable,
@@ -33,6 +33,8 @@ pub fn info() -> ModelInfo {
         Variable::input("y", next + 1, Some("m"), defaults.robot.y0, "Position y"),
         Variable::output("J", next + 2, None, "Objective J(x, y)").depending_on(&["x", "y"]),
     ]);
+    let next = variables.len() as u32;
+    variables.extend(item_aliases(SCENARIO_KEYS, next));
     ModelInfo {
         identifier: "Objective",
         description: "Objective field J(x, y) for source seeking: quartic, quadratic, even power or light",

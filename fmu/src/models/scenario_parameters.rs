@@ -181,6 +181,52 @@ pub const BOUNDED_LAW_KEYS: &[&str] = &[
 /// Keys added after the bounded law's and the sensor's: last in every FMU.
 pub const LATER_LAW_KEYS: &[&str] = &["law.increment_clip"];
 
+/// For masters that ignore FMI 2.0 Enumeration variables (libcosim): an Integer parameter per
+/// enumeration key with its item number; 0 (the start) leaves the Enumeration in charge.
+pub const ITEM_ALIASES: &[(&str, &str)] = &[
+    ("law.order", "law.order_item"),
+    ("objective.kind", "objective.kind_item"),
+    ("objective.profile", "objective.profile_item"),
+    ("control.mode", "control.mode_item"),
+    ("control.quantisation", "control.quantisation_item"),
+];
+
+/// The enumeration type of scenario key `key`.
+pub fn enumeration_of(key: &str) -> Option<&'static EnumType> {
+    match describe(key).0 {
+        Kind::Enumeration(e) => Some(e),
+        _ => None,
+    }
+}
+
+/// The item-number aliases of those of `keys` that are enumerations, numbered from `first_vr`.
+pub fn item_aliases(keys: &[&str], first_vr: u32) -> Vec<Variable> {
+    ITEM_ALIASES
+        .iter()
+        .filter(|(key, _)| keys.contains(key))
+        .zip(first_vr..)
+        .map(|(&(key, alias), vr)| {
+            let e = enumeration_of(key).expect("an alias names an enumeration key");
+            let items: Vec<String> = e
+                .items
+                .iter()
+                .enumerate()
+                .map(|(i, (name, _))| format!("{} = {name}", i + 1))
+                .collect();
+            Variable::parameter(
+                alias,
+                vr,
+                Kind::Integer,
+                Value::Integer(0),
+                &format!(
+                    "Item number of {key} ({}) for masters that ignore Enumeration variables; 0: {key} decides",
+                    items.join(", ")
+                ),
+            )
+        })
+        .collect()
+}
+
 /// The parameters for scenario keys `keys`, numbered from `first_vr`, starting at the values of `s`.
 pub fn parameters(s: &Scenario, keys: &[&'static str], first_vr: u32) -> Vec<Variable> {
     let doc = toml::Table::try_from(s).expect("a scenario always serialises");
@@ -259,6 +305,24 @@ pub fn scenario(base: &Scenario, values: &Values) -> Result<Scenario, ModelError
         };
         overrides.push((variable.name.to_string(), toml_value));
     }
+    for (variable, value) in values.variables.iter().zip(values.data.iter()) {
+        let Some(&(key, _)) = ITEM_ALIASES.iter().find(|(_, alias)| *alias == variable.name) else {
+            continue;
+        };
+        let (Value::Integer(i), Some(e)) = (*value, enumeration_of(key)) else {
+            continue;
+        };
+        if i == 0 {
+            continue;
+        }
+        let item = e.item(i).ok_or_else(|| ModelError::Parameter {
+            key: variable.name.to_string(),
+            value: i.to_string(),
+            reason: format!("not an item number of {} (1 to {})", e.name, e.items.len()),
+        })?;
+        overrides.retain(|(k, _)| k != key);
+        overrides.push((key.to_string(), toml::Value::String(item.to_string())));
+    }
     // One deserialisation when the values are right; `with_overrides` names the first bad key.
     let mut doc = toml::Table::try_from(base).expect("a scenario always serialises");
     for (key, value) in &overrides {
@@ -286,4 +350,36 @@ pub fn gains(values: &Values) -> Result<(f64, f64), ModelError> {
         }
     }
     Ok((a, c))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::start_values;
+    use esc_core::unicycle::Quantisation;
+
+    /// `control.quantisation_item = 2` selects error-feedback whatever the Enumeration says
+    /// (libcosim sets only the alias); 0 leaves the Enumeration in charge; 3 is refused.
+    #[test]
+    fn an_item_alias_overrides_its_enumeration() {
+        let info = crate::models::esc_controller::info();
+        let alias = info.variables.iter().position(|v| v.name == "control.quantisation_item").unwrap();
+        let run = |item: i32| {
+            let mut data = start_values(&info.variables);
+            data[alias] = Value::Integer(item);
+            let values = Values {
+                variables: &info.variables,
+                data: &mut data,
+            };
+            scenario(&preset_table2(), &values)
+        };
+        assert_eq!(run(0).unwrap().control.quantisation, Quantisation::Truncate);
+        assert_eq!(run(2).unwrap().control.quantisation, Quantisation::ErrorFeedback);
+        let e = run(3).unwrap_err().to_string();
+        assert!(e.contains("control.quantisation_item") && e.contains("3"), "{e}");
+    }
+
+    fn preset_table2() -> Scenario {
+        esc_core::preset("table2").unwrap()
+    }
 }
