@@ -3,7 +3,9 @@
 //! feedthrough), held over the step that follows, exactly as the sampled loop of `esc simulate`
 //! holds them between samples. The defaults are the paper's Table 2 robot experiment.
 
-use super::scenario_parameters::{gains, item_aliases, parameters, scenario, BOUNDED_LAW_KEYS, LATER_LAW_KEYS};
+use super::scenario_parameters::{
+    gains, item_aliases, parameters, scenario, BOUNDED_LAW_KEYS, LATER_LAW_KEYS,
+};
 use crate::model::{
     restore_state, save_state, DefaultExperiment, ModelError, ModelInfo, RealVar, Running, StepEnd, Values,
     Variable,

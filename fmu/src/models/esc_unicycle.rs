@@ -5,7 +5,9 @@
 //! (`1/control.rate_hz` sampled, the internal step continuous) and the robot moves by exact arcs.
 
 use super::esc_controller::SavedController;
-use super::scenario_parameters::{gains, item_aliases, parameters, scenario, BOUNDED_LAW_KEYS, LATER_LAW_KEYS};
+use super::scenario_parameters::{
+    gains, item_aliases, parameters, scenario, BOUNDED_LAW_KEYS, LATER_LAW_KEYS,
+};
 use crate::model::{
     restore_state, save_state, DefaultExperiment, Kind, ModelError, ModelInfo, RealVar, Running, StepEnd,
     Value, Values, Variable,

@@ -363,7 +363,11 @@ mod tests {
     #[test]
     fn an_item_alias_overrides_its_enumeration() {
         let info = crate::models::esc_controller::info();
-        let alias = info.variables.iter().position(|v| v.name == "control.quantisation_item").unwrap();
+        let alias = info
+            .variables
+            .iter()
+            .position(|v| v.name == "control.quantisation_item")
+            .unwrap();
         let run = |item: i32| {
             let mut data = start_values(&info.variables);
             data[alias] = Value::Integer(item);
