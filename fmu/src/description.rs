@@ -28,7 +28,8 @@ const UNITS: &[(&str, &[(&str, i32)])] = &[
     ("Hz", &[("s", -1)]),
 ];
 
-fn escape(text: &str) -> String {
+/// `text` for an XML attribute or element.
+pub(crate) fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -36,8 +37,8 @@ fn escape(text: &str) -> String {
 }
 
 /// Shortest text that reads back as the same f64 (never INF or NaN: tables hold finite numbers).
-fn number(x: f64) -> String {
-    assert!(x.is_finite(), "modelDescription.xml cannot hold {x}");
+pub(crate) fn number(x: f64) -> String {
+    assert!(x.is_finite(), "an FMI or SSP file cannot hold {x}");
     format!("{x:?}")
 }
 

@@ -16,6 +16,7 @@
 //! written as `ssv:Integer` (the item's number, as FMI 2.0 sets them), which fmpy applies and
 //! libcosim skips with a warning.
 
+use crate::description::{escape, number};
 use crate::model::{Causality, Kind, ModelInfo, Value, Variable};
 use crate::models::scenario_parameters::{parameters, ITEM_ALIASES};
 use esc_core::scenario::ControlMode;
@@ -86,19 +87,6 @@ fn components() -> Vec<ModelInfo> {
                 .unwrap_or_else(|| panic!("no model `{id}`"))
         })
         .collect()
-}
-
-fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-/// Shortest text that reads back as the same f64.
-fn number(x: f64) -> String {
-    assert!(x.is_finite(), "an SSP file cannot hold {x}");
-    format!("{x:?}")
 }
 
 /// One parameter of a set: its name, the FMU variable's kind and the preset's value.
