@@ -52,17 +52,31 @@ pub struct Counters {
 #[derive(Debug, Clone, Default)]
 pub struct Ages {
     recent: std::collections::VecDeque<f64>,
+    /// (median, p99), recomputed after every [`Ages::REFRESH`] new ages, not at every step.
+    summary: Option<(f64, f64)>,
+    since_summary: usize,
 }
 
 impl Ages {
     /// How many ages the statistics cover.
     pub const WINDOW: usize = 500;
+    pub const REFRESH: usize = 25;
 
     pub fn push(&mut self, age: f64) {
         if self.recent.len() == Self::WINDOW {
             self.recent.pop_front();
         }
         self.recent.push_back(age);
+        self.since_summary += 1;
+        if self.summary.is_none() || self.since_summary >= Self::REFRESH {
+            self.summary = self.quantile(0.5).zip(self.quantile(0.99));
+            self.since_summary = 0;
+        }
+    }
+
+    /// The median and the 99th percentile as of the last refresh (None before any age).
+    pub fn summary(&self) -> Option<(f64, f64)> {
+        self.summary
     }
 
     /// The `q`-quantile (nearest rank) of the recent ages, if any.
@@ -322,6 +336,8 @@ mod tests {
         }
         assert_eq!(r.pose_ages.quantile(0.5), Some(0.05));
         assert_eq!(r.pose_ages.quantile(0.99), Some(0.099));
+        // Refreshed at the first age and every 25 after: the last refresh saw ages 1..=76 ms.
+        assert_eq!(r.pose_ages.summary(), Some((0.038, 0.076)));
         r.stamp_window = Some((0.5, 0.05));
         let before = r.counters;
         for age in [0.6, -0.1, f64::NAN, 2f64.powi(31)] {

@@ -48,8 +48,8 @@ impl Telemetry {
             rejected: counters.rejected,
             stale: counters.stale,
             stamp_rejected: counters.stamp_rejected,
-            pose_age_median: ages.quantile(0.5),
-            pose_age_p99: ages.quantile(0.99),
+            pose_age_median: ages.summary().map(|s| s.0),
+            pose_age_p99: ages.summary().map(|s| s.1),
         }
     }
 
