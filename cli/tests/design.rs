@@ -96,22 +96,12 @@ fn tuned_run(delay: f64, dir: &Path) -> serde_json::Value {
         stderr(&output)
     );
     assert!(stdout(&output).contains("time_to_0.01 = "), "{}", stdout(&output));
-    let out = dir.join(format!("run-{delay}"));
-    simulate(
-        &[
-            "--scenario",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-        dir,
-    );
-    summary(&out.join("summary.json"))
+    simulate_file(&file, dir, &format!("run-{delay}"))
 }
 
-/// `esc simulate --scenario file` into `dir/run`, and its summary.
-fn simulate_file(file: &Path, dir: &Path) -> serde_json::Value {
-    let out = dir.join("run");
+/// `esc simulate --scenario file` into `dir/name`, and its summary.
+fn simulate_file(file: &Path, dir: &Path, name: &str) -> serde_json::Value {
+    let out = dir.join(name);
     simulate(
         &[
             "--scenario",
@@ -189,7 +179,7 @@ fn tuned_sampled_design_compensates_the_hold_and_closes_in() {
     assert!((tau_c - 0.00215).abs() < 1e-12, "{tau_c}");
     assert!((s["law"]["epsilon"].as_float().unwrap() - 0.0043).abs() < 1e-12);
     assert_eq!(s["control"]["mode"].as_str(), Some("sampled"));
-    let summary = simulate_file(&file, dir.path());
+    let summary = simulate_file(&file, dir.path(), "run");
     assert_eq!(summary["diverged"], false);
     assert!(number(&summary, "final_distance") < 0.02, "{summary}");
 }
@@ -269,7 +259,7 @@ fn tune_designs_the_bounded_law_on_a_quadratic() {
     assert!(output.status.success(), "{}{}", stdout(&output), stderr(&output));
     let s: toml::Table = std::fs::read_to_string(&file).unwrap().parse().unwrap();
     assert_eq!(s["law"]["order"].as_str(), Some("bounded"));
-    let summary = simulate_file(&file, dir.path());
+    let summary = simulate_file(&file, dir.path(), "run");
     assert!(number(&summary, "time_to_0.01") <= 15.0, "{summary}");
 }
 

@@ -78,6 +78,26 @@ preset = "table4-light"
 """
 
 
+def start_sim_and_node(processes, peer, tmp_path, endpoint, on_odom):
+    """esc-robot-sim listening at `endpoint`, `peer` subscribed to both robots' odometry, then
+    esc-node connected to it."""
+    sim = processes([binary("esc-robot-sim"), "--config", str(tmp_path / "sim.toml"), *net_flags(listen=[endpoint])])
+    time.sleep(0.5)
+    subs = [peer.declare_subscriber(k, on_odom) for k in ("tb3_0/odom", "tb3_1/odom")]
+    node = processes([binary("esc-node"), "--config", str(tmp_path / "node.toml"), *net_flags(connect=[endpoint])])
+    return sim, node, subs
+
+
+def wait_for_the_simulation(sim, node, t_end):
+    """Until the simulator ends; the node must stay up. Liveness only: lockstep slows the run
+    on a loaded machine rather than change it."""
+    deadline = time.monotonic() + t_end / 20 * 10 + 60
+    while sim.proc.poll() is None:
+        assert time.monotonic() < deadline, "the simulation did not finish in time"
+        assert node.proc.poll() is None, node.stop()
+        time.sleep(0.5)
+
+
 def core_prediction(tmp_path):
     """The core's sampled simulation of the quartic robot at the node's settings: the preset
     `table2-burger` is Table 2 with Burger truncation, 200 Hz, c = 55 and error feedback."""
@@ -110,17 +130,9 @@ def test_both_robots_reach_their_targets(tmp_path, processes):
 
     peer = zenoh.open(zenoh_peer_config(connect=[endpoint]))
     try:
-        sim = processes([binary("esc-robot-sim"), "--config", str(tmp_path / "sim.toml"), *net_flags(listen=[endpoint])])
-        time.sleep(0.5)
-        subs = [peer.declare_subscriber(k, odom) for k in ("tb3_0/odom", "tb3_1/odom")]
-        node = processes([binary("esc-node"), "--config", str(tmp_path / "node.toml"), *net_flags(connect=[endpoint])])
+        sim, node, subs = start_sim_and_node(processes, peer, tmp_path, endpoint, odom)
         started = time.monotonic()
-        # Liveness only: lockstep slows the run on a loaded machine rather than change it.
-        deadline = started + T_END / 20 * 10 + 60
-        while sim.proc.poll() is None:
-            assert time.monotonic() < deadline, "the simulation did not finish in time"
-            assert node.proc.poll() is None, node.stop()
-            time.sleep(0.5)
+        wait_for_the_simulation(sim, node, T_END)
         wall = time.monotonic() - started
         code, _, err = sim.stop()
         assert code == 0, err
@@ -210,15 +222,8 @@ def test_the_bounded_law_drives_both_lights_through_the_node(tmp_path, processes
 
     peer = zenoh.open(zenoh_peer_config(connect=[endpoint]))
     try:
-        sim = processes([binary("esc-robot-sim"), "--config", str(tmp_path / "sim.toml"), *net_flags(listen=[endpoint])])
-        time.sleep(0.5)
-        subs = [peer.declare_subscriber(k, odom) for k in ("tb3_0/odom", "tb3_1/odom")]
-        node = processes([binary("esc-node"), "--config", str(tmp_path / "node.toml"), *net_flags(connect=[endpoint])])
-        deadline = time.monotonic() + BOUNDED_T_END / 20 * 10 + 60
-        while sim.proc.poll() is None:
-            assert time.monotonic() < deadline, "the simulation did not finish in time"
-            assert node.proc.poll() is None, node.stop()
-            time.sleep(0.5)
+        sim, node, subs = start_sim_and_node(processes, peer, tmp_path, endpoint, odom)
+        wait_for_the_simulation(sim, node, BOUNDED_T_END)
         code, _, err = sim.stop()
         assert code == 0, err
         with lock:

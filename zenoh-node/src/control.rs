@@ -69,7 +69,8 @@ impl Ages {
         self.recent.push_back(age);
         self.since_summary += 1;
         if self.summary.is_none() || self.since_summary >= Self::REFRESH {
-            self.summary = self.quantile(0.5).zip(self.quantile(0.99));
+            let sorted = self.sorted();
+            self.summary = nearest_rank(&sorted, 0.5).zip(nearest_rank(&sorted, 0.99));
             self.since_summary = 0;
         }
     }
@@ -81,11 +82,20 @@ impl Ages {
 
     /// The `q`-quantile (nearest rank) of the recent ages, if any.
     pub fn quantile(&self, q: f64) -> Option<f64> {
+        nearest_rank(&self.sorted(), q)
+    }
+
+    fn sorted(&self) -> Vec<f64> {
         let mut sorted: Vec<f64> = self.recent.iter().copied().collect();
         sorted.sort_by(f64::total_cmp);
-        let rank = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len().max(1));
-        sorted.get(rank - 1).copied()
+        sorted
     }
+}
+
+/// The `q`-quantile of `sorted` by nearest rank.
+fn nearest_rank(sorted: &[f64], q: f64) -> Option<f64> {
+    let rank = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len().max(1));
+    sorted.get(rank - 1).copied()
 }
 
 /// The result of one step, for the publisher and the telemetry.

@@ -56,11 +56,6 @@ pub(super) fn tune_bounded(base: &Scenario, request: &TuneRequest) -> Result<Pro
     s.measurement.delay = request.delay;
     s.filter.enabled = false;
     let sampled_rate = (s.control.mode == ControlMode::Sampled).then_some(s.control.rate_hz);
-    let other_delay = effective_delay(&s)
-        - match sampled_rate {
-            Some(rate) => request.delay + 0.5 / rate,
-            None => request.delay,
-        };
     let mut omega_max = 2.0 * PI / request.epsilon_min;
     let mut limited_by = format!("the smallest dither period ε_min = {:.4e} s", request.epsilon_min);
     let mut tighten = |bound: f64, why: String| {
@@ -69,29 +64,26 @@ pub(super) fn tune_bounded(base: &Scenario, request: &TuneRequest) -> Result<Pro
             limited_by = why;
         }
     };
-    let delay_why = format!(
-        "the delay: ω τ_eff (1 + {u}) ≤ {PHASE_BUDGET} rad at τ = {} s",
-        request.delay
-    );
-    match sampled_rate {
+    let budget = match sampled_rate {
         Some(rate) => {
-            let tau = request.delay + other_delay + 0.5 / rate;
             tighten(
                 2.0 * PI * rate / MIN_SAMPLES_PER_PERIOD,
                 format!("control.rate_hz = {rate} Hz"),
             );
-            if tau > 0.0 {
-                tighten(PHASE_BUDGET / ((1.0 + u) * tau), delay_why);
-            }
+            PHASE_BUDGET / (1.0 + u)
         }
-        None => {
-            // The hold of the design's own sampling costs π/100 of phase.
-            let budget = PHASE_BUDGET / (1.0 + u) - PI / DESIGN_SAMPLES_PER_PERIOD;
-            let tau = request.delay + other_delay;
-            if tau > 0.0 {
-                tighten(budget / tau, delay_why);
-            }
-        }
+        // The hold of the design's own sampling costs π/100 of phase.
+        None => PHASE_BUDGET / (1.0 + u) - PI / DESIGN_SAMPLES_PER_PERIOD,
+    };
+    let tau = effective_delay(&s);
+    if tau > 0.0 {
+        tighten(
+            budget / tau,
+            format!(
+                "the delay: ω τ_eff (1 + {u}) ≤ {PHASE_BUDGET} rad at τ = {} s",
+                request.delay
+            ),
+        );
     }
     let dither_frequency = omega_max;
     let epsilon = 2.0 * PI / dither_frequency;
