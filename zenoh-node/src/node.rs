@@ -11,7 +11,7 @@ use crate::control::{RobotControl, Step};
 use crate::graph::{GraphNode, Role};
 use crate::keys::{admits, esc_key, topic_key, topic_name, Flavour};
 use crate::params;
-use crate::publisher::RosPublisher;
+use crate::publisher::{Delivery, RosPublisher};
 use crate::session::{declare_error, SessionError};
 use crate::telemetry::Telemetry;
 use esc_core::unicycle::Pose;
@@ -165,10 +165,17 @@ impl RobotNode {
         state.stamp_window = (cfg.stamp_max_age > 0.0).then_some((cfg.stamp_max_age, cfg.stamp_max_future));
         let control = Arc::new(Mutex::new(state));
         let cmd_name = topic_name(&ns, &cfg.cmd_vel_topic);
+        // On sim time the simulator's clock waits for the command: dropping one loses a step.
+        let delivery = match &clock {
+            NodeClock::Sim(_) => Delivery::Lossless,
+            NodeClock::Wall(_) => Delivery::Express,
+        };
         let cmd_vel = match cfg.cmd_vel_type {
-            CmdVelType::Twist => RosPublisher::declare::<Twist>(session, flavour, &cmd_name, true).await?,
+            CmdVelType::Twist => {
+                RosPublisher::declare::<Twist>(session, flavour, &cmd_name, delivery).await?
+            }
             CmdVelType::TwistStamped => {
-                RosPublisher::declare::<TwistStamped>(session, flavour, &cmd_name, true).await?
+                RosPublisher::declare::<TwistStamped>(session, flavour, &cmd_name, delivery).await?
             }
         };
         let telemetry_key = esc_key(&ns, "telemetry");

@@ -10,6 +10,20 @@ use zenoh::pubsub::Publisher;
 use zenoh::qos::{CongestionControl, Priority};
 use zenoh::Wait;
 
+/// How a publisher's samples travel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Delivery {
+    /// Data priority, batched, dropped under congestion (sensor streams on the wall clock).
+    Batched,
+    /// Real-time priority, express, dropped under congestion: on the wall clock a late
+    /// command is worse than a lost one (commands).
+    Express,
+    /// Real-time priority, express, and the publisher waits under congestion: where simulated
+    /// time waits for the sample (a lockstep simulator, a node on sim time), a dropped one is
+    /// a lost step.
+    Lossless,
+}
+
 pub struct RosPublisher {
     pub key: String,
     publisher: Publisher<'static>,
@@ -17,19 +31,22 @@ pub struct RosPublisher {
 }
 
 impl RosPublisher {
-    /// A publisher of `M` on topic `name` (namespaced, no leading `/`). `realtime`: real-time
-    /// priority and express (commands); otherwise data priority, batched (sensor streams).
+    /// A publisher of `M` on topic `name` (namespaced, no leading `/`).
     pub async fn declare<M: Message>(
         session: &zenoh::Session,
         flavour: Flavour,
         name: &str,
-        realtime: bool,
+        delivery: Delivery,
     ) -> Result<Self, SessionError> {
         let key = topic_key::<M>(flavour, name);
+        let congestion = match delivery {
+            Delivery::Lossless => CongestionControl::Block,
+            _ => CongestionControl::Drop,
+        };
         let mut builder = session
             .declare_publisher(key.clone())
-            .congestion_control(CongestionControl::Drop);
-        if realtime {
+            .congestion_control(congestion);
+        if delivery != Delivery::Batched {
             builder = builder.priority(Priority::RealTime).express(true);
         }
         let publisher = builder.await.map_err(|e| declare_error(&key, e))?;

@@ -14,7 +14,7 @@ use crate::config::{
 };
 use crate::keys::{admits, topic_key, topic_name, Flavour};
 use crate::node::lock;
-use crate::publisher::RosPublisher;
+use crate::publisher::{Delivery, RosPublisher};
 use crate::session::{declare_error, SessionError};
 use esc_core::measurement::HeldNoise;
 use esc_core::objective::{Field, Objective};
@@ -267,7 +267,7 @@ impl SimRobot {
         cfg: &SimRobotConfig,
         scenario: &Scenario,
         sim_time: Arc<AtomicU64>,
-        express: bool,
+        delivery: Delivery,
     ) -> Result<Self, SessionError> {
         let ns = cfg.namespace.trim_matches('/');
         let inbox = Arc::new(Mutex::new(Inbox::default()));
@@ -307,11 +307,11 @@ impl SimRobot {
             .await
             .map_err(|e| declare_error(&cmd_key, e))?;
         let odom =
-            RosPublisher::declare::<Odometry>(session, flavour, &topic_name(ns, &cfg.odom_topic), express)
+            RosPublisher::declare::<Odometry>(session, flavour, &topic_name(ns, &cfg.odom_topic), delivery)
                 .await?;
         let pose_out = match &cfg.pose_topic {
             Some(p) => Some(
-                RosPublisher::declare::<PoseStamped>(session, flavour, &topic_name(ns, p), express).await?,
+                RosPublisher::declare::<PoseStamped>(session, flavour, &topic_name(ns, p), delivery).await?,
             ),
             None => None,
         };
@@ -319,10 +319,10 @@ impl SimRobot {
         let sensor = match cfg.sensor {
             Sensor::None => None,
             Sensor::Float32 => {
-                Some(RosPublisher::declare::<Float32>(session, flavour, &sensor_name, express).await?)
+                Some(RosPublisher::declare::<Float32>(session, flavour, &sensor_name, delivery).await?)
             }
             Sensor::Float64 => {
-                Some(RosPublisher::declare::<Float64>(session, flavour, &sensor_name, express).await?)
+                Some(RosPublisher::declare::<Float64>(session, flavour, &sensor_name, delivery).await?)
             }
         }
         .map(|p| (cfg.sensor, p, Every::new(cfg.sensor_rate_hz)));

@@ -5,7 +5,7 @@
 use clap::Parser;
 use esc_zenoh_node::cdr::Clock;
 use esc_zenoh_node::keys::topic_name;
-use esc_zenoh_node::publisher::RosPublisher;
+use esc_zenoh_node::publisher::{Delivery, RosPublisher};
 use esc_zenoh_node::robot_sim::{self, SimConfig, SimRobot};
 use esc_zenoh_node::session::{self, SessionFlags};
 use std::path::PathBuf;
@@ -79,10 +79,15 @@ async fn main() -> ExitCode {
     };
     let sim_time = Arc::new(AtomicU64::new(0f64.to_bits()));
     let mut robots = Vec::new();
-    // In lockstep every sample is on the step's critical path: none waits in a batch.
-    let express = config.lockstep_hz.is_some();
+    // In lockstep every sample is on the step's critical path: none waits in a batch, and
+    // none may be dropped (the clock, the inputs and the step's order are the loop).
+    let delivery = if config.lockstep_hz.is_some() {
+        Delivery::Lossless
+    } else {
+        Delivery::Batched
+    };
     for (cfg, scenario) in config.robots.iter().zip(&scenarios) {
-        match SimRobot::declare(&session, flavour, cfg, scenario, sim_time.clone(), express).await {
+        match SimRobot::declare(&session, flavour, cfg, scenario, sim_time.clone(), delivery).await {
             Ok(r) => robots.push(r),
             Err(e) => {
                 eprintln!("esc-robot-sim: {e}");
@@ -92,7 +97,7 @@ async fn main() -> ExitCode {
     }
     let clock = if config.publish_clock {
         let name = topic_name("", &config.transport.clock_topic);
-        match RosPublisher::declare::<Clock>(&session, flavour, &name, false).await {
+        match RosPublisher::declare::<Clock>(&session, flavour, &name, delivery).await {
             Ok(c) => Some(c),
             Err(e) => {
                 eprintln!("esc-robot-sim: {e}");
