@@ -1,10 +1,10 @@
 //! modelDescription.xml and documentation/index.html, generated from a model's variable table.
 
-use crate::model::{Causality, Initial, Kind, ModelInfo, Value, Variability, Variable};
+use crate::model::{Causality, EnumType, Initial, Kind, ModelInfo, Value, Variability, Variable};
 use std::fmt::Write;
 
 /// The log categories every model offers, with what they carry: the one table the model
-/// description and the logger (which indexes it by [`crate::fmi2`]'s `Category`) read.
+/// description and the logger (which indexes it by [`crate::cosimulation`]'s `Category`) read.
 pub const LOG_CATEGORIES: [(&std::ffi::CStr, &str); 4] = [
     (c"logEvents", "Calls that change the instance's state"),
     (
@@ -92,6 +92,84 @@ fn index_of(info: &ModelInfo, name: &str) -> usize {
         .unwrap_or_else(|| panic!("{}: no variable `{name}`", info.identifier))
 }
 
+fn write_units(w: &mut String, info: &ModelInfo) {
+    let units = used_units(info);
+    if units.is_empty() {
+        return;
+    }
+    writeln!(w, "  <UnitDefinitions>").unwrap();
+    for (name, base) in units {
+        let exponents: String = base.iter().map(|(si, e)| format!(r#" {si}="{e}""#)).collect();
+        writeln!(
+            w,
+            r#"    <Unit name="{}"><BaseUnit{exponents}/></Unit>"#,
+            escape(name)
+        )
+        .unwrap();
+    }
+    writeln!(w, "  </UnitDefinitions>").unwrap();
+}
+
+/// The enumeration types the variables use, each once, in order of first use.
+fn enumerations(info: &ModelInfo) -> Vec<&'static EnumType> {
+    let mut enums: Vec<&'static EnumType> = Vec::new();
+    for v in &info.variables {
+        if let Kind::Enumeration(e) = v.kind {
+            if !enums.iter().any(|known| known.name == e.name) {
+                enums.push(e);
+            }
+        }
+    }
+    enums
+}
+
+fn write_items(w: &mut String, e: &EnumType, indent: &str) {
+    for (i, (item, description)) in e.items.iter().enumerate() {
+        writeln!(
+            w,
+            r#"{indent}<Item name="{}" value="{}" description="{}"/>"#,
+            escape(item),
+            i + 1,
+            escape(description)
+        )
+        .unwrap();
+    }
+}
+
+fn write_log_categories(w: &mut String) {
+    writeln!(w, "  <LogCategories>").unwrap();
+    for (name, description) in LOG_CATEGORIES {
+        let name = name.to_str().expect("ASCII category names");
+        writeln!(
+            w,
+            r#"    <Category name="{name}" description="{}"/>"#,
+            escape(description)
+        )
+        .unwrap();
+    }
+    writeln!(w, "  </LogCategories>").unwrap();
+}
+
+fn write_experiment(w: &mut String, info: &ModelInfo) {
+    let e = info.experiment;
+    writeln!(
+        w,
+        r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
+        number(e.start),
+        number(e.stop),
+        number(e.step)
+    )
+    .unwrap();
+}
+
+fn initial_attribute(v: &Variable) -> &'static str {
+    match v.initial {
+        Some(Initial::Exact) => r#" initial="exact""#,
+        Some(Initial::Calculated) => r#" initial="calculated""#,
+        None => "",
+    }
+}
+
 /// The model's modelDescription.xml.
 pub fn model_description(info: &ModelInfo) -> String {
     render(info, &info.guid())
@@ -116,79 +194,25 @@ pub(crate) fn render(info: &ModelInfo, guid: &str) -> String {
         info.identifier
     )
     .unwrap();
-    let units = used_units(info);
-    if !units.is_empty() {
-        writeln!(w, "  <UnitDefinitions>").unwrap();
-        for (name, base) in units {
-            let exponents: String = base.iter().map(|(si, e)| format!(r#" {si}="{e}""#)).collect();
-            writeln!(
-                w,
-                r#"    <Unit name="{}"><BaseUnit{exponents}/></Unit>"#,
-                escape(name)
-            )
-            .unwrap();
-        }
-        writeln!(w, "  </UnitDefinitions>").unwrap();
-    }
-    let mut enums: Vec<_> = Vec::new();
-    for v in &info.variables {
-        if let Kind::Enumeration(e) = v.kind {
-            if !enums
-                .iter()
-                .any(|known: &&crate::model::EnumType| known.name == e.name)
-            {
-                enums.push(e);
-            }
-        }
-    }
+    write_units(w, info);
+    let enums = enumerations(info);
     if !enums.is_empty() {
         writeln!(w, "  <TypeDefinitions>").unwrap();
         for e in enums {
             writeln!(w, r#"    <SimpleType name="{}">"#, e.name).unwrap();
             writeln!(w, "      <Enumeration>").unwrap();
-            for (i, (item, description)) in e.items.iter().enumerate() {
-                writeln!(
-                    w,
-                    r#"        <Item name="{}" value="{}" description="{}"/>"#,
-                    escape(item),
-                    i + 1,
-                    escape(description)
-                )
-                .unwrap();
-            }
+            write_items(w, e, "        ");
             writeln!(w, "      </Enumeration>").unwrap();
             writeln!(w, "    </SimpleType>").unwrap();
         }
         writeln!(w, "  </TypeDefinitions>").unwrap();
     }
-    writeln!(w, "  <LogCategories>").unwrap();
-    for (name, description) in LOG_CATEGORIES {
-        let name = name.to_str().expect("ASCII category names");
-        writeln!(
-            w,
-            r#"    <Category name="{name}" description="{}"/>"#,
-            escape(description)
-        )
-        .unwrap();
-    }
-    writeln!(w, "  </LogCategories>").unwrap();
-    let e = info.experiment;
-    writeln!(
-        w,
-        r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
-        number(e.start),
-        number(e.stop),
-        number(e.step)
-    )
-    .unwrap();
+    write_log_categories(w);
+    write_experiment(w, info);
     writeln!(w, "  <ModelVariables>").unwrap();
     for (i, v) in info.variables.iter().enumerate() {
         writeln!(w, "    <!-- {} -->", i + 1).unwrap();
-        let initial = match v.initial {
-            Some(Initial::Exact) => r#" initial="exact""#,
-            Some(Initial::Calculated) => r#" initial="calculated""#,
-            None => "",
-        };
+        let initial = initial_attribute(v);
         writeln!(
             w,
             r#"    <ScalarVariable name="{}" valueReference="{}" causality="{}" variability="{}"{initial} description="{}">"#,
@@ -248,6 +272,112 @@ pub(crate) fn render(info: &ModelInfo, guid: &str) -> String {
     x
 }
 
+/// FMI 3.0's name of a variable's type.
+fn fmi3_type_name(kind: Kind) -> &'static str {
+    match kind {
+        Kind::Real { .. } => "Float64",
+        Kind::Integer => "Int32",
+        Kind::Boolean => "Boolean",
+        Kind::Enumeration(_) => "Enumeration",
+    }
+}
+
+/// The model's FMI 3.0 modelDescription.xml.
+pub fn model_description3(info: &ModelInfo) -> String {
+    render3(info, &info.instantiation_token())
+}
+
+/// FMI 3.0 modelDescription.xml with `token` as the instantiation token (empty: what
+/// [`ModelInfo::instantiation_token`] hashes). Value references are those of FMI 2.0: every
+/// table numbers them uniquely over all types, as FMI 3.0 requires.
+pub(crate) fn render3(info: &ModelInfo, token: &str) -> String {
+    let mut x = String::new();
+    let w = &mut x;
+    writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#).unwrap();
+    writeln!(
+        w,
+        r#"<fmiModelDescription fmiVersion="3.0" modelName="{id}" instantiationToken="{token}" description="{d}" generationTool="esc-fmu" variableNamingConvention="structured">"#,
+        id = info.identifier,
+        d = escape(info.description),
+    )
+    .unwrap();
+    writeln!(
+        w,
+        r#"  <CoSimulation modelIdentifier="{}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>"#,
+        info.identifier
+    )
+    .unwrap();
+    write_units(w, info);
+    let enums = enumerations(info);
+    if !enums.is_empty() {
+        writeln!(w, "  <TypeDefinitions>").unwrap();
+        for e in enums {
+            writeln!(w, r#"    <EnumerationType name="{}">"#, e.name).unwrap();
+            write_items(w, e, "      ");
+            writeln!(w, "    </EnumerationType>").unwrap();
+        }
+        writeln!(w, "  </TypeDefinitions>").unwrap();
+    }
+    write_log_categories(w);
+    write_experiment(w, info);
+    writeln!(w, "  <ModelVariables>").unwrap();
+    for v in &info.variables {
+        let mut attributes = format!(
+            r#"name="{}" valueReference="{}" causality="{}" variability="{}""#,
+            escape(v.name),
+            v.value_reference,
+            causality(v),
+            variability(v)
+        );
+        attributes += initial_attribute(v);
+        write!(attributes, r#" description="{}""#, escape(&v.description)).unwrap();
+        if let Kind::Enumeration(e) = v.kind {
+            write!(attributes, r#" declaredType="{}""#, e.name).unwrap();
+        }
+        if let Some(unit) = v.unit() {
+            write!(attributes, r#" unit="{}""#, escape(unit)).unwrap();
+        }
+        if let Some(start) = v.start {
+            write!(attributes, r#" start="{}""#, start_text(start)).unwrap();
+        }
+        writeln!(w, "    <{} {attributes}/>", fmi3_type_name(v.kind)).unwrap();
+    }
+    writeln!(w, "  </ModelVariables>").unwrap();
+    writeln!(w, "  <ModelStructure>").unwrap();
+    let outputs: Vec<&Variable> = info
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .collect();
+    for v in &outputs {
+        let deps: Vec<String> = v
+            .depends_on
+            .iter()
+            .map(|n| info.variables[index_of(info, n) - 1].value_reference.to_string())
+            .collect();
+        writeln!(
+            w,
+            r#"    <Output valueReference="{}" dependencies="{}"/>"#,
+            v.value_reference,
+            deps.join(" ")
+        )
+        .unwrap();
+    }
+    for v in &outputs {
+        if v.initial == Some(Initial::Calculated) {
+            writeln!(
+                w,
+                r#"    <InitialUnknown valueReference="{}"/>"#,
+                v.value_reference
+            )
+            .unwrap();
+        }
+    }
+    writeln!(w, "  </ModelStructure>").unwrap();
+    writeln!(w, "</fmiModelDescription>").unwrap();
+    x
+}
+
 fn start_cell(v: &Variable) -> String {
     match (v.kind, v.start) {
         (Kind::Enumeration(e), Some(Value::Integer(i))) => e.item(i).unwrap_or("?").to_string(),
@@ -280,7 +410,16 @@ pub fn markdown_table(info: &ModelInfo) -> String {
 }
 
 /// documentation/index.html: what the model is and every variable.
-pub fn documentation(info: &ModelInfo) -> String {
+pub fn documentation(info: &ModelInfo, version: crate::cosimulation::Version) -> String {
+    let identity = match version {
+        crate::cosimulation::Version::Fmi2 => {
+            format!("FMI 2.0 co-simulation, GUID <code>{}</code>", info.guid())
+        }
+        crate::cosimulation::Version::Fmi3 => format!(
+            "FMI 3.0 co-simulation (event mode, early return), instantiation token <code>{}</code>",
+            info.instantiation_token()
+        ),
+    };
     let mut rows = String::new();
     for v in &info.variables {
         writeln!(
@@ -320,7 +459,7 @@ pub fn documentation(info: &ModelInfo) -> String {
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\"><title>{id}</title>\n\
 <style>body{{font-family:sans-serif;max-width:70em;margin:auto}}td,th{{border:1px solid #ccc;padding:2px 6px}}table{{border-collapse:collapse}}</style></head>\n\
 <body>\n<h1>{id}</h1>\n<p>{description}</p>\n{documentation}\n\
-<p>FMI 2.0 co-simulation, GUID <code>{guid}</code>. Default experiment: {start} s to {stop} s, communication step {step} s. \
+<p>{identity}. Default experiment: {start} s to {stop} s, communication step {step} s. \
 Variable communication steps, FMU state get/set and serialisation, and any number of instances per process are supported. \
 Log categories: logEvents, logStatusWarning, logStatusError, logAll.</p>\n\
 <h2>Variables</h2>\n<table>\n<tr><th>name</th><th>value reference</th><th>type</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table>\n\
@@ -328,7 +467,6 @@ Log categories: logEvents, logStatusWarning, logStatusError, logAll.</p>\n\
         id = info.identifier,
         description = escape(info.description),
         documentation = info.documentation,
-        guid = info.guid(),
         start = number(e.start),
         stop = number(e.stop),
         step = number(e.step),

@@ -1,7 +1,9 @@
-//! # esc-fmu: FMI 2.0 co-simulation FMUs of the ESC source-seeking loop
+//! # esc-fmu: FMI 2.0 and FMI 3.0 co-simulation FMUs of the ESC source-seeking loop
 //!
-//! * [`fmi2`]: the C ABI, state machine, argument checks, logging and panic guard, shared by
-//!   every model. One library serves the four FMUs; `fmi2Instantiate` picks the model by GUID.
+//! * [`cosimulation`]: the instance, its state machine, argument checks, logging, FMU states
+//!   and panic guard, shared by both versions and every model.
+//! * [`fmi2`], [`fmi3`]: the thin `extern "C"` layers of each version. One library serves the
+//!   four FMUs of both; instantiation picks the model by GUID or instantiation token.
 //! * [`models`]: one adapter per FMU over `esc-core` (`EscUnicycle`, `EscController`,
 //!   `Unicycle`, `Objective`), each with its variable table.
 //! * [`error`]: why a model cannot be built, stepped, tuned or restored.
@@ -10,9 +12,11 @@
 //! * [`merge`]: one multi-platform `.fmu` from the builds of several hosts.
 //! * [`ssp`]: `EscLoop.ssp`, the composed loop as an SSP 1.0 package.
 
+pub mod cosimulation;
 pub mod description;
 pub mod error;
 pub mod fmi2;
+pub mod fmi3;
 pub mod merge;
 pub mod model;
 pub mod models;

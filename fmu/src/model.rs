@@ -346,17 +346,12 @@ impl ModelInfo {
     /// its GUID (every variable, type, unit, start, description and the default experiment, in
     /// the standard's own serialisation), so any change of the interface changes it.
     pub fn guid(&self) -> String {
-        let text = crate::description::render(self, "");
-        let a = fnv1a(0xcbf2_9ce4_8422_2325, text.as_bytes());
-        let b = fnv1a(0x6c62_272e_07bb_0142, text.as_bytes());
-        format!(
-            "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
-            a >> 32,
-            (a >> 16) & 0xffff,
-            a & 0xffff,
-            b >> 48,
-            b & 0xffff_ffff_ffff
-        )
+        identity(&crate::description::render(self, ""))
+    }
+
+    /// The FMI 3.0 instantiation token: as [`ModelInfo::guid`], of the FMI 3.0 description.
+    pub fn instantiation_token(&self) -> String {
+        identity(&crate::description::render3(self, ""))
     }
 
     pub fn variable(&self, base: BaseType, vr: u32) -> Option<usize> {
@@ -364,6 +359,25 @@ impl ModelInfo {
             .iter()
             .position(|v| v.kind.base() == base && v.value_reference == vr)
     }
+
+    /// The variable with value reference `vr` of any type (FMI 3.0: they are unique).
+    pub fn variable_of(&self, vr: u32) -> Option<usize> {
+        self.variables.iter().position(|v| v.value_reference == vr)
+    }
+}
+
+/// A GUID-shaped hash of `text`.
+fn identity(text: &str) -> String {
+    let a = fnv1a(0xcbf2_9ce4_8422_2325, text.as_bytes());
+    let b = fnv1a(0x6c62_272e_07bb_0142, text.as_bytes());
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        a >> 32,
+        (a >> 16) & 0xffff,
+        a & 0xffff,
+        b >> 48,
+        b & 0xffff_ffff_ffff
+    )
 }
 
 fn fnv1a(seed: u64, bytes: &[u8]) -> u64 {

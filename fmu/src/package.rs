@@ -1,8 +1,10 @@
 //! The `.fmu` archives: `modelDescription.xml`, `binaries/<platform>/<modelIdentifier>.<ext>`
-//! (a copy of this crate's cdylib, which serves every model; `linux64/….so` on Linux) and
+//! (a copy of this crate's cdylib, which serves every model of both FMI versions;
+//! `linux64/….so` for FMI 2.0 and `x86_64-linux/….so` for FMI 3.0 on Linux) and
 //! `documentation/index.html`. [`merge`](crate::merge) joins the binaries of several hosts.
 
-use crate::description::{documentation, model_description};
+pub use crate::cosimulation::Version;
+use crate::description::{documentation, model_description, model_description3};
 use crate::model::ModelInfo;
 use std::env::consts::{ARCH, OS};
 use std::io::{self, Write};
@@ -71,13 +73,17 @@ pub fn fmi3_platform(os: &str, arch: &str) -> Option<Platform> {
     })
 }
 
-/// The FMI 2.0 platform of this host, or an error that names the host.
-pub fn host_platform() -> io::Result<Platform> {
-    fmi2_platform(OS, ARCH).ok_or_else(|| {
+/// This host's platform folder in `version`'s FMUs, or an error that names the host.
+pub fn host_platform(version: Version) -> io::Result<Platform> {
+    let platform = match version {
+        Version::Fmi2 => fmi2_platform(OS, ARCH),
+        Version::Fmi3 => fmi3_platform(OS, ARCH),
+    };
+    platform.ok_or_else(|| {
         io::Error::new(
             io::ErrorKind::Unsupported,
             format!(
-                "FMI 2.0 names no binaries/ folder for {ARCH} {OS}: build the FMUs on x86_64 or x86 \
+                "{version:?} names no binaries/ folder for {ARCH} {OS}: build the FMUs on x86_64 or x86 \
                  Linux or Windows, or on macOS"
             ),
         )
@@ -121,14 +127,25 @@ pub fn default_paths(program: &Path) -> (PathBuf, PathBuf) {
     (library, target_dir.join("fmu"))
 }
 
-/// Writes one `.fmu` archive for `info` into `out_dir`, the library under this host's folder.
-pub fn package(info: &ModelInfo, library: &[u8], out_dir: &Path) -> io::Result<PathBuf> {
-    package_for(info, library, host_platform()?, out_dir)
+/// Writes one `version` `.fmu` archive for `info` into `out_dir`, the library under this
+/// host's folder.
+pub fn package(info: &ModelInfo, version: Version, library: &[u8], out_dir: &Path) -> io::Result<PathBuf> {
+    package_for(info, version, library, host_platform(version)?, out_dir)
 }
 
-/// Writes one `.fmu` archive for `info` into `out_dir`, the library under `platform`'s folder.
+/// The model description of `info` in `version`.
+pub fn description_of(info: &ModelInfo, version: Version) -> String {
+    match version {
+        Version::Fmi2 => model_description(info),
+        Version::Fmi3 => model_description3(info),
+    }
+}
+
+/// Writes one `version` `.fmu` archive for `info` into `out_dir`, the library under
+/// `platform`'s folder.
 pub fn package_for(
     info: &ModelInfo,
+    version: Version,
     library: &[u8],
     platform: Platform,
     out_dir: &Path,
@@ -139,7 +156,7 @@ pub fn package_for(
     let text = SimpleFileOptions::default()
         .compression_method(CompressionMethod::Deflated)
         .unix_permissions(0o644);
-    let (description, html) = (model_description(info), documentation(info));
+    let (description, html) = (description_of(info, version), documentation(info, version));
     let entries: [(String, &[u8], u32); 3] = [
         ("modelDescription.xml".into(), description.as_bytes(), 0o644),
         (platform.binary_path(info.identifier), library, 0o755),
@@ -154,8 +171,9 @@ pub fn package_for(
     Ok(path)
 }
 
-/// Writes every model's `.fmu` into `out_dir` around the shared library at `library`, then the
-/// composed loop `EscLoop.ssp` around three of them.
+/// Writes every model's FMI 2.0 `.fmu` into `out_dir` and FMI 3.0 `.fmu` into `out_dir/fmi3`
+/// around the shared library at `library`, then the composed loop `EscLoop.ssp` around three
+/// of the FMI 2.0 ones.
 pub fn package_all(library: &Path, out_dir: &Path) -> io::Result<Vec<PathBuf>> {
     let bytes = std::fs::read(library).map_err(|e| {
         io::Error::new(
@@ -166,25 +184,39 @@ pub fn package_all(library: &Path, out_dir: &Path) -> io::Result<Vec<PathBuf>> {
             ),
         )
     })?;
-    let mut written = crate::models::all()
-        .iter()
-        .map(|info| package(info, &bytes, out_dir))
-        .collect::<io::Result<Vec<_>>>()?;
+    let mut written = Vec::new();
+    for info in crate::models::all() {
+        written.push(package(&info, Version::Fmi2, &bytes, out_dir)?);
+    }
+    for info in crate::models::all() {
+        written.push(package(&info, Version::Fmi3, &bytes, &out_dir.join("fmi3"))?);
+    }
     written.push(crate::ssp::write_loop(out_dir)?);
     Ok(written)
 }
 
-/// Writes `<Model>.xml` for every model into `dir` (the checked-in `modelDescription/`).
+/// Where the checked-in description of a model goes under `dir`: `<Model>.xml` for FMI 2.0,
+/// `fmi3/<Model>.xml` for FMI 3.0.
+pub fn description_path(dir: &Path, identifier: &str, version: Version) -> PathBuf {
+    match version {
+        Version::Fmi2 => dir.join(format!("{identifier}.xml")),
+        Version::Fmi3 => dir.join("fmi3").join(format!("{identifier}.xml")),
+    }
+}
+
+/// Writes both versions' description of every model under `dir` (the checked-in
+/// `modelDescription/`).
 pub fn write_descriptions(dir: &Path) -> io::Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir)?;
-    crate::models::all()
-        .iter()
-        .map(|info| {
-            let path = dir.join(format!("{}.xml", info.identifier));
-            std::fs::write(&path, model_description(info))?;
-            Ok(path)
-        })
-        .collect()
+    let mut written = Vec::new();
+    for version in [Version::Fmi2, Version::Fmi3] {
+        for info in crate::models::all() {
+            let path = description_path(dir, info.identifier, version);
+            std::fs::create_dir_all(path.parent().expect("a file in a folder"))?;
+            std::fs::write(&path, description_of(&info, version))?;
+            written.push(path);
+        }
+    }
+    Ok(written)
 }
 
 #[cfg(test)]
@@ -275,7 +307,7 @@ mod tests {
     fn linux_fmus_keep_their_layout() {
         let dir = std::env::temp_dir().join(format!("esc-package-{}", std::process::id()));
         let info = crate::models::objective::info();
-        let path = package(&info, b"library", &dir).unwrap();
+        let path = package(&info, Version::Fmi2, b"library", &dir).unwrap();
         let archive = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
         let names: Vec<&str> = archive.file_names().collect();
         assert_eq!(

@@ -1,9 +1,9 @@
 //! The checked-in modelDescription/<Model>.xml files are what the variable tables generate, and
 //! the tables obey the rules importers rely on.
 
-use esc_fmu::description::model_description;
 use esc_fmu::model::{Causality, Kind};
 use esc_fmu::models;
+use esc_fmu::package::{description_of, description_path, Version};
 use std::collections::HashSet;
 use std::path::PathBuf;
 
@@ -13,11 +13,14 @@ fn checked_in_dir() -> PathBuf {
 
 #[test]
 fn checked_in_descriptions_match_the_generator() {
-    for info in models::all() {
-        let path = checked_in_dir().join(format!("{}.xml", info.identifier));
+    for (info, version) in [Version::Fmi2, Version::Fmi3]
+        .into_iter()
+        .flat_map(|version| models::all().into_iter().map(move |info| (info, version)))
+    {
+        let path = description_path(&checked_in_dir(), info.identifier, version);
         let on_disk = std::fs::read_to_string(&path).unwrap_or_default();
         assert!(
-            on_disk == model_description(&info),
+            on_disk == description_of(&info, version),
             "{} differs from the variable table of {}; regenerate with \
              `cargo run --release -p esc-fmu --bin esc-fmu-build -- --descriptions modelDescription`",
             path.display(),
@@ -26,21 +29,26 @@ fn checked_in_descriptions_match_the_generator() {
     }
 }
 
+/// FMI 2.0 needs them unique per base type; FMI 3.0, which uses the same numbers, over all.
 #[test]
-fn value_references_are_unique_per_base_type_and_guids_differ() {
+fn value_references_are_unique_over_all_types_and_guids_differ() {
     let mut guids = HashSet::new();
     for info in models::all() {
         let mut seen = HashSet::new();
         for v in &info.variables {
             assert!(
-                seen.insert((v.kind.base(), v.value_reference)),
-                "{}: {:?} value reference {} twice",
+                seen.insert(v.value_reference),
+                "{}: value reference {} twice",
                 info.identifier,
-                v.kind.base(),
                 v.value_reference
             );
         }
         assert!(guids.insert(info.guid()), "{}: GUID shared", info.identifier);
+        assert!(
+            guids.insert(info.instantiation_token()),
+            "{}: token shared",
+            info.identifier
+        );
         assert_eq!(info.guid(), info.guid());
     }
 }

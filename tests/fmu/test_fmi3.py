@@ -1,0 +1,344 @@
+"""FMI 3.0: the four co-simulation FMUs validate clean in fmpy, run the same numbers as `esc
+simulate` and as their FMI 2.0 twins, use event mode and early return as the standard says,
+round-trip their state, and after an error accept only what FMI 3.0 allows."""
+
+from ctypes import c_bool, c_double, c_int, c_size_t, c_uint, byref
+
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi3 import FMU3Slave
+from fmpy.validation import validate_fmu
+
+from fmu_helpers import MODELS, ROOT, Unpacked, esc_scenario, esc_simulate, start_values
+from test_fmu_simulate import assert_same_rows
+
+FMI3_DIR = ROOT / "target" / "fmu" / "fmi3"
+ILLEGAL = "Illegal call sequence"
+
+
+@pytest.fixture(scope="module")
+def fmus3(fmus):
+    paths = {m: FMI3_DIR / f"{m}.fmu" for m in MODELS}
+    assert all(p.is_file() for p in paths.values()), "esc fmu build did not write target/fmu/fmi3/"
+    return paths
+
+
+@pytest.fixture(scope="module")
+def unpacked3(fmus3):
+    return {m: Unpacked(fmus3[m]) for m in MODELS}
+
+
+class Slave3:
+    """One FMI 3.0 instance driven call by call, its log messages collected."""
+
+    def __init__(self, unpacked, name="fmi3", event_mode=False, early_return=False):
+        self.md = unpacked.md
+        self.variables = unpacked.variables
+        self.messages = []
+
+        def log(_env, status, category, message):
+            self.messages.append((status, category.decode(), message.decode()))
+
+        self.fmu = FMU3Slave(
+            guid=self.md.guid,
+            unzipDirectory=unpacked.dir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
+        self.fmu.instantiate(loggingOn=True, eventModeUsed=event_mode, earlyReturnAllowed=early_return, logMessage=log)
+
+    def vr(self, name):
+        return self.variables[name].valueReference
+
+    def set(self, **values):
+        for name, x in values.items():
+            v = self.variables[name]
+            if v.type == "Float64":
+                self.fmu.setFloat64([v.valueReference], [float(x)])
+            elif v.type == "Boolean":
+                self.fmu.setBoolean([v.valueReference], [bool(x)])
+            elif v.type == "Enumeration":
+                self.fmu.setInt64([v.valueReference], [int(x)])
+            else:
+                self.fmu.setInt32([v.valueReference], [int(x)])
+
+    def get(self, *names):
+        return self.fmu.getFloat64([self.vr(n) for n in names])
+
+    def start(self, stop_time=None, **parameters):
+        self.fmu.enterInitializationMode(startTime=0.0, stopTime=stop_time)
+        self.set(**parameters)
+        self.fmu.exitInitializationMode()
+
+    def errors(self):
+        return [m for status, c, m in self.messages if status == 3 and c == "logStatusError"]
+
+    def free(self):
+        self.fmu.freeInstance()
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_fmi3_fmus_validate_clean_with_the_fmi2_value_references(fmus, fmus3, model):
+    assert validate_fmu(str(fmus3[model])) == []
+    md3 = read_model_description(str(fmus3[model]), validate=True)
+    md2 = read_model_description(str(fmus[model]))
+    assert md3.fmiVersion == "3.0" and md3.coSimulation.modelIdentifier == model
+    assert md3.guid != md2.guid
+    refs2 = {v.name: v.valueReference for v in md2.modelVariables}
+    refs3 = {v.name: v.valueReference for v in md3.modelVariables}
+    assert refs3 == refs2
+    assert len(set(refs3.values())) == len(refs3)
+    types = {v.name: v.type for v in md3.modelVariables}
+    assert types["time"] == "Float64"
+    expected = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean", "Enumeration": "Enumeration"}
+    assert all(types[v.name] == expected[v.type] for v in md2.modelVariables)
+
+
+def test_table1_in_fmi3_is_esc_simulate_and_the_fmi2_run_bit_for_bit(fmus, fmus3, tmp_path):
+    cli = esc_simulate(tmp_path, "table1")
+    fmi3 = simulate_fmu(str(fmus3["EscUnicycle"]), output_interval=0.01)
+    fmi2 = simulate_fmu(str(fmus["EscUnicycle"]), output_interval=0.01)
+    assert fmi3["time"][-1] == 100.0
+    assert_same_rows(fmi3, cli)
+    assert fmi3.tolist() == fmi2.tolist()
+    assert np.hypot(fmi3["x"][-1] - 1.0, fmi3["y"][-1] + 2.0) < 1e-3
+
+
+def test_sampled_table2_in_fmi3_reproduces_esc_simulate(fmus3, tmp_path):
+    md = read_model_description(str(fmus3["EscUnicycle"]))
+    cli = esc_simulate(tmp_path, "table2", "sim.t_end=100", "sim.output_interval=0.125")
+    result = simulate_fmu(
+        str(fmus3["EscUnicycle"]),
+        stop_time=100.0,
+        output_interval=0.125,
+        start_values=start_values(md, esc_scenario("table2")),
+    )
+    assert_same_rows(result, cli)
+    assert np.max(np.abs(result["v"])) <= 0.22
+
+
+def test_enumerations_are_int64_and_checked(unpacked3):
+    s = Slave3(unpacked3["EscUnicycle"], "enums")
+    vr = s.vr("law.order")
+    items = {i.name: int(i.value) for i in s.variables["law.order"].declaredType.items}
+    s.fmu.setInt64([vr], [items["first"]])
+    s.fmu.enterInitializationMode(startTime=0.0)
+    assert s.fmu.getInt64([vr]) == [items["first"]]
+    with pytest.raises(FMICallException):
+        s.fmu.setInt64([vr], [2**40])
+    assert any("out of range; nothing was set" in m for m in s.errors())
+    s.free()
+
+
+def test_a_value_reference_of_another_type_is_refused_by_name(unpacked3):
+    s = Slave3(unpacked3["EscUnicycle"], "types")
+    s.start()
+    with pytest.raises(FMICallException):
+        s.fmu.getInt32([s.vr("x")])
+    assert any("is `x`, a Float64, not a Int32 variable" in m for m in s.errors())
+    s.free()
+
+
+def run_steps(slave, steps, h):
+    t, out = 0.0, []
+    for _ in range(steps):
+        slave.fmu.doStep(t, h)
+        t += h
+        out.append(slave.get("x", "y", "theta"))
+    return out
+
+
+def test_event_mode_between_steps_changes_nothing_and_takes_tunable_gains(unpacked3):
+    u = unpacked3["EscUnicycle"]
+    plain = Slave3(u, "plain")
+    plain.start(stop_time=10.0)
+    expected = run_steps(plain, 50, 0.02)
+    plain.free()
+
+    s = Slave3(u, "events", event_mode=True)
+    s.start(stop_time=10.0)
+    f = s.fmu
+    # Event Mode after initialisation: no step until fmi3EnterStepMode.
+    with pytest.raises(FMICallException):
+        f.doStep(0.0, 0.02)
+    assert any(ILLEGAL in m and "EventMode" in m for m in s.errors())
+    f.reset()
+    s.start(stop_time=10.0)
+    update = f.updateDiscreteStates()
+    assert update == (False, False, False, False, False, 0.0)
+    f.enterStepMode()
+    got, t = [], 0.0
+    for k in range(50):
+        f.doStep(t, 0.02)
+        t += 0.02
+        got.append(s.get("x", "y", "theta"))
+        if k % 10 == 9:
+            f.enterEventMode()
+            f.updateDiscreteStates()
+            f.enterStepMode()
+    assert got == expected
+    # A tunable gain set in Event Mode acts from the next step on.
+    f.enterEventMode()
+    s.set(**{"law.c": 5.0})
+    f.enterStepMode()
+    f.doStep(t, 0.02)
+    assert s.get("x", "y", "theta") != list(expected[-1])
+    f.terminate()
+    s.free()
+
+
+def test_without_event_mode_fmi3_enter_event_mode_is_an_error(unpacked3):
+    s = Slave3(unpacked3["Unicycle"], "no-events")
+    s.start()
+    with pytest.raises(FMICallException):
+        s.fmu.enterEventMode()
+    assert any("eventModeUsed = false" in m for m in s.errors())
+    s.free()
+
+
+@pytest.mark.parametrize("early", [True, False])
+def test_a_divergence_returns_early_or_discards_and_asks_to_terminate(unpacked3, early):
+    s = Slave3(unpacked3["EscUnicycle"], f"diverge-{early}", early_return=early)
+    s.start(**{"sim.divergence_distance": 0.86})
+    f = s.fmu
+    if early:
+        event, terminate, returned_early, last = f.doStep(0.0, 1.0)
+        assert (event, terminate, returned_early) == (False, True, True)
+    else:
+        with pytest.raises(FMICallException) as e:
+            f.doStep(0.0, 1.0)
+        assert "status 2" in str(e.value)
+        last = s.get("time")[0]
+    assert 0.0 < last < 1.0 and s.get("time") == [last]
+    x, y = s.get("x", "y")
+    assert np.hypot(x - 1, y + 2) <= 0.86
+    with pytest.raises(FMICallException):
+        f.doStep(last, 0.01)
+    assert any(ILLEGAL in m for m in s.errors())
+    s.free()
+
+
+def test_an_undisturbed_step_reports_no_early_return(unpacked3):
+    s = Slave3(unpacked3["EscUnicycle"], "whole", early_return=True)
+    s.start()
+    assert s.fmu.doStep(0.0, 0.5) == (False, False, False, 0.5)
+    s.free()
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_fmu_state_round_trips_in_memory_and_serialised(unpacked3, model):
+    s = Slave3(unpacked3[model], f"state-{model}")
+    s.start(stop_time=10.0)
+    f = s.fmu
+    reals = [v.valueReference for v in s.md.modelVariables if v.type == "Float64"]
+    f.doStep(0.0, 0.25)
+    state = f.getFMUState()
+    blob = f.serializeFMUState(state)
+    f.doStep(0.25, 0.25)
+    after = f.getFloat64(reals)
+    f.setFMUState(state)
+    f.doStep(0.25, 0.25)
+    assert f.getFloat64(reals) == after
+    restored = f.deserializeFMUState(blob)
+    f.setFMUState(restored)
+    f.doStep(0.25, 0.25)
+    assert f.getFloat64(reals) == after
+    corrupt = bytes(blob[:-3]) + b"xyz"
+    with pytest.raises(FMICallException):
+        f.deserializeFMUState(corrupt)
+    f.freeFMUState(state)
+    f.freeFMUState(restored)
+    s.free()
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_after_an_error_only_diagnosis_reset_set_state_and_free_are_legal(unpacked3, model):
+    s = Slave3(unpacked3[model], f"error-{model}")
+    s.start(stop_time=10.0)
+    f, c, dll = s.fmu, s.fmu.component, s.fmu.dll
+    f.doStep(0.0, 0.01)
+    before = f.getFMUState()
+    flags = [c_bool() for _ in range(3)]
+    last = c_double()
+    step = lambda t, h: dll.fmi3DoStep(c, c_double(t), c_double(h), c_bool(True), *map(byref, flags), byref(last))
+    assert step(0.01, -0.01) == 3
+    vr = (c_uint * 1)(s.vr("time"))
+    value = (c_double * 1)(0.0)
+    count = len(s.errors())
+    forbidden = {
+        "fmi3DoStep": lambda: step(0.01, 0.01),
+        "fmi3Terminate": lambda: dll.fmi3Terminate(c),
+        "fmi3EnterInitializationMode": lambda: dll.fmi3EnterInitializationMode(
+            c, c_bool(False), c_double(0), c_double(0), c_bool(False), c_double(0)
+        ),
+        "fmi3ExitInitializationMode": lambda: dll.fmi3ExitInitializationMode(c),
+        "fmi3EnterEventMode": lambda: dll.fmi3EnterEventMode(c),
+        "fmi3EnterStepMode": lambda: dll.fmi3EnterStepMode(c),
+        "fmi3SetFloat64": lambda: dll.fmi3SetFloat64(c, vr, c_size_t(1), value, c_size_t(1)),
+    }
+    for name, call in forbidden.items():
+        assert call() == 3, name
+    new = s.errors()[count:]
+    for name in forbidden:
+        assert any(m.startswith(name) and "not allowed in state Error" in m for m in new), (name, new)
+    assert dll.fmi3GetFloat64(c, vr, c_size_t(1), value, c_size_t(1)) == 0 and value[0] == 0.01
+    assert dll.fmi3SetDebugLogging(c, c_bool(True), c_size_t(0), None) == 0
+    f.setFMUState(before)
+    f.doStep(0.01, 0.01)
+    assert step(0.5, 0.01) == 3
+    f.reset()
+    s.start(stop_time=10.0)
+    f.doStep(0.0, 0.01)
+    f.terminate()
+    f.freeFMUState(before)
+    s.free()
+
+
+def test_instantiation_refuses_a_wrong_token_and_other_interfaces(unpacked3):
+    u = unpacked3["Objective"]
+    fmu = FMU3Slave(guid="{01234567-89ab-cdef-0123-456789abcdef}", unzipDirectory=u.dir,
+                    modelIdentifier="Objective", instanceName="wrong")
+    messages = []
+    with pytest.raises(Exception):
+        fmu.instantiate(logMessage=lambda _e, st, cat, msg: messages.append(msg.decode()))
+    assert any("is not that of any model" in m for m in messages), messages
+    from fmpy.fmi3 import fmi3LogMessageCallback
+
+    callback = fmi3LogMessageCallback(lambda _e, st, cat, msg: messages.append(msg.decode()))
+    token = u.md.guid.encode()
+    assert fmu.fmi3InstantiateModelExchange(b"me", token, None, False, False, None, callback) is None
+    assert any(m.startswith("fmi3InstantiateModelExchange: not supported") for m in messages), messages
+    fmu.freeLibrary()
+
+
+def test_every_fmi3_function_of_the_standard_is_exported(unpacked3):
+    """fmpy binds every function of the FMI 3.0 headers (75): each must be in the library."""
+    from fmpy.fmi3 import _FMU3
+
+    standard = [name for name in dir(_FMU3) if name.startswith("fmi3")]
+    u = unpacked3["Unicycle"]
+    fmu = FMU3Slave(guid=u.md.guid, unzipDirectory=u.dir, modelIdentifier="Unicycle", instanceName="symbols")
+    missing = [name for name in standard if not hasattr(fmu.dll, name)]
+    fmu.freeLibrary()
+    assert len(standard) == 75 and missing == []
+
+
+def test_dependencies_name_the_inputs_of_each_output(unpacked3):
+    s = Slave3(unpacked3["EscController"], "deps")
+    s.start()
+    f, c, dll = s.fmu, s.fmu.component, s.fmu.dll
+    for output in s.md.outputs:
+        vr = output.variable.valueReference
+        n = c_size_t()
+        assert dll.fmi3GetNumberOfVariableDependencies(c, c_uint(vr), byref(n)) == 0
+        expected = sorted(d.valueReference for d in (output.dependencies or []))
+        assert n.value == len(expected)
+        if n.value:
+            independents = (c_uint * n.value)()
+            kinds = (c_int * n.value)()
+            own, their = (c_size_t * n.value)(), (c_size_t * n.value)()
+            assert dll.fmi3GetVariableDependencies(c, c_uint(vr), own, independents, their, kinds, n) == 0
+            assert sorted(independents) == expected and set(kinds) == {5}
+    s.free()
