@@ -1,4 +1,4 @@
-//! `esc fmu build`: the four FMI 2.0 co-simulation FMUs, packaged around the fmu crate's
+//! `esc fmu build`: the four FMI 2.0 and FMI 3.0 co-simulation FMUs, packaged around the fmu crate's
 //! shared library, and the composed loop `EscLoop.ssp`; `esc fmu merge`: one multi-platform FMU
 //! from the builds of several hosts.
 
@@ -13,8 +13,9 @@ pub struct FmuArgs {
 
 #[derive(clap::Subcommand)]
 enum FmuCommand {
-    /// Package EscUnicycle, EscController, Unicycle and Objective as .fmu archives, and the
-    /// loop EscController + Unicycle + Objective as EscLoop.ssp
+    /// Package EscUnicycle, EscController, Unicycle and Objective as FMI 2.0 .fmu archives (and
+    /// FMI 3.0 ones under fmi3/), and the loop EscController + Unicycle + Objective as
+    /// EscLoop.ssp
     Build(BuildArgs),
     /// Join the binaries/ of the same FMU built on several hosts into one multi-platform FMU
     Merge(MergeArgs),
@@ -42,7 +43,8 @@ struct BuildArgs {
     #[arg(long, value_name = "PATH")]
     library: Option<PathBuf>,
 
-    /// Also write each model's modelDescription.xml into this directory
+    /// Also write each model's modelDescription.xml into this directory (FMI 3.0: into its
+    /// fmi3/)
     #[arg(long, value_name = "DIR")]
     descriptions: Option<PathBuf>,
 }

@@ -1,11 +1,12 @@
-//! Builds the four `.fmu` files: `cargo run --release -p esc-fmu --bin esc-fmu-build`.
+//! Builds the `.fmu` files of both FMI versions: `cargo run --release -p esc-fmu --bin esc-fmu-build`.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 const USAGE: &str = "usage: esc-fmu-build [--out DIR] [--library PATH] [--descriptions DIR] | --tables
 
-Packages EscUnicycle.fmu, EscController.fmu, Unicycle.fmu and Objective.fmu.
+Packages EscUnicycle.fmu, EscController.fmu, Unicycle.fmu and Objective.fmu (FMI 2.0 in DIR,
+FMI 3.0 in DIR/fmi3) and EscLoop.ssp.
   --out DIR           where the .fmu files go (default: target/fmu)
   --library PATH      the FMU library (default: libesc_fmu.so beside this program)
   --descriptions DIR  also write <Model>.xml there (the repository's modelDescription/)
