@@ -342,3 +342,53 @@ def test_dependencies_name_the_inputs_of_each_output(unpacked3):
             assert dll.fmi3GetVariableDependencies(c, c_uint(vr), own, independents, their, kinds, n) == 0
             assert sorted(independents) == expected and set(kinds) == {5}
     s.free()
+
+
+def test_eight_fmi3_instances_in_eight_threads_match_one(unpacked3):
+    import threading
+
+    def one(i, results):
+        s = Slave3(unpacked3["EscUnicycle"], f"thread3-{i}", event_mode=i % 2 == 1)
+        s.start(stop_time=3.0, **{"robot.x0": 1.6 + 0.05 * i})
+        if i % 2 == 1:
+            s.fmu.enterStepMode()
+        results[i] = run_steps(s, 100, 0.01)
+        s.free()
+
+    sequential, parallel = {}, {}
+    for i in range(8):
+        one(i, sequential)
+    threads = [threading.Thread(target=one, args=(i, parallel)) for i in range(8)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert parallel == sequential
+    assert len({tuple(r[-1]) for r in sequential.values()}) == 8
+
+
+def test_valgrind_finds_no_error_over_1000_fmi3_lifecycles(tmp_path, unpacked3):
+    import shutil
+    import subprocess
+
+    if shutil.which("valgrind") is None:
+        pytest.skip("valgrind is not installed (apt-get install valgrind): the memory check did not run")
+    compiler = shutil.which("cc") or shutil.which("gcc")
+    if compiler is None:
+        pytest.skip("no C compiler (cc or gcc) to build the lifecycle driver: the memory check did not run")
+    driver = tmp_path / "lifecycle3"
+    subprocess.run([compiler, "-O1", "-g", "-o", str(driver), str(ROOT / "tests/fmu/lifecycle3.c"), "-ldl"], check=True)
+    specs = []
+    for model, step in [("EscUnicycle", 0.001), ("EscController", 0.01), ("Unicycle", 0.01), ("Objective", 0.01)]:
+        md = unpacked3[model].md
+        vrs = ",".join(str(v.valueReference) for v in md.modelVariables if v.type == "Float64")
+        specs.append(f"{md.guid}:{step}:{vrs}")
+    library = f"{unpacked3['EscUnicycle'].dir}/binaries/x86_64-linux/EscUnicycle.so"
+    run = subprocess.run(
+        ["valgrind", "--error-exitcode=1", "--leak-check=full", "--errors-for-leak-kinds=definite", "-q",
+         str(driver), library, "1000", *specs],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert run.returncode == 0, run.stderr[-4000:] + run.stdout[-2000:]
+    assert "1000 cycles" in run.stdout
+    assert "definitely lost" not in run.stderr and "Invalid" not in run.stderr
