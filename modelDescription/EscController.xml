@@ -1,10 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EscController" guid="{21a4ab0c-5b5a-50fe-e63f-880886018c89}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EscController" guid="{e4e2eff6-11b3-68ca-0528-7754e1897e33}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EscController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
     <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
+    <Unit name="Hz"><BaseUnit s="-1"/></Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="LawOrder">
@@ -136,6 +137,10 @@
     <!-- 27 -->
     <ScalarVariable name="control.quantisation_item" valueReference="26" causality="parameter" variability="fixed" initial="exact" description="Item number of control.quantisation (1 = truncate, 2 = error-feedback) for masters that ignore Enumeration variables; 0: control.quantisation decides">
       <Integer start="0"/>
+    </ScalarVariable>
+    <!-- 28 -->
+    <ScalarVariable name="control.rate_hz" valueReference="27" causality="parameter" variability="fixed" initial="exact" description="Control rate of the sampled mode">
+      <Real unit="Hz" start="100.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

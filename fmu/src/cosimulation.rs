@@ -168,6 +168,12 @@ pub struct Machine {
     pub stop_time: Option<f64>,
     pub time: f64,
     pub stopped_by_model: bool,
+    /// FMI 3.0: the input clock was set active in this Event Mode.
+    #[serde(default)]
+    pub clock_active: bool,
+    /// FMI 3.0: the clock's interval was reported since initialisation.
+    #[serde(default)]
+    pub interval_reported: bool,
 }
 
 impl Machine {
@@ -179,6 +185,8 @@ impl Machine {
             stop_time: None,
             time: 0.0,
             stopped_by_model: false,
+            clock_active: false,
+            interval_reported: false,
         }
     }
 }
@@ -484,6 +492,44 @@ impl Instance {
         }
         self.logger.enabled = enabled;
         Status::Ok
+    }
+
+    /// FMI 3.0 clocked operation: the model samples only at ticks from now on.
+    pub fn use_clock(&mut self) {
+        if let Some(running) = self.running.as_mut() {
+            running.use_clock();
+            self.outputs_fresh = false;
+        }
+    }
+
+    /// The tick of an active input clock at the current time (then the clock is inactive).
+    pub fn tick(&mut self, function: &str) -> Status {
+        if !std::mem::take(&mut self.machine.clock_active) {
+            return Status::Ok;
+        }
+        let now = self.model_time();
+        let running = self.running.as_mut().expect("a model runs after initialisation");
+        let result = running.tick(
+            &Values {
+                variables: &self.info.variables,
+                data: &mut self.machine.data,
+            },
+            now,
+        );
+        self.outputs_fresh = false;
+        match result {
+            Ok(()) => Status::Ok,
+            Err(reason) => self.fail(function, &reason.to_string()),
+        }
+    }
+
+    /// The value of parameter `name` (a Real of the table).
+    pub fn real(&self, name: &str) -> Option<f64> {
+        let i = self.info.variables.iter().position(|v| v.name == name)?;
+        match self.machine.data[i] {
+            Value::Real(x) => Some(x),
+            _ => None,
+        }
     }
 
     /// One communication step from `current` by `step`. `Ok(None)`: completed; `Ok(Some(why))`:

@@ -340,7 +340,20 @@ pub(crate) fn render3(info: &ModelInfo, token: &str) -> String {
         if let Some(start) = v.start {
             write!(attributes, r#" start="{}""#, start_text(start)).unwrap();
         }
+        if let Some(clock) = info.clock.as_ref().filter(|c| c.clocked.contains(&v.name)) {
+            write!(attributes, r#" clocks="{}""#, clock.value_reference).unwrap();
+        }
         writeln!(w, "    <{} {attributes}/>", fmi3_type_name(v.kind)).unwrap();
+    }
+    if let Some(clock) = &info.clock {
+        writeln!(
+            w,
+            r#"    <Clock name="{}" valueReference="{}" causality="input" variability="discrete" intervalVariability="fixed" description="{}"/>"#,
+            escape(clock.name),
+            clock.value_reference,
+            escape(clock.description)
+        )
+        .unwrap();
     }
     writeln!(w, "  </ModelVariables>").unwrap();
     writeln!(w, "  <ModelStructure>").unwrap();
@@ -350,11 +363,14 @@ pub(crate) fn render3(info: &ModelInfo, token: &str) -> String {
         .filter(|v| v.causality == Causality::Output)
         .collect();
     for v in &outputs {
-        let deps: Vec<String> = v
+        let mut deps: Vec<String> = v
             .depends_on
             .iter()
             .map(|n| info.variables[index_of(info, n) - 1].value_reference.to_string())
             .collect();
+        if let Some(clock) = info.clock.as_ref().filter(|c| c.clocked.contains(&v.name)) {
+            deps.push(clock.value_reference.to_string());
+        }
         writeln!(
             w,
             r#"    <Output valueReference="{}" dependencies="{}"/>"#,
@@ -363,8 +379,10 @@ pub(crate) fn render3(info: &ModelInfo, token: &str) -> String {
         )
         .unwrap();
     }
+    let clocked = |v: &Variable| info.clock.as_ref().is_some_and(|c| c.clocked.contains(&v.name));
     for v in &outputs {
-        if v.initial == Some(Initial::Calculated) {
+        // Clocked outputs are computed at ticks, not at initialisation.
+        if v.initial == Some(Initial::Calculated) && !clocked(v) {
             writeln!(
                 w,
                 r#"    <InitialUnknown valueReference="{}"/>"#,
@@ -406,7 +424,43 @@ pub fn markdown_table(info: &ModelInfo) -> String {
         )
         .unwrap();
     }
+    if let Some(clock) = &info.clock {
+        writeln!(
+            out,
+            "| `{}` | {} | Clock (FMI 3.0 only) | input | discrete |  |  | {} (interval fixed at initialisation from `{}`) |",
+            clock.name, clock.value_reference, clock.description, clock.rate
+        )
+        .unwrap();
+    }
     out
+}
+
+const TABLE_END: &str = "<!-- /fmu-table -->";
+
+/// `readme` with the text between each `<!-- fmu-table:<Model> -->` marker and the next
+/// `<!-- /fmu-table -->` replaced by that model's [`markdown_table`]; an error names a marker
+/// of no model or one without its end.
+pub fn readme_tables(readme: &str) -> Result<String, String> {
+    let mut out = String::new();
+    let mut rest = readme;
+    while let Some(start) = rest.find("<!-- fmu-table:") {
+        let open_end = rest[start..].find("-->").ok_or("an unclosed fmu-table marker")? + start + 3;
+        let name = rest[start + 15..open_end - 3].trim();
+        let info = crate::models::all()
+            .into_iter()
+            .find(|m| m.identifier == name)
+            .ok_or_else(|| format!("`<!-- fmu-table:{name} -->` names no model"))?;
+        let end = rest[open_end..]
+            .find(TABLE_END)
+            .ok_or_else(|| format!("`<!-- fmu-table:{name} -->` has no `{TABLE_END}`"))?
+            + open_end;
+        out.push_str(&rest[..open_end]);
+        out.push('\n');
+        out.push_str(&markdown_table(&info));
+        rest = &rest[end..];
+    }
+    out.push_str(rest);
+    Ok(out)
 }
 
 /// documentation/index.html: what the model is and every variable.

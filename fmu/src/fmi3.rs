@@ -1,8 +1,14 @@
 //! The FMI 3.0 co-simulation C ABI: which states allow which function, and the argument
 //! conversions; everything else is [`crate::cosimulation`], shared with FMI 2.0. Every
 //! `fmi3*` function of the standard is exported; those of model exchange, scheduled execution,
-//! clocks, configuration mode and derivatives, which these FMUs do not offer, say so and
-//! return fmi3Error.
+//! configuration mode and derivatives, which these FMUs do not offer, say so and return
+//! fmi3Error.
+//!
+//! `EscController` has a periodic input clock (`tick`, interval 1/`control.rate_hz`, fixed
+//! at initialisation and reported by fmi3GetIntervalDecimal). With event mode the importer
+//! activates it in Event Mode (fmi3SetClock) and fmi3UpdateDiscreteStates runs the tick: J is
+//! sampled and the clocked outputs v, omega, h update, then hold over the steps until the next
+//! tick. Without event mode the controller samples at each communication point, as in FMI 2.0.
 //!
 //! Types: Real variables are Float64, Integer ones Int32, enumerations Enumeration (read and
 //! written with fmi3GetInt64/fmi3SetInt64), Boolean ones Boolean. Value references are the
@@ -16,7 +22,7 @@ use crate::cosimulation::{
     free_instance, into_handle, slice, slice_mut, text, with_instance, Category, Fmi3Logger, Fmi3Mode,
     Instance, Logger, Sink, State, Status, Version,
 };
-use crate::model::{Causality, Kind, ModelInfo, Value};
+use crate::model::{Causality, ClockInfo, Kind, ModelInfo, Value};
 use std::ffi::{c_char, c_int, c_void};
 
 pub type Fmi3Instance = *mut c_void;
@@ -28,6 +34,9 @@ pub type Fmi3IntermediateUpdate =
 
 /// `fmi3DependencyKind` fmi3Dependent.
 const FMI3_DEPENDENT: c_int = 5;
+/// `fmi3IntervalQualifier`.
+const FMI3_INTERVAL_UNCHANGED: c_int = 1;
+const FMI3_INTERVAL_CHANGED: c_int = 2;
 
 const INSTANTIATED: u32 = State::Instantiated.bit();
 const INITIALIZATION_MODE: u32 = State::InitializationMode.bit();
@@ -239,7 +248,11 @@ pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: Fmi3Instance) -> S
         } else {
             State::StepComplete
         };
-        i.exit_initialization(F, next)
+        let status = i.exit_initialization(F, next);
+        if status == Status::Ok && i.fmi3.event_mode_used && i.info.clock.is_some() {
+            i.use_clock();
+        }
+        status
     })
 }
 
@@ -290,7 +303,11 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
         if flags.iter().any(|p| p.is_null()) || next_event_time.is_null() {
             return i.fail(F, "an output argument is NULL");
         }
-        // No clocks and no time events: the discrete states never need another iteration.
+        if i.tick(F) != Status::Ok {
+            return Status::Error;
+        }
+        // A tick updates everything at once and there are no time events: the discrete states
+        // never need another iteration.
         for p in flags {
             *p = false;
         }
@@ -579,8 +596,138 @@ pub unsafe extern "C" fn fmi3SetBinary(
     })
 }
 
-macro_rules! no_clocks {
-    ($($name:ident($($arg:ident: $ty:ty),*)),* $(,)?) => {$(
+/// The input clock with value reference `vr`, or why there is none.
+fn clock_of(i: &Instance, vr: Fmi3ValueReference) -> Result<&ClockInfo, String> {
+    i.info
+        .clock
+        .as_ref()
+        .filter(|c| c.value_reference == vr)
+        .ok_or_else(|| format!("no Clock variable has value reference {vr}"))
+}
+
+/// Runs `body` for each clock of `vrs` (with its position), after checking them all.
+unsafe fn for_clocks(
+    i: &mut Instance,
+    function: &str,
+    vrs: (*const Fmi3ValueReference, usize),
+    mut body: impl FnMut(&mut Instance, usize),
+) -> Status {
+    let Some(vrs) = slice(vrs.0, vrs.1) else {
+        return i.fail(function, "valueReferences[] is NULL");
+    };
+    if let Some(why) = vrs.iter().find_map(|&vr| clock_of(i, vr).err()) {
+        return i.fail(function, &why);
+    }
+    for k in 0..vrs.len() {
+        body(i, k);
+    }
+    Status::Ok
+}
+
+/// # Safety
+/// `instance` must be a live instance; `vr` and `values` must hold `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetClock(
+    instance: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    values: *mut bool,
+) -> Status {
+    const F: &str = "fmi3GetClock";
+    with_instance(instance, F, MASK_GET, |i| {
+        let Some(out) = slice_mut(values, nvr) else {
+            return i.fail(F, "values[] is NULL");
+        };
+        for_clocks(i, F, (vr, nvr), |i, k| out[k] = i.machine.clock_active)
+    })
+}
+
+/// Activates (or not) the input clock for this Event Mode; fmi3UpdateDiscreteStates ticks it.
+///
+/// # Safety
+/// `instance` must be a live instance; `vr` and `values` must hold `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetClock(
+    instance: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    values: *const bool,
+) -> Status {
+    const F: &str = "fmi3SetClock";
+    with_instance(instance, F, EVENT_MODE, |i| {
+        let Some(active) = slice(values, nvr) else {
+            return i.fail(F, "values[] is NULL");
+        };
+        if !i.fmi3.event_mode_used {
+            return i.fail(
+                F,
+                "the clock ticks only in Event Mode: instantiate with eventModeUsed = true",
+            );
+        }
+        for_clocks(i, F, (vr, nvr), |i, k| i.machine.clock_active = active[k])
+    })
+}
+
+/// The clock's interval, 1/`rate`: fmi3IntervalChanged the first time after initialisation,
+/// fmi3IntervalUnchanged after.
+///
+/// # Safety
+/// `instance` must be a live instance; `vr`, `intervals` and `qualifiers` must hold `nvr`
+/// elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetIntervalDecimal(
+    instance: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    intervals: *mut f64,
+    qualifiers: *mut c_int,
+) -> Status {
+    const F: &str = "fmi3GetIntervalDecimal";
+    with_instance(instance, F, MASK_GET, |i| {
+        let (Some(intervals), Some(qualifiers)) = (slice_mut(intervals, nvr), slice_mut(qualifiers, nvr))
+        else {
+            return i.fail(F, "intervals[] or qualifiers[] is NULL");
+        };
+        let reported = std::mem::replace(&mut i.machine.interval_reported, true);
+        for_clocks(i, F, (vr, nvr), |i, k| {
+            let rate = i
+                .info
+                .clock
+                .as_ref()
+                .and_then(|c| i.real(c.rate))
+                .unwrap_or(f64::NAN);
+            intervals[k] = 1.0 / rate;
+            qualifiers[k] = if reported {
+                FMI3_INTERVAL_UNCHANGED
+            } else {
+                FMI3_INTERVAL_CHANGED
+            };
+        })
+    })
+}
+
+/// # Safety
+/// `instance` must be a live instance; `vr` and `shifts` must hold `nvr` elements.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetShiftDecimal(
+    instance: Fmi3Instance,
+    vr: *const Fmi3ValueReference,
+    nvr: usize,
+    shifts: *mut f64,
+) -> Status {
+    const F: &str = "fmi3GetShiftDecimal";
+    with_instance(instance, F, MASK_GET, |i| {
+        let Some(shifts) = slice_mut(shifts, nvr) else {
+            return i.fail(F, "shifts[] is NULL");
+        };
+        // The first tick is at the start time.
+        for_clocks(i, F, (vr, nvr), |_, k| shifts[k] = 0.0)
+    })
+}
+
+/// What the clock does not offer: each names a clock and is refused with why.
+macro_rules! clock_refuses {
+    ($($name:ident($($arg:ident: $ty:ty),*) => $why:literal),* $(,)?) => {$(
         /// # Safety
         /// `instance` must be a live instance; `vr` must hold `nvr` elements.
         #[no_mangle]
@@ -591,22 +738,28 @@ macro_rules! no_clocks {
             $($arg: $ty),*
         ) -> Status {
             $(let _ = $arg;)*
-            with_instance(instance, stringify!($name), ANY_STATE, |i| none_of(i, stringify!($name), "Clock", vr, nvr))
+            const F: &str = stringify!($name);
+            with_instance(instance, F, ANY_STATE, |i| match for_clocks(i, F, (vr, nvr), |_, _| {}) {
+                Status::Ok if nvr > 0 => i.fail(F, $why),
+                status => status,
+            })
         }
     )*};
 }
 
-no_clocks!(
-    fmi3GetClock(_values: *mut bool),
-    fmi3SetClock(_values: *const bool),
-    fmi3GetIntervalDecimal(_intervals: *mut f64, _qualifiers: *mut c_int),
-    fmi3GetIntervalFraction(_counters: *mut u64, _resolutions: *mut u64, _qualifiers: *mut c_int),
-    fmi3GetShiftDecimal(_shifts: *mut f64),
-    fmi3GetShiftFraction(_counters: *mut u64, _resolutions: *mut u64),
-    fmi3SetIntervalDecimal(_intervals: *const f64),
-    fmi3SetIntervalFraction(_counters: *const u64, _resolutions: *const u64),
-    fmi3SetShiftDecimal(_shifts: *const f64),
-    fmi3SetShiftFraction(_counters: *const u64, _resolutions: *const u64),
+clock_refuses!(
+    fmi3GetIntervalFraction(_counters: *mut u64, _resolutions: *mut u64, _qualifiers: *mut c_int)
+        => "the clock gives its interval as a decimal (supportsFraction=\"false\")",
+    fmi3GetShiftFraction(_counters: *mut u64, _resolutions: *mut u64)
+        => "the clock gives its shift as a decimal (supportsFraction=\"false\")",
+    fmi3SetIntervalDecimal(_intervals: *const f64)
+        => "the interval is 1/control.rate_hz, fixed at initialisation (intervalVariability=\"fixed\")",
+    fmi3SetIntervalFraction(_counters: *const u64, _resolutions: *const u64)
+        => "the interval is 1/control.rate_hz, fixed at initialisation (intervalVariability=\"fixed\")",
+    fmi3SetShiftDecimal(_shifts: *const f64)
+        => "the clock has no shift to set",
+    fmi3SetShiftFraction(_counters: *const u64, _resolutions: *const u64)
+        => "the clock has no shift to set",
 );
 
 /// The inputs output `vr` depends on at the same instant, or why there are none to ask for.
@@ -622,11 +775,17 @@ fn dependencies(i: &Instance, vr: Fmi3ValueReference) -> Result<Vec<u32>, String
             v.name
         ));
     }
-    Ok(v.depends_on
+    let mut inputs: Vec<u32> = v
+        .depends_on
         .iter()
         .filter_map(|n| info.variables.iter().find(|d| d.name == *n))
         .map(|d| d.value_reference)
-        .collect())
+        .collect();
+    // A clocked output also depends on its clock (as ModelStructure says).
+    if let Some(clock) = info.clock.as_ref().filter(|c| c.clocked.contains(&v.name)) {
+        inputs.push(clock.value_reference);
+    }
+    Ok(inputs)
 }
 
 /// # Safety

@@ -297,6 +297,14 @@ pub trait Running: Send + BoxedClone {
     fn save(&self) -> Vec<u8>;
     /// Restores what [`Running::save`] gave ([`restore_state`]).
     fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError>;
+    /// FMI 3.0 clocked operation ([`ModelInfo::clock`]): from now on only [`Running::tick`]
+    /// samples the inputs; steps only let time pass. Default: no clock.
+    fn use_clock(&mut self) {}
+    /// One tick of the input clock at `now`: samples the inputs and updates the clocked
+    /// outputs, which then hold until the next tick.
+    fn tick(&mut self, _values: &Values, _now: f64) -> Result<(), ModelError> {
+        Ok(())
+    }
 }
 
 /// Every cloneable model can be copied behind the trait object (FMU states hold copies).
@@ -330,6 +338,19 @@ pub struct DefaultExperiment {
     pub step: f64,
 }
 
+/// An FMI 3.0 periodic input clock that ticks a sampled model (FMI 2.0 has none: there every
+/// communication point is a sample).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClockInfo {
+    pub name: &'static str,
+    pub value_reference: u32,
+    pub description: &'static str,
+    /// The parameter (Hz) whose inverse is the clock's interval.
+    pub rate: &'static str,
+    /// The outputs that change only at a tick.
+    pub clocked: &'static [&'static str],
+}
+
 /// One FMU: its identity, its variable table and how to build it.
 pub struct ModelInfo {
     pub identifier: &'static str,
@@ -339,6 +360,8 @@ pub struct ModelInfo {
     pub variables: Vec<Variable>,
     pub experiment: DefaultExperiment,
     pub build: Build,
+    /// The input clock of its FMI 3.0 version, if it has one.
+    pub clock: Option<ClockInfo>,
 }
 
 impl ModelInfo {

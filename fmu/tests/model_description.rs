@@ -96,3 +96,31 @@ fn the_closed_loop_has_every_scenario_key_but_the_run_length() {
         );
     }
 }
+
+#[test]
+fn the_readme_tables_are_the_variable_tables() {
+    let path = checked_in_dir().join("../README.md");
+    let readme = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(readme.matches("<!-- fmu-table:").count(), models::all().len());
+    assert!(
+        esc_fmu::description::readme_tables(&readme).unwrap() == readme,
+        "README.md's FMU tables differ from the variable tables; regenerate with \
+         `cargo run --release -p esc-fmu --bin esc-fmu-build -- --readme README.md`"
+    );
+}
+
+#[test]
+fn a_stale_or_broken_readme_table_is_found() {
+    let stale = "x\n<!-- fmu-table:Objective -->\n| old |\n<!-- /fmu-table -->\ny";
+    let fixed = esc_fmu::description::readme_tables(stale).unwrap();
+    assert!(
+        fixed.contains("| `objective.kind` |") && !fixed.contains("| old |"),
+        "{fixed}"
+    );
+    assert!(
+        fixed.starts_with("x\n<!-- fmu-table:Objective -->\n| name |")
+            && fixed.ends_with("<!-- /fmu-table -->\ny")
+    );
+    assert!(esc_fmu::description::readme_tables("<!-- fmu-table:Nope -->\n<!-- /fmu-table -->").is_err());
+    assert!(esc_fmu::description::readme_tables("<!-- fmu-table:Objective -->\n| a |").is_err());
+}

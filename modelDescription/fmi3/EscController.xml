@@ -1,10 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EscController" instantiationToken="{93dbd8aa-6da5-380f-53f3-9f297176713a}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="EscController" instantiationToken="{6c987009-fa13-3a27-a900-f6a40f0c13cc}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="EscController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
     <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
+    <Unit name="Hz"><BaseUnit s="-1"/></Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <EnumerationType name="LawOrder">
@@ -42,9 +43,9 @@
     <Float64 name="robot.omega_quantum" valueReference="14" causality="parameter" variability="fixed" initial="exact" description="Turn-rate commands truncated to multiples of this (0: off)" unit="rad/s" start="0.0"/>
     <Enumeration name="control.quantisation" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="How sampled commands meet the robot's quanta" declaredType="Quantisation" start="1"/>
     <Float64 name="J" valueReference="16" causality="input" variability="continuous" description="Measured objective, sampled at each communication point" start="0.0"/>
-    <Float64 name="v" valueReference="17" causality="output" variability="discrete" initial="calculated" description="Speed command for J at this communication point" unit="m/s"/>
-    <Float64 name="omega" valueReference="18" causality="output" variability="discrete" initial="calculated" description="Turn-rate command" unit="rad/s"/>
-    <Float64 name="h" valueReference="19" causality="output" variability="discrete" initial="calculated" description="State of the high-pass filter at this communication point"/>
+    <Float64 name="v" valueReference="17" causality="output" variability="discrete" initial="calculated" description="Speed command for J at this communication point" unit="m/s" clocks="28"/>
+    <Float64 name="omega" valueReference="18" causality="output" variability="discrete" initial="calculated" description="Turn-rate command" unit="rad/s" clocks="28"/>
+    <Float64 name="h" valueReference="19" causality="output" variability="discrete" initial="calculated" description="State of the high-pass filter at this communication point" clocks="28"/>
     <Float64 name="law.speed_amplitude" valueReference="20" causality="parameter" variability="fixed" initial="exact" description="bounded: speed amplitude A (|v| &lt;= A)" unit="m/s" start="1.0"/>
     <Float64 name="law.phase_gain" valueReference="21" causality="parameter" variability="fixed" initial="exact" description="bounded: phase gain kappa, rad per normalised change of J (0: 0.3 omega)" start="0.0"/>
     <Float64 name="law.gradient_time" valueReference="22" causality="parameter" variability="fixed" initial="exact" description="bounded: time constant T_g of the running mean G of |dJ/dt|" unit="s" start="1.0"/>
@@ -52,13 +53,12 @@
     <Float64 name="law.increment_clip" valueReference="24" causality="parameter" variability="fixed" initial="exact" description="bounded: each change of J clipped to +-(this G dt) before it enters G and phi (0: none)" start="0.0"/>
     <Int32 name="law.order_item" valueReference="25" causality="parameter" variability="fixed" initial="exact" description="Item number of law.order (1 = first, 2 = third, 3 = bounded) for masters that ignore Enumeration variables; 0: law.order decides" start="0"/>
     <Int32 name="control.quantisation_item" valueReference="26" causality="parameter" variability="fixed" initial="exact" description="Item number of control.quantisation (1 = truncate, 2 = error-feedback) for masters that ignore Enumeration variables; 0: control.quantisation decides" start="0"/>
+    <Float64 name="control.rate_hz" valueReference="27" causality="parameter" variability="fixed" initial="exact" description="Control rate of the sampled mode" unit="Hz" start="100.0"/>
+    <Clock name="tick" valueReference="28" causality="input" variability="discrete" intervalVariability="fixed" description="Samples J and updates v, omega, h in Event Mode"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="17" dependencies="16"/>
-    <Output valueReference="18" dependencies="16"/>
-    <Output valueReference="19" dependencies=""/>
-    <InitialUnknown valueReference="17"/>
-    <InitialUnknown valueReference="18"/>
-    <InitialUnknown valueReference="19"/>
+    <Output valueReference="17" dependencies="16 28"/>
+    <Output valueReference="18" dependencies="16 28"/>
+    <Output valueReference="19" dependencies="28"/>
   </ModelStructure>
 </fmiModelDescription>

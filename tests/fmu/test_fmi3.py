@@ -88,7 +88,9 @@ def test_fmi3_fmus_validate_clean_with_the_fmi2_value_references(fmus, fmus3, mo
     assert md3.guid != md2.guid
     refs2 = {v.name: v.valueReference for v in md2.modelVariables}
     refs3 = {v.name: v.valueReference for v in md3.modelVariables}
-    assert refs3 == refs2
+    clocks = [v.name for v in md3.modelVariables if v.type == "Clock"]
+    assert clocks == (["tick"] if model == "EscController" else [])
+    assert {n: r for n, r in refs3.items() if n not in clocks} == refs2
     assert len(set(refs3.values())) == len(refs3)
     types = {v.name: v.type for v in md3.modelVariables}
     assert types["time"] == "Float64"
@@ -392,3 +394,90 @@ def test_valgrind_finds_no_error_over_1000_fmi3_lifecycles(tmp_path, unpacked3):
     assert run.returncode == 0, run.stderr[-4000:] + run.stdout[-2000:]
     assert "1000 cycles" in run.stdout
     assert "definitely lost" not in run.stderr and "Invalid" not in run.stderr
+
+
+def clocked_controller(unpacked3, parameters, name="clocked"):
+    s = Slave3(unpacked3["EscController"], name, event_mode=True)
+    s.start(**parameters)
+    tick = next(v.valueReference for v in s.md.modelVariables if v.type == "Clock")
+    return s, tick
+
+
+def interval_of(slave, tick):
+    intervals, qualifiers = (c_double * 1)(), (c_int * 1)()
+    slave.fmu.getIntervalDecimal((c_uint * 1)(tick), intervals, qualifiers)
+    return intervals[0], qualifiers[0]
+
+
+def test_the_clock_ticks_the_controller_as_fmi2_samples_it_at_each_step(unpacked, unpacked3):
+    """EscController + Unicycle + Objective: FMI 3.0 with the controller ticked by its clock
+    in Event Mode (interval 1/control.rate_hz, as the FMU reports it) against the FMI 2.0
+    coupling of tests/fmu/test_fmu_cosimulation.py, which samples at each communication point:
+    the same poses, bit for bit; tests/fmu/test_fmu_cosimulation.py shows that coupling is the
+    core's sampled loop."""
+    from test_fmu_cosimulation import Coupling
+
+    scenario = esc_scenario("table2")
+    parameters = start_values(unpacked["EscController"].md, scenario)
+    assert parameters["control.rate_hz"] == scenario["control.rate_hz"]
+    robot = {k: scenario[k] for k in ("robot.x0", "robot.y0", "robot.theta0")}
+    fmi2 = Coupling(unpacked, parameters, robot, {})
+    controller, tick = clocked_controller(unpacked3, parameters)
+    period = 1.0 / scenario["control.rate_hz"]
+    assert interval_of(controller, tick) == (period, 2)  # fmi3IntervalChanged
+    assert interval_of(controller, tick) == (period, 1)  # then fmi3IntervalUnchanged
+    robot3, field3 = Slave3(unpacked3["Unicycle"], "robot3"), Slave3(unpacked3["Objective"], "field3")
+    robot3.start(**robot)
+    field3.start()
+    t = 0.0
+    for k in range(500):
+        x, y = robot3.get("x", "y")
+        field3.set(x=x, y=y)
+        (j,) = field3.get("J")
+        controller.set(J=j)
+        controller.fmu.setClock([tick], [True])
+        controller.fmu.updateDiscreteStates()
+        assert controller.fmu.getClock([tick]) == [False]
+        v, omega = controller.get("v", "omega")
+        controller.fmu.enterStepMode()
+        robot3.set(v=v, omega=omega)
+        dt = (k + 1) * period - t
+        for s in (controller, robot3, field3):
+            s.fmu.doStep(t, dt)
+        controller.fmu.enterEventMode()
+        fmi2.step(t, dt)
+        assert robot3.get("x", "y") == fmi2.pose(), k
+        t += dt
+    assert np.hypot(*np.subtract(fmi2.pose(), (1.0, -2.0))) < np.hypot(robot["robot.x0"] - 1, robot["robot.y0"] + 2)
+    for s in (controller, robot3, field3):
+        s.free()
+    fmi2.free()
+
+
+def test_clocked_outputs_hold_between_ticks_and_the_clock_is_set_only_in_event_mode(unpacked, unpacked3):
+    parameters = start_values(unpacked["EscController"].md, esc_scenario("table2"))
+    s, tick = clocked_controller(unpacked3, parameters, "hold")
+    f = s.fmu
+    assert s.get("v", "omega") == [0.0, 0.0]  # no tick yet: no command
+    s.set(J=3.0)
+    f.setClock([tick], [True])
+    f.updateDiscreteStates()
+    held = s.get("v", "omega", "h")
+    assert held[0] != 0.0
+    f.enterStepMode()
+    t = 0.0
+    for _ in range(4):
+        s.set(J=t + 7.0)  # inputs change, no tick: the outputs hold
+        f.doStep(t, 0.0025)
+        t += 0.0025
+        assert s.get("v", "omega", "h") == held
+    with pytest.raises(FMICallException):
+        f.setClock([tick], [True])
+    assert any(ILLEGAL in m and "StepComplete" in m for m in s.errors())
+    s.free()
+    plain = Slave3(unpacked3["EscController"], "unclocked")
+    plain.start(**parameters)
+    c, dll = plain.fmu.component, plain.fmu.dll
+    assert dll.fmi3SetIntervalDecimal(c, (c_uint * 1)(tick), c_size_t(1), (c_double * 1)(0.1)) == 3
+    assert any("intervalVariability" in m for m in plain.errors())
+    plain.free()

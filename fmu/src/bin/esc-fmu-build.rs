@@ -10,7 +10,8 @@ FMI 3.0 in DIR/fmi3) and EscLoop.ssp.
   --out DIR           where the .fmu files go (default: target/fmu)
   --library PATH      the FMU library (default: libesc_fmu.so beside this program)
   --descriptions DIR  also write <Model>.xml there (the repository's modelDescription/)
-  --tables            print every model's variable table as Markdown instead";
+  --tables            print every model's variable table as Markdown instead
+  --readme FILE       rewrite the tables between FILE's <!-- fmu-table:<Model> --> markers instead";
 
 fn main() -> ExitCode {
     let program = std::env::current_exe().unwrap_or_else(|_| PathBuf::from("esc-fmu-build"));
@@ -28,6 +29,26 @@ fn main() -> ExitCode {
                 );
             }
             return ExitCode::SUCCESS;
+        }
+        if flag == "--readme" {
+            let Some(path) = args.next() else {
+                eprintln!("{USAGE}");
+                return ExitCode::from(2);
+            };
+            let result = std::fs::read_to_string(&path)
+                .map_err(|e| e.to_string())
+                .and_then(|text| esc_fmu::description::readme_tables(&text))
+                .and_then(|text| std::fs::write(&path, text).map_err(|e| e.to_string()));
+            return match result {
+                Ok(()) => {
+                    println!("wrote {path}");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("esc-fmu-build: {path}: {e}");
+                    ExitCode::FAILURE
+                }
+            };
         }
         let mut value = || args.next().map(PathBuf::from);
         match (flag.as_str(), value()) {

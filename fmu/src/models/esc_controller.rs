@@ -2,13 +2,17 @@
 //! samples the measured `J`: the outputs `v`, `omega` are the command for J at t (direct
 //! feedthrough), held over the step that follows, exactly as the sampled loop of `esc simulate`
 //! holds them between samples. The defaults are the paper's Table 2 robot experiment.
+//!
+//! In FMI 3.0 with event mode the input clock `tick` (period 1/`control.rate_hz`) samples
+//! instead: at each tick, in Event Mode, `J` is sampled and `v`, `omega`, `h` are updated, and
+//! they hold until the next tick, whatever the communication steps.
 
 use super::scenario_parameters::{
     gains, item_aliases, parameters, scenario, BOUNDED_LAW_KEYS, LATER_LAW_KEYS,
 };
 use crate::model::{
-    restore_state, save_state, DefaultExperiment, ModelError, ModelInfo, RealVar, Running, StepEnd, Values,
-    Variable,
+    restore_state, save_state, ClockInfo, DefaultExperiment, ModelError, ModelInfo, RealVar, Running,
+    StepEnd, Values, Variable,
 };
 use esc_core::controller::ControllerState;
 use esc_core::unicycle::Command;
@@ -31,6 +35,9 @@ const SCENARIO_KEYS: &[&str] = &[
     "robot.omega_quantum",
     "control.quantisation",
 ];
+
+/// The rate of the FMI 3.0 clock (FMI 2.0: the importer's communication step is the period).
+const CLOCK_KEYS: &[&str] = &["control.rate_hz"];
 
 fn table2() -> Scenario {
     preset("table2").expect("table2 is a preset")
@@ -74,6 +81,9 @@ pub fn info() -> ModelInfo {
     variables.extend(parameters(&defaults, LATER_LAW_KEYS, next));
     let next = variables.len() as u32;
     variables.extend(item_aliases(SCENARIO_KEYS, next));
+    let next = variables.len() as u32;
+    variables.extend(parameters(&defaults, CLOCK_KEYS, next));
+    let tick = variables.len() as u32;
     ModelInfo {
         identifier: "EscController",
         description: "Extremum-seeking controller: measured J to unicycle speed and turn-rate commands",
@@ -91,6 +101,13 @@ pub fn info() -> ModelInfo {
             step: 1.0 / defaults.control.rate_hz,
         },
         build,
+        clock: Some(ClockInfo {
+            name: "tick",
+            value_reference: tick,
+            description: "Samples J and updates v, omega, h in Event Mode",
+            rate: "control.rate_hz",
+            clocked: &["v", "omega", "h"],
+        }),
     }
 }
 
@@ -98,6 +115,7 @@ fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {
     let s = scenario(&table2(), values)?;
     Ok(Box::new(EscController {
         controller: Controller::from_scenario(&s),
+        clocked: None,
         io: [
             values.real_var("J"),
             values.real_var("v"),
@@ -112,6 +130,8 @@ fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {
 #[derive(Clone)]
 struct EscController {
     controller: Controller,
+    /// In clocked operation: the outputs of the last tick (v, omega, h).
+    clocked: Option<[f64; 3]>,
     /// J (input), v, omega, h (outputs).
     io: [RealVar; 4],
 }
@@ -126,16 +146,36 @@ impl EscController {
 
 impl Running for EscController {
     fn step(&mut self, values: &Values, from: f64, _to: f64) -> Result<StepEnd, ModelError> {
-        self.controller = self.sampled(from, values.get(self.io[0])).0;
+        if self.clocked.is_none() {
+            self.controller = self.sampled(from, values.get(self.io[0])).0;
+        }
         Ok(StepEnd::Completed)
     }
 
     fn outputs(&mut self, values: &mut Values, now: f64) {
         let [j, v, omega, h] = self.io;
-        let (next, command) = self.sampled(now, values.get(j));
-        values.set(v, command.v);
-        values.set(omega, command.omega);
-        values.set(h, next.filter_state());
+        let held = match self.clocked {
+            Some(held) => held,
+            None => {
+                let (next, command) = self.sampled(now, values.get(j));
+                [command.v, command.omega, next.filter_state()]
+            }
+        };
+        values.set(v, held[0]);
+        values.set(omega, held[1]);
+        values.set(h, held[2]);
+    }
+
+    fn use_clock(&mut self) {
+        // Before the first tick the robot has had no command.
+        self.clocked = Some([0.0, 0.0, self.controller.filter_state()]);
+    }
+
+    fn tick(&mut self, values: &Values, now: f64) -> Result<(), ModelError> {
+        let (next, command) = self.sampled(now, values.get(self.io[0]));
+        self.controller = next;
+        self.clocked = Some([command.v, command.omega, self.controller.filter_state()]);
+        Ok(())
     }
 
     fn tune(&mut self, values: &Values) -> Result<(), ModelError> {
@@ -146,11 +186,13 @@ impl Running for EscController {
     }
 
     fn save(&self) -> Vec<u8> {
-        save_state(&SavedController::of(&self.controller))
+        save_state(&(SavedController::of(&self.controller), self.clocked))
     }
 
     fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        restore_state::<SavedController>(bytes)?.into(&mut self.controller);
+        let (saved, clocked) = restore_state::<(SavedController, Option<[f64; 3]>)>(bytes)?;
+        saved.into(&mut self.controller);
+        self.clocked = clocked;
         Ok(())
     }
 }

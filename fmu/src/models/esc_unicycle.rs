@@ -133,6 +133,7 @@ pub fn info() -> ModelInfo {
             step: table1.sim.output_interval,
         },
         build,
+        clock: None,
     }
 }
 

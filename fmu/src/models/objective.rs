@@ -50,6 +50,7 @@ pub fn info() -> ModelInfo {
             step: 0.02,
         },
         build,
+        clock: None,
     }
 }
 

@@ -57,6 +57,7 @@ pub fn info() -> ModelInfo {
             step: 0.02,
         },
         build,
+        clock: None,
     }
 }
 
