@@ -12,7 +12,7 @@ import pytest
 import zenoh
 
 from test_faults import odometry
-from zenoh_helpers import binary, free_port, wait_for, zenoh_peer_config
+from zenoh_helpers import ROOT, binary, free_port, wait_for, zenoh_peer_config
 
 NODE = """
 [[robots]]
@@ -99,10 +99,10 @@ def openssl(*args, cwd):
     subprocess.run(["openssl", *args], cwd=cwd, check=True, capture_output=True)
 
 
-def make_certificates(d):
+def make_certificates(d, names=("node", "robot")):
     openssl("req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", "ca-key.pem", "-out", "ca.pem",
             "-days", "2", "-subj", "/CN=esc test CA", cwd=d)
-    for name in ("node", "robot"):
+    for name in names:
         openssl("req", "-newkey", "rsa:2048", "-nodes", "-keyout", f"{name}-key.pem", "-out", f"{name}.csr",
                 "-subj", f"/CN={name}", cwd=d)
         (d / f"{name}.ext").write_text("subjectAltName=DNS:localhost,IP:127.0.0.1\n")
@@ -200,3 +200,73 @@ def test_enable_works_without_access_control(tmp_path, processes):
         assert not peer.telemetry[-1]["enabled"] and peer.telemetry[-1]["state"] == "disabled"
     finally:
         peer.close()
+
+
+def tls_identity(d, name):
+    """A peer's TLS settings: it trusts the CA and shows the certificate with CN=`name`."""
+    return {
+        "transport/link/tls/root_ca_certificate": str(d / "ca.pem"),
+        "transport/link/tls/enable_mtls": True,
+        "transport/link/tls/connect_private_key": str(d / f"{name}-key.pem"),
+        "transport/link/tls/connect_certificate": str(d / f"{name}.pem"),
+    }
+
+
+def test_the_least_privilege_example_lets_each_identity_do_its_part_only(tmp_path, processes):
+    """examples/zenoh/least-privilege-ros2dds.json5, loaded as shipped (only its listen port
+    changed, the node started in a folder with its certs/): the robot drives and cannot tune or
+    disable; the operator sees telemetry and the token, tunes and disables, and cannot drive; a
+    peer with a valid certificate of the same CA but another name can do nothing."""
+    import json5
+
+    example = json5.loads((ROOT / "examples" / "zenoh" / "least-privilege-ros2dds.json5").read_text())
+    shipped_acl = json.dumps(example["access_control"], sort_keys=True)
+    d = tmp_path / "certs"
+    d.mkdir()
+    make_certificates(d, ("node", "robot", "operator", "intruder"))
+    port = free_port()
+    example["listen"]["endpoints"] = [f"tls/localhost:{port}"]
+    assert json.dumps(example["access_control"], sort_keys=True) == shipped_acl
+    (tmp_path / "zenoh.json5").write_text(json.dumps(example))
+    (tmp_path / "node.toml").write_text(NODE)
+    processes([binary("esc-node"), "--config", "node.toml", "--zenoh-config", "zenoh.json5"], cwd=tmp_path)
+    time.sleep(1.0)
+    endpoint = f"tls/localhost:{port}"
+    robot, operator, intruder = (Peer(endpoint, tls_identity(d, n)) for n in ("robot", "operator", "intruder"))
+
+    def params(peer, selector="tb3_0/esc/params"):
+        return [r for r in peer.session.get(selector, timeout=2.0) if r.ok is not None]
+
+    try:
+        wait_for(lambda: operator.telemetry, 20, "telemetry at the operator")
+        robot.feed(0.6)
+        t = operator.telemetry[-1]
+        assert t["state"] == "running" and t["enabled"], t
+        assert any(decode_v(c) != 0.0 for c in robot.commands[-10:]), "the robot is not driven"
+        # The operator: the liveliness token and params answer; the robot and the intruder: no.
+        assert list(operator.session.liveliness().get("tb3_0/esc/alive", timeout=2.0))
+        assert len(params(operator)) == 1 and params(robot) == [] and params(intruder) == []
+        assert list(intruder.session.liveliness().get("tb3_0/esc/alive", timeout=1.0)) == []
+        # Nobody but the robot reaches the node with a pose; nobody but it hears commands.
+        received = operator.telemetry[-1]["received"]
+        intruder.feed(0.5)
+        operator.feed(0.5)
+        assert operator.telemetry[-1]["received"] == received
+        assert intruder.commands == [] and intruder.telemetry == [] and operator.commands == []
+        assert robot.telemetry == []
+        # Only the operator tunes and disables.
+        assert params(robot, "tb3_0/esc/params?law.c=25") == []
+        assert params(intruder, "tb3_0/esc/params?law.c=25") == []
+        for peer in (robot, intruder):
+            peer.session.put("tb3_0/esc/enable", "false")
+        robot.feed(0.4)
+        assert operator.telemetry[-1]["enabled"] and operator.telemetry[-1]["state"] == "running"
+        [reply] = params(operator, "tb3_0/esc/params?law.c=25")
+        assert json.loads(reply.ok.payload.to_string())["law.c"] == 25.0
+        operator.session.put("tb3_0/esc/enable", "false")
+        robot.feed(0.4)
+        assert not operator.telemetry[-1]["enabled"] and operator.telemetry[-1]["state"] == "disabled"
+        assert all(decode_v(c) == 0.0 for c in robot.commands[-5:])
+    finally:
+        for p in (robot, operator, intruder):
+            p.close()
