@@ -272,6 +272,74 @@ pub(crate) fn render(info: &ModelInfo, guid: &str) -> String {
     x
 }
 
+/// The terminals of FMI 3.0's terminalsAndIcons.xml: `(name, kind, description, members)`.
+/// A model has a terminal when it has every member, all inputs or all outputs; members match
+/// by name ("plug"), so a controller's `command` plugs into a robot's.
+const TERMINALS: &[(&str, &str, &str, &[&str])] = &[
+    (
+        "pose",
+        "esc.Pose",
+        "The robot's pose: position and heading",
+        &["x", "y", "theta"],
+    ),
+    (
+        "position",
+        "esc.Position",
+        "The point where the field is measured",
+        &["x", "y"],
+    ),
+    (
+        "command",
+        "esc.Command",
+        "Speed and turn-rate command",
+        &["v", "omega"],
+    ),
+    (
+        "measurement",
+        "esc.Measurement",
+        "The measured objective J",
+        &["J"],
+    ),
+];
+
+/// FMI 3.0's `terminalsAndIcons/terminalsAndIcons.xml`: the robot's signals grouped.
+pub fn terminals_and_icons(info: &ModelInfo) -> String {
+    let mut x = String::new();
+    let w = &mut x;
+    writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#).unwrap();
+    writeln!(w, r#"<fmiTerminalsAndIcons fmiVersion="3.0">"#).unwrap();
+    writeln!(w, "  <Terminals>").unwrap();
+    for (name, kind, description, members) in TERMINALS {
+        let found: Vec<&Variable> = members
+            .iter()
+            .filter_map(|m| info.variables.iter().find(|v| v.name == *m))
+            .collect();
+        let one_direction = found.iter().all(|v| v.causality == Causality::Input)
+            || found.iter().all(|v| v.causality == Causality::Output);
+        if found.len() != members.len() || !one_direction {
+            continue;
+        }
+        writeln!(
+            w,
+            r#"    <Terminal name="{name}" terminalKind="{kind}" matchingRule="plug" description="{}">"#,
+            escape(description)
+        )
+        .unwrap();
+        for v in found {
+            writeln!(
+                w,
+                r#"      <TerminalMemberVariable variableName="{}" memberName="{}" variableKind="signal"/>"#,
+                v.name, v.name
+            )
+            .unwrap();
+        }
+        writeln!(w, "    </Terminal>").unwrap();
+    }
+    writeln!(w, "  </Terminals>").unwrap();
+    writeln!(w, "</fmiTerminalsAndIcons>").unwrap();
+    x
+}
+
 /// FMI 3.0's name of a variable's type.
 fn fmi3_type_name(kind: Kind) -> &'static str {
     match kind {

@@ -157,11 +157,19 @@ pub fn package_for(
         .compression_method(CompressionMethod::Deflated)
         .unix_permissions(0o644);
     let (description, html) = (description_of(info, version), documentation(info, version));
-    let entries: [(String, &[u8], u32); 3] = [
+    let terminals = crate::description::terminals_and_icons(info);
+    let mut entries: Vec<(String, &[u8], u32)> = vec![
         ("modelDescription.xml".into(), description.as_bytes(), 0o644),
         (platform.binary_path(info.identifier), library, 0o755),
         ("documentation/index.html".into(), html.as_bytes(), 0o644),
     ];
+    if version == Version::Fmi3 {
+        entries.push((
+            "terminalsAndIcons/terminalsAndIcons.xml".into(),
+            terminals.as_bytes(),
+            0o644,
+        ));
+    }
     for (name, bytes, mode) in entries {
         zip.start_file(name, text.unix_permissions(mode))
             .map_err(io::Error::other)?;

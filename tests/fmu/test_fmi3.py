@@ -3,7 +3,9 @@ simulate` and as their FMI 2.0 twins, use event mode and early return as the sta
 round-trip their state, and after an error accept only what FMI 3.0 allows."""
 
 from ctypes import c_bool, c_double, c_int, c_size_t, c_uint, byref
+from pathlib import Path
 
+import fmpy
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
@@ -481,3 +483,29 @@ def test_clocked_outputs_hold_between_ticks_and_the_clock_is_set_only_in_event_m
     assert dll.fmi3SetIntervalDecimal(c, (c_uint * 1)(tick), c_size_t(1), (c_double * 1)(0.1)) == 3
     assert any("intervalVariability" in m for m in plain.errors())
     plain.free()
+
+
+def test_terminals_group_the_robots_signals_and_match_the_schema(unpacked3):
+    """terminalsAndIcons.xml validates against fmpy's FMI 3.0 schema; each terminal names
+    variables of its FMU, all inputs or all outputs; a controller's command plugs into the
+    robot's, the robot's position into the field's, the field's measurement into the
+    controller's."""
+    from lxml import etree
+
+    schema_dir = Path(fmpy.__file__).parent / "schema" / "fmi3"
+    schema = etree.XMLSchema(etree.parse(str(schema_dir / "fmi3TerminalsAndIcons.xsd")))
+    terminals = {}
+    for model, u in unpacked3.items():
+        doc = etree.parse(str(Path(u.dir) / "terminalsAndIcons" / "terminalsAndIcons.xml"))
+        schema.assertValid(doc)
+        for t in doc.iter("Terminal"):
+            members = [m.get("variableName") for m in t.iter("TerminalMemberVariable")]
+            assert [m.get("memberName") for m in t.iter("TerminalMemberVariable")] == members
+            causalities = {u.variables[m].causality for m in members}
+            assert len(causalities) == 1, (model, t.get("name"))
+            terminals[(model, t.get("name"))] = (causalities.pop(), members, t.get("terminalKind"))
+    for source, sink, name in [("EscController", "Unicycle", "command"), ("Unicycle", "Objective", "position"),
+                               ("Objective", "EscController", "measurement")]:
+        out, inp = terminals[(source, name)], terminals[(sink, name)]
+        assert out[0] == "output" and inp[0] == "input" and out[1:] == inp[1:], (source, sink, name)
+    assert terminals[("EscUnicycle", "pose")] == ("output", ["x", "y", "theta"], "esc.Pose")

@@ -3,9 +3,11 @@
 //!
 //! * [`plan`]: the run list, the product of every dimension; the run index fixes each run.
 //! * [`record`]: a finished run and its `sweep.csv` row (written and read back).
+//! * [`columnar`]: the same table as `sweep.parquet` (`--format parquet`).
 //! * [`plot`]: the sweep's SVGs.
 //! * [`shard`]: `--shard K/N` parts and `esc sweep merge`.
 
+mod columnar;
 mod plan;
 mod plot;
 mod record;
@@ -94,6 +96,11 @@ pub struct SweepArgs {
     #[arg(long)]
     pub compare_threads: bool,
 
+    /// The results table: `csv` (sweep.csv), `parquet` (sweep.parquet: the same columns, typed,
+    /// an empty cell a null; for sweeps of 10^5 runs and more) or `both`
+    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    pub format: Format,
+
     /// Output directory [default: sweeps/<preset name, or the scenario file's stem>]
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -106,6 +113,13 @@ pub struct SweepArgs {
 
     #[command(subcommand)]
     pub command: Option<SweepCommand>,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    Csv,
+    Parquet,
+    Both,
 }
 
 #[derive(clap::Subcommand)]
@@ -133,6 +147,12 @@ pub fn run(args: SweepArgs) -> Result<()> {
     if let Some(shard) = args.shard {
         if args.compare_threads {
             bail!("--compare-threads runs the whole sweep twice; it does not combine with --shard");
+        }
+        if args.format != Format::Csv {
+            bail!(
+                "--format parquet or both does not combine with --shard: shards write CSV parts, \
+                 which `esc sweep merge` joins into sweep.csv"
+            );
         }
         let manifest = Manifest {
             name: name.clone(),
@@ -183,7 +203,15 @@ pub fn run(args: SweepArgs) -> Result<()> {
         100.0 * converged as f64 / records.len() as f64,
         n = records.len()
     )?;
-    write_csv(&dir.join(SWEEP_CSV), &plan.columns, &records)?;
+    let mut tables = Vec::new();
+    if args.format != Format::Parquet {
+        write_csv(&dir.join(SWEEP_CSV), &plan.columns, &records)?;
+        tables.push(SWEEP_CSV);
+    }
+    if args.format != Format::Csv {
+        columnar::write_parquet(&dir.join(columnar::SWEEP_PARQUET), &plan.columns, &records)?;
+        tables.push(columnar::SWEEP_PARQUET);
+    }
     let plots = plot::write_all(
         &dir,
         &name,
@@ -194,8 +222,9 @@ pub fn run(args: SweepArgs) -> Result<()> {
     )?;
     writeln!(
         text,
-        "  wrote {}: {SWEEP_CSV}, {}",
+        "  wrote {}: {}, {}",
         dir.display(),
+        tables.join(", "),
         plots.join(", ")
     )?;
     let mut out = std::io::stdout().lock();
