@@ -6,11 +6,13 @@ import math
 import queue
 import random
 import signal
+import struct
 import threading
 import time
 
 import cbor2
 import numpy as np
+import pytest
 import zenoh
 from rosbags.typesys import Stores, get_typestore
 
@@ -295,3 +297,84 @@ def test_robot_sim_restart_resumes_control(tmp_path, processes):
         for sub in subs:
             sub.undeclare()
         watcher.close()
+
+
+SPOOF_NODE = """
+flavour = "rmw_zenoh"
+domain_id = 0
+distro = "jazzy"
+
+[[robots]]
+namespace = "tb3_0"
+model = "burger"
+cmd_vel_type = "TwistStamped"
+measurement = "known"
+rate_hz = 50.0
+preset = "table2"
+second_source = "{policy}"
+"""
+
+
+def rmw_key(topic, typename):
+    dds = typename.replace("/msg/", "::msg::dds_::") + "_"
+    return f"0/{topic}/{dds}/{TS.hash_rihs01(typename)}"
+
+
+@pytest.mark.parametrize("policy", ["fault", "warn"])
+def test_a_second_odometry_publisher_is_named_and_stops_the_robot(tmp_path, processes, policy):
+    """rmw_zenoh samples carry their publisher's GID. A second publisher on the pose (a spoofer
+    with a pose at the target): one log line naming both GIDs, the telemetry flag, and with
+    `fault` zero velocity from then on although the real robot keeps publishing; with `warn`
+    the loop goes on."""
+    port = free_port()
+    endpoint = f"tcp/127.0.0.1:{port}"
+    session = zenoh.open(zenoh_peer_config(listen=[endpoint]))
+    commands, telemetry = queue.Queue(), []
+    session.declare_subscriber(
+        rmw_key("tb3_0/cmd_vel", "geometry_msgs/msg/TwistStamped"),
+        lambda s: commands.put(TS.deserialize_cdr(bytes(s.payload.to_bytes()), "geometry_msgs/msg/TwistStamped").twist.linear.x),
+    )
+    session.declare_subscriber("tb3_0/esc/telemetry", lambda s: telemetry.append(cbor2.loads(bytes(s.payload.to_bytes()))))
+    odom = session.declare_publisher(rmw_key("tb3_0/odom", "nav_msgs/msg/Odometry"))
+    real_gid, spoof_gid = bytes(range(16)), bytes([0xEE] * 16)
+    seq = {real_gid: 1, spoof_gid: 1}
+
+    def put(x, y, gid):
+        att = struct.pack("<qqB", seq[gid], time.time_ns(), 16) + gid
+        seq[gid] += 1
+        odom.put(odometry(x, y), attachment=att)
+
+    cfg = tmp_path / "node.toml"
+    cfg.write_text(SPOOF_NODE.format(policy=policy))
+    node = processes([binary("esc-node"), "--config", str(cfg), *net_flags(connect=[endpoint])])
+    try:
+        deadline = time.monotonic() + 20
+        while commands.empty():
+            assert time.monotonic() < deadline and node.proc.poll() is None, "no command"
+            put(1.6, -1.4, real_gid)
+            time.sleep(0.02)
+        for _ in range(25):
+            put(1.6, -1.4, real_gid)
+            time.sleep(0.02)
+        assert telemetry[-1]["state"] == "running" and telemetry[-1]["second_source"] is None
+        for k in range(50):
+            put(1.0, -2.0, spoof_gid) if k % 2 else put(1.6, -1.4, real_gid)
+            time.sleep(0.02)
+        while not commands.empty():
+            commands.get()
+        for _ in range(10):
+            put(1.6, -1.4, real_gid)
+            time.sleep(0.02)
+        after = []
+        while not commands.empty():
+            after.append(commands.get())
+        assert telemetry[-1]["second_source"] == "pose"
+        if policy == "fault":
+            assert telemetry[-1]["state"] == "fault" and after and all(v == 0.0 for v in after), after
+        else:
+            assert telemetry[-1]["state"] == "running" and any(v != 0.0 for v in after)
+    finally:
+        session.close()
+    _, _, err = node.stop()
+    lines = [line for line in err.splitlines() if "second publisher" in line]
+    assert len(lines) == 1 and spoof_gid.hex() in lines[0] and real_gid.hex() in lines[0], err

@@ -2,6 +2,7 @@
 //! plus flags. Robot parameters use the core `Scenario` names (`law.c`, `filter.e`, …) over a
 //! preset; every error names the field and the value, and comes before anything is published.
 
+use crate::control::SecondSource;
 use crate::keys::{Distro, Flavour};
 use esc_core::{preset, Scenario, ScenarioError};
 use serde::Deserialize;
@@ -236,6 +237,10 @@ pub struct RobotConfig {
     pub stamp_max_age: f64,
     /// With `stamp_max_age`: a pose stamped more than this after the node's clock is rejected, s.
     pub stamp_max_future: f64,
+    /// A second publisher on the pose or measurement (rmw_zenoh, whose samples name their
+    /// publisher): `fault` (zero velocity until the node restarts) or `warn` (a log line and
+    /// the telemetry flag only).
+    pub second_source: SecondSource,
     /// The core preset the scenario starts from.
     pub preset: String,
     /// Core scenario keys by section over the preset.
@@ -259,6 +264,7 @@ impl Default for RobotConfig {
             loop_delay: 0.0,
             stamp_max_age: 0.0,
             stamp_max_future: 0.05,
+            second_source: SecondSource::Fault,
             preset: "table2".into(),
             scenario: ScenarioOverrides::new(),
         }

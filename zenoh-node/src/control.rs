@@ -35,6 +35,37 @@ impl State {
     }
 }
 
+/// The inputs whose publisher the node tracks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Input {
+    Pose,
+    Measurement,
+}
+
+/// What a second publisher on one input does: a fault (zero velocity until the node restarts)
+/// or only a warning, for setups that fan in on purpose.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SecondSource {
+    #[default]
+    Fault,
+    Warn,
+}
+
+/// The publisher (rmw_zenoh GID) first seen on each input, and the first conflict.
+#[derive(Debug, Clone, Default)]
+pub struct Sources {
+    pose: Option<[u8; 16]>,
+    measurement: Option<[u8; 16]>,
+    /// The input, its first publisher and the second one.
+    pub conflict: Option<(Input, [u8; 16], [u8; 16])>,
+}
+
+fn hex(gid: &[u8; 16]) -> String {
+    gid.iter().map(|b| format!("{b:02x}")).collect()
+}
+
 /// Message counters of one robot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 pub struct Counters {
@@ -133,6 +164,9 @@ pub struct RobotControl {
     /// `(max_age, max_future)`: a pose stamped more than `max_age` before the node's clock or
     /// more than `max_future` after it is rejected (None: stamps are not checked).
     pub stamp_window: Option<(f64, f64)>,
+    /// The publishers seen on the inputs (rmw_zenoh, whose samples name their publisher).
+    pub sources: Sources,
+    pub second_source: SecondSource,
     last_t: Option<f64>,
 }
 
@@ -151,8 +185,37 @@ impl RobotControl {
             state: State::Waiting,
             pose_ages: Ages::default(),
             stamp_window: None,
+            sources: Sources::default(),
+            second_source: SecondSource::Fault,
             last_t: None,
         }
+    }
+
+    /// A sample on `input` from publisher `gid`: the first publisher is remembered; another one
+    /// is a conflict, and the first conflict returns the log line naming both.
+    pub fn source_seen(&mut self, input: Input, gid: [u8; 16]) -> Option<String> {
+        let first = match input {
+            Input::Pose => &mut self.sources.pose,
+            Input::Measurement => &mut self.sources.measurement,
+        };
+        let known = *first.get_or_insert(gid);
+        if known == gid || self.sources.conflict.is_some() {
+            return None;
+        }
+        self.sources.conflict = Some((input, known, gid));
+        let what = match self.second_source {
+            SecondSource::Fault => "zero velocity until the node restarts",
+            SecondSource::Warn => "second_source = \"warn\": going on",
+        };
+        Some(format!(
+            "a second publisher on the {} input: {} after {} ({what})",
+            match input {
+                Input::Pose => "pose",
+                Input::Measurement => "measurement",
+            },
+            hex(&gid),
+            hex(&known)
+        ))
     }
 
     /// A pose arrived at `now`; a non-finite one is kept (the next step commands zero) and counted.
@@ -247,8 +310,10 @@ impl RobotControl {
                 .then(|| self.measurement.map_or(f64::NAN, |m| m.value)),
         };
         let pose_ok = pose.is_none_or(|p| [p.x, p.y, p.theta].iter().all(|v| v.is_finite()));
+        let spoofed = self.sources.conflict.is_some() && self.second_source == SecondSource::Fault;
         let (state, command, j) = match fresh_j {
             _ if !self.enabled => (State::Disabled, Command::STOP, fresh_j.unwrap_or(f64::NAN)),
+            _ if spoofed => (State::Fault, Command::STOP, fresh_j.unwrap_or(f64::NAN)),
             None => {
                 self.counters.stale += 1;
                 (State::Stale, Command::STOP, f64::NAN)
@@ -308,6 +373,35 @@ mod tests {
             (State::Running, expected.v, expected.omega)
         );
         assert!(s.v != 0.0);
+    }
+
+    #[test]
+    fn a_second_publisher_faults_once_named_or_only_warns() {
+        let mut r = burger();
+        r.pose_arrived(at(1.6, -1.4), 0.0);
+        assert_eq!(r.source_seen(Input::Pose, [1; 16]), None);
+        assert_eq!(r.source_seen(Input::Pose, [1; 16]), None);
+        assert_eq!(r.source_seen(Input::Measurement, [2; 16]), None);
+        assert_eq!(r.step(0.02).state, State::Running);
+        let line = r.source_seen(Input::Pose, [3; 16]).expect("a conflict");
+        assert!(
+            line.contains(&"03".repeat(16)) && line.contains(&"01".repeat(16)),
+            "{line}"
+        );
+        assert_eq!(
+            r.source_seen(Input::Pose, [4; 16]),
+            None,
+            "one line, not one per sample"
+        );
+        r.pose_arrived(at(1.6, -1.4), 0.03);
+        let s = r.step(0.04);
+        assert_eq!((s.state, s.v, s.omega), (State::Fault, 0.0, 0.0));
+        let mut w = burger();
+        w.second_source = SecondSource::Warn;
+        w.pose_arrived(at(1.6, -1.4), 0.0);
+        w.source_seen(Input::Pose, [1; 16]);
+        assert!(w.source_seen(Input::Pose, [3; 16]).unwrap().contains("warn"));
+        assert_eq!(w.step(0.02).state, State::Running);
     }
 
     #[test]

@@ -7,9 +7,9 @@ use crate::cdr::{
 };
 use crate::clock::{ClockSample, NodeClock, SimClock};
 use crate::config::{CmdVelType, MeasurementSource, PoseSource, ValidRobot};
-use crate::control::{RobotControl, Step};
+use crate::control::{Input, RobotControl, Step};
 use crate::graph::{GraphNode, Role};
-use crate::keys::{admits, esc_key, topic_key, topic_name, Flavour};
+use crate::keys::{admits, esc_key, topic_key, topic_name, Attachment, Flavour};
 use crate::params;
 use crate::publisher::{Delivery, RosPublisher};
 use crate::session::{declare_error, SessionError};
@@ -59,13 +59,14 @@ fn pose_of_stamped(p: &PoseStamped) -> Pose {
     planar_pose(&p.pose)
 }
 
-/// Subscribes `key`, decoding `M` and handing it to `take` with the arrival time; samples that
-/// do not decode, or that `flavour` would drop (rmw_zenoh without its attachment), are counted
-/// as rejected.
+/// Subscribes `key` (the robot's `input`), decoding `M` and handing it to `take` with the
+/// arrival time; samples that do not decode, or that `flavour` would drop (rmw_zenoh without
+/// its attachment), are counted as rejected. With rmw_zenoh the attachment names the
+/// publisher: a second one on the input is logged once and, as configured, faults.
 async fn subscribe<M, F>(
     session: &zenoh::Session,
     flavour: Flavour,
-    key: String,
+    (key, input): (String, Input),
     control: Arc<Mutex<RobotControl>>,
     clock: NodeClock,
     take: F,
@@ -74,6 +75,7 @@ where
     M: Message + 'static,
     F: Fn(&mut RobotControl, M, f64, f64) + Send + Sync + 'static,
 {
+    let name = key.clone();
     session
         .declare_subscriber(key.clone())
         .callback(move |sample| {
@@ -86,7 +88,13 @@ where
                 .flatten();
             let mut c = lock(&control);
             match decoded {
-                Some(m) => take(&mut c, m, now, stamp_now),
+                Some(m) => {
+                    let publisher = attachment.as_deref().and_then(|a| Attachment::from_bytes(a).ok());
+                    if let Some(line) = publisher.and_then(|a| c.source_seen(input, a.gid)) {
+                        eprintln!("esc-node: {name}: {line}");
+                    }
+                    take(&mut c, m, now, stamp_now)
+                }
                 None => c.rejected(),
             }
         })
@@ -163,6 +171,7 @@ impl RobotNode {
         let mut state = RobotControl::new(&robot.scenario, cfg.measurement, cfg.stale_timeout, cfg.enabled);
         state.lead = cfg.loop_delay;
         state.stamp_window = (cfg.stamp_max_age > 0.0).then_some((cfg.stamp_max_age, cfg.stamp_max_future));
+        state.second_source = cfg.second_source;
         let control = Arc::new(Mutex::new(state));
         let cmd_name = topic_name(&ns, &cfg.cmd_vel_topic);
         // On sim time the simulator's clock waits for the command: dropping one loses a step.
@@ -193,7 +202,7 @@ impl RobotNode {
                 subscribe::<Odometry, _>(
                     session,
                     flavour,
-                    key,
+                    (key, Input::Pose),
                     control.clone(),
                     clock.clone(),
                     |c, m, now, stamp_now| {
@@ -208,7 +217,7 @@ impl RobotNode {
                 subscribe::<PoseStamped, _>(
                     session,
                     flavour,
-                    key,
+                    (key, Input::Pose),
                     control.clone(),
                     clock.clone(),
                     |c, m, now, stamp_now| {
@@ -228,7 +237,7 @@ impl RobotNode {
                     subscribe::<Float32, _>(
                         session,
                         flavour,
-                        key,
+                        (key, Input::Measurement),
                         control.clone(),
                         clock.clone(),
                         |c, m, now, _| c.measurement_arrived(f64::from(m.data), now),
@@ -242,7 +251,7 @@ impl RobotNode {
                     subscribe::<Float64, _>(
                         session,
                         flavour,
-                        key,
+                        (key, Input::Measurement),
                         control.clone(),
                         clock.clone(),
                         |c, m, now, _| c.measurement_arrived(m.data, now),
@@ -326,7 +335,11 @@ impl RobotNode {
         let (step, record) = {
             let mut c = lock(&self.control);
             let step = c.step(t);
-            (step, Telemetry::new(&step, &c.counters, &c.pose_ages, c.enabled))
+            let conflict = c.sources.conflict.map(|(input, _, _)| input);
+            (
+                step,
+                Telemetry::new(&step, &c.counters, &c.pose_ages, c.enabled, conflict),
+            )
         };
         self.publish_command(step.v, step.omega, t);
         let commanded = Instant::now();

@@ -1,7 +1,7 @@
 //! `<ns>/esc/telemetry`: one CBOR map per control step (t, x, y, J, J̃, h, v, omega, state,
 //! the message counters and the pose age's median and 99th percentile over the last 500 poses).
 
-use crate::control::{Ages, Counters, Step};
+use crate::control::{Ages, Counters, Input, Step};
 use serde::{Deserialize, Serialize};
 
 /// A telemetry record as published (field names are the CBOR map keys).
@@ -29,10 +29,19 @@ pub struct Telemetry {
     pub pose_age_median: Option<f64>,
     #[serde(default)]
     pub pose_age_p99: Option<f64>,
+    /// A second publisher was seen on an input (rmw_zenoh): which input, else None.
+    #[serde(default)]
+    pub second_source: Option<String>,
 }
 
 impl Telemetry {
-    pub fn new(step: &Step, counters: &Counters, ages: &Ages, enabled: bool) -> Self {
+    pub fn new(
+        step: &Step,
+        counters: &Counters,
+        ages: &Ages,
+        enabled: bool,
+        second_source: Option<Input>,
+    ) -> Self {
         Self {
             t: step.t,
             x: step.x,
@@ -50,6 +59,13 @@ impl Telemetry {
             stamp_rejected: counters.stamp_rejected,
             pose_age_median: ages.summary().map(|s| s.0),
             pose_age_p99: ages.summary().map(|s| s.1),
+            second_source: second_source.map(|i| {
+                match i {
+                    Input::Pose => "pose",
+                    Input::Measurement => "measurement",
+                }
+                .to_string()
+            }),
         }
     }
 
@@ -88,7 +104,7 @@ mod tests {
         };
         let mut ages = Ages::default();
         ages.push(0.011);
-        let t = Telemetry::new(&step, &c, &ages, true);
+        let t = Telemetry::new(&step, &c, &ages, true, None);
         assert_eq!(t.pose_age_p99, Some(0.011));
         assert_eq!(Telemetry::from_cbor(&t.to_cbor()).unwrap(), t);
     }
