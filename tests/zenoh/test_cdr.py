@@ -166,15 +166,20 @@ def test_big_endian_and_truncated_samples_are_errors(codec):
             assert codec(f"decode {name} {good[:cut].hex()}").startswith("error"), (name, cut)
 
 
-def test_type_hashes_match_rosbags():
+def test_type_hashes_match_rosbags(tmp_path):
     """The RIHS01 hashes in keys.rs, via `esc-node --check` with the rmw_zenoh flavour."""
     import re
 
     out = subprocess.run(
         [binary("esc-node"), "--flavour", "rmw_zenoh", "--check"], capture_output=True, text=True, check=True
     ).stdout
+    config = tmp_path / "node.toml"
+    config.write_text('flavour = "rmw_zenoh"\n[[robots]]\nnamespace = "tb3_0"\nvisualisation = true\n')
+    out += subprocess.run(
+        [binary("esc-node"), "--config", str(config), "--check"], capture_output=True, text=True, check=True
+    ).stdout
     found = dict(re.findall(r"/([a-z_]+::msg::dds_::\w+_)/(RIHS01_[0-9a-f]{64})", out))
-    assert found, out
+    assert {"nav_msgs::msg::dds_::Path_", "geometry_msgs::msg::dds_::PointStamped_"} <= set(found), out
     for dds, digest in found.items():
         pkg, _, _, name = dds.split("::")
         assert TS.hash_rihs01(f"{pkg}/msg/{name[:-1]}") == digest

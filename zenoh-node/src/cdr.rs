@@ -597,6 +597,61 @@ impl Message for Float64 {
     }
 }
 
+/// geometry_msgs/PointStamped.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct PointStamped {
+    pub header: Header,
+    pub point: Vector3,
+}
+
+impl Message for PointStamped {
+    const ROS_TYPE: &'static str = "geometry_msgs/msg/PointStamped";
+    const DDS_TYPE: &'static str = "geometry_msgs::msg::dds_::PointStamped_";
+    const SIZE_HINT: usize = 48;
+
+    fn write(&self, w: &mut Writer) {
+        self.header.write(w);
+        self.point.write(w);
+    }
+
+    fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
+        Ok(Self {
+            header: Header::read(r)?,
+            point: Vector3::read(r, "point")?,
+        })
+    }
+}
+
+/// nav_msgs/Path.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Path {
+    pub header: Header,
+    pub poses: Vec<PoseStamped>,
+}
+
+impl Message for Path {
+    const ROS_TYPE: &'static str = "nav_msgs/msg/Path";
+    const DDS_TYPE: &'static str = "nav_msgs::msg::dds_::Path_";
+    const SIZE_HINT: usize = 4096;
+
+    fn write(&self, w: &mut Writer) {
+        self.header.write(w);
+        w.u32(u32::try_from(self.poses.len()).expect("a path of fewer than 2^32 poses"));
+        self.poses.iter().for_each(|p| p.write(w));
+    }
+
+    fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
+        let header = Header::read(r)?;
+        let n = r.u32("poses")?;
+        // Each pose takes bytes: a count beyond the sample ends in `Truncated` at once.
+        let mut poses = Vec::new();
+        for _ in 0..n {
+            poses.push(PoseStamped::read(r)?);
+        }
+        Ok(Self { header, poses })
+    }
+}
+
 /// rosgraph_msgs/Clock.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Clock {

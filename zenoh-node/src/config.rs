@@ -241,6 +241,9 @@ pub struct RobotConfig {
     /// publisher): `fault` (zero velocity until the node restarts) or `warn` (a log line and
     /// the telemetry flag only).
     pub second_source: SecondSource,
+    /// Also publish J, J̃, the averaged path and the target for rviz2 and Foxglove
+    /// (`<ns>/esc/j`, `j_tilde`, `path`, `target`); off by default: bandwidth on a robot.
+    pub visualisation: bool,
     /// The core preset the scenario starts from.
     pub preset: String,
     /// Core scenario keys by section over the preset.
@@ -265,6 +268,7 @@ impl Default for RobotConfig {
             stamp_max_age: 0.0,
             stamp_max_future: 0.05,
             second_source: SecondSource::Fault,
+            visualisation: false,
             preset: "table2".into(),
             scenario: ScenarioOverrides::new(),
         }

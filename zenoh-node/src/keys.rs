@@ -5,7 +5,9 @@
 //! * rmw_zenoh: `<domain>/<topic>/<dds type>/<type hash>`, CDR payload, and a 33-byte
 //!   attachment on every sample (sequence number, source timestamp, GID).
 
-use crate::cdr::{Clock, Float32, Float64, Message, Odometry, PoseStamped, Twist, TwistStamped};
+use crate::cdr::{
+    Clock, Float32, Float64, Message, Odometry, Path, PointStamped, PoseStamped, Twist, TwistStamped,
+};
 use serde::{Deserialize, Serialize};
 
 /// The ROS 2 distribution of an rmw_zenoh robot: Humble has no type hashes.
@@ -55,6 +57,14 @@ pub const TYPE_HASHES: &[(&str, &str)] = &[
     (
         Clock::ROS_TYPE,
         "RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564",
+    ),
+    (
+        PointStamped::ROS_TYPE,
+        "RIHS01_4c0296af86e01e562e9e0405d138a01537247580076c58ea38d7923ac1045897",
+    ),
+    (
+        Path::ROS_TYPE,
+        "RIHS01_1957a5bb3cee5da65c4e52e52b65a93df227efce4c20f8458b36e73066ca334b",
     ),
 ];
 

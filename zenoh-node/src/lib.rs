@@ -1,7 +1,7 @@
 //! # esc-zenoh-node: the ESC controller on a ROS 2 robot over zenoh
 //!
-//! * [`cdr`]: the CDR codec of the seven messages (Twist, TwistStamped, Odometry, PoseStamped,
-//!   Float32, Float64, Clock).
+//! * [`cdr`]: the CDR codec of the nine messages (Twist, TwistStamped, Odometry, PoseStamped,
+//!   Float32, Float64, Clock, PointStamped, Path).
 //! * [`keys`]: key expressions of zenoh-bridge-ros2dds and rmw_zenoh, type hashes, the
 //!   rmw_zenoh attachment.
 //! * [`config`]: the node's and the virtual robot's configuration files.
@@ -9,7 +9,8 @@
 //! * [`session`]: the zenoh session from a zenoh configuration file and flags.
 //! * [`clock`]: wall time or the clock topic.
 //! * [`watchdog`], [`control`]: one robot's step, failing safe to zero velocity.
-//! * [`telemetry`], [`params`]: what the node tells and what it lets change.
+//! * [`telemetry`], [`params`]: what the node tells and what it lets change;
+//!   [`visualisation`]: J, J̃, the averaged path and the target for rviz2 and Foxglove.
 //! * [`node`]: the `esc-node` loops (wall clock, clock topic); [`realtime`]: SCHED_FIFO for
 //!   the wall-clock loop; [`robot_sim`]: the `esc-robot-sim` virtual robot.
 
@@ -26,4 +27,5 @@ pub mod realtime;
 pub mod robot_sim;
 pub mod session;
 pub mod telemetry;
+pub mod visualisation;
 pub mod watchdog;

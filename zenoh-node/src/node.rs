@@ -14,6 +14,7 @@ use crate::params;
 use crate::publisher::{Delivery, RosPublisher};
 use crate::session::{declare_error, SessionError};
 use crate::telemetry::Telemetry;
+use crate::visualisation::Visualisation;
 use esc_core::unicycle::Pose;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -42,6 +43,7 @@ pub struct RobotNode {
     _params: Queryable<()>,
     _alive: LivelinessToken,
     _graph: Vec<LivelinessToken>,
+    visualisation: Option<Visualisation>,
 }
 
 /// The robot's pose; NaN (a fault: zero velocity) unless the message's pose is finite and its
@@ -287,7 +289,21 @@ impl RobotNode {
             .await
             .map_err(|e| declare_error(&alive_key, e))?;
         let graph = declare_graph(session, flavour, &ns, cfg).await?;
+        let visualisation = if cfg.visualisation {
+            let (target, dither_period) = {
+                let c = lock(&control);
+                let known = cfg.measurement == MeasurementSource::Known;
+                (
+                    known.then(|| esc_core::objective::Field::target(&c.objective)),
+                    c.controller.law.dither_period(),
+                )
+            };
+            Some(Visualisation::declare(session, flavour, &ns, target, dither_period, cfg.rate_hz).await?)
+        } else {
+            None
+        };
         Ok(Self {
+            visualisation,
             namespace: ns,
             control,
             period: 1.0 / cfg.rate_hz,
@@ -344,6 +360,9 @@ impl RobotNode {
         self.publish_command(step.v, step.omega, t);
         let commanded = Instant::now();
         let _ = self.telemetry.put(record.to_cbor()).wait();
+        if let Some(v) = &self.visualisation {
+            v.publish(&step);
+        }
         (step, commanded)
     }
 
@@ -567,6 +586,22 @@ pub fn describe_keys(flavour: Flavour, cfg: &crate::config::RobotConfig) -> Stri
     }
     for leaf in ["telemetry", "enable", "params", "alive"] {
         lines.push(format!("{leaf:<10} {}", esc_key(ns, leaf)));
+    }
+    if cfg.visualisation {
+        for leaf in ["j", "j_tilde"] {
+            lines.push(format!(
+                "{leaf:<10} {}",
+                topic_key::<Float64>(flavour, &esc_key(ns, leaf))
+            ));
+        }
+        lines.push(format!(
+            "path       {}",
+            topic_key::<crate::cdr::Path>(flavour, &esc_key(ns, "path"))
+        ));
+        if cfg.measurement == MeasurementSource::Known {
+            let target = topic_key::<crate::cdr::PointStamped>(flavour, &esc_key(ns, "target"));
+            lines.push(format!("target     {target}"));
+        }
     }
     lines.join("\n")
 }
