@@ -378,3 +378,30 @@ def test_a_second_odometry_publisher_is_named_and_stops_the_robot(tmp_path, proc
     _, _, err = node.stop()
     lines = [line for line in err.splitlines() if "second publisher" in line]
     assert len(lines) == 1 and spoof_gid.hex() in lines[0] and real_gid.hex() in lines[0], err
+
+
+def test_an_unreachable_endpoint_is_named_and_retried_until_it_answers(tmp_path, processes):
+    """A client node started before its router: it stays up, logs the endpoint and retries with
+    back-off; once something listens there, it connects and drives the robot."""
+    port = free_port()
+    endpoint = f"tcp/127.0.0.1:{port}"
+    cfg = tmp_path / "node.toml"
+    cfg.write_text(NODE)
+    node = processes([binary("esc-node"), "--config", str(cfg), "--mode", "client", "--connect", endpoint,
+                      "--no-multicast-scouting"])
+    time.sleep(2.5)
+    assert node.proc.poll() is None, node.stop()
+    robot = Robot(endpoint)
+    try:
+        deadline = time.monotonic() + 30
+        while robot.commands.empty():
+            assert time.monotonic() < deadline, "the node never connected"
+            assert node.proc.poll() is None, node.stop()
+            robot.odom.put(odometry(1.6, -1.4))
+            time.sleep(0.02)
+    finally:
+        robot.close()
+    _, _, err = node.stop()
+    retries = [line for line in err.splitlines() if "cannot open the zenoh session to" in line]
+    assert retries and all(endpoint in line for line in retries), err
+    assert "retrying in 1 s" in retries[0] and "robot(s) running" in err, err

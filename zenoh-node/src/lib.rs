@@ -6,7 +6,8 @@
 //!   rmw_zenoh attachment.
 //! * [`config`]: the node's and the virtual robot's configuration files.
 //! * [`graph`]: rmw_zenoh's ROS graph tokens (the node in `ros2 node list`).
-//! * [`session`]: the zenoh session from a zenoh configuration file and flags.
+//! * [`session`]: the zenoh session from a zenoh configuration file and flags; [`logging`]:
+//!   `tracing` to stderr, filtered by `RUST_LOG`.
 //! * [`clock`]: wall time or the clock topic.
 //! * [`watchdog`], [`control`]: one robot's step, failing safe to zero velocity.
 //! * [`telemetry`], [`params`]: what the node tells and what it lets change;
@@ -20,6 +21,7 @@ pub mod config;
 pub mod control;
 pub mod graph;
 pub mod keys;
+pub mod logging;
 pub mod node;
 pub mod params;
 pub mod publisher;

@@ -93,7 +93,7 @@ where
                 Some(m) => {
                     let publisher = attachment.as_deref().and_then(|a| Attachment::from_bytes(a).ok());
                     if let Some(line) = publisher.and_then(|a| c.source_seen(input, a.gid)) {
-                        eprintln!("esc-node: {name}: {line}");
+                        tracing::warn!("{name}: {line}");
                     }
                     take(&mut c, m, now, stamp_now)
                 }
@@ -350,7 +350,11 @@ impl RobotNode {
     pub fn tick(&self, t: f64) -> (Step, Instant) {
         let (step, record) = {
             let mut c = lock(&self.control);
+            let before = c.state;
             let step = c.step(t);
+            if step.state != before {
+                tracing::info!("{}: {} at t = {t:.3} s", self.label(), step.state.name());
+            }
             let conflict = c.sources.conflict.map(|(input, _, _)| input);
             (
                 step,
@@ -393,6 +397,15 @@ impl RobotNode {
     pub fn period(&self) -> f64 {
         self.period
     }
+
+    /// The robot in log lines: its namespace, or `/` for none.
+    fn label(&self) -> &str {
+        if self.namespace.is_empty() {
+            "/"
+        } else {
+            &self.namespace
+        }
+    }
 }
 
 /// What a loop measured: with the clock topic, the time from a clock sample's arrival to the
@@ -415,7 +428,7 @@ const SPIN: Duration = Duration::from_millis(1);
 pub fn run(nodes: &[RobotNode], clock: &NodeClock, shutdown: &AtomicBool, priority: u8) {
     if priority > 0 {
         if let Err(e) = crate::realtime::raise(priority) {
-            eprintln!("esc-node: control loop at normal priority ({e})");
+            tracing::warn!("control loop at normal priority ({e})");
         }
     }
     let poll = Duration::from_millis(50);
@@ -456,7 +469,7 @@ pub fn run(nodes: &[RobotNode], clock: &NodeClock, shutdown: &AtomicBool, priori
 fn stop_all(nodes: &[RobotNode], t: f64) {
     for node in nodes {
         node.stop(t);
-        eprintln!("esc-node: {}", node.pose_age_summary());
+        tracing::info!("{}", node.pose_age_summary());
     }
 }
 

@@ -139,7 +139,7 @@ pub async fn declare(
                 Err(reason) => query.reply_err(reason).wait(),
             };
             if let Err(e) = sent {
-                eprintln!("esc-node: params reply failed: {e}");
+                tracing::warn!("params reply failed: {e}");
             }
         })
         .await

@@ -70,7 +70,7 @@ impl RosPublisher {
             put = put.attachment(lock(seq).next_attachment().to_bytes().to_vec());
         }
         if let Err(e) = put.wait() {
-            eprintln!("{}: sample not sent: {e}", self.key);
+            tracing::warn!("{}: sample not sent: {e}", self.key);
         }
     }
 }

@@ -61,25 +61,26 @@ fn load(args: &Args) -> Result<NodeConfig, String> {
 
 #[tokio::main]
 async fn main() -> ExitCode {
+    esc_zenoh_node::logging::init();
     let args = Args::parse();
     let config = match load(&args) {
         Ok(c) => c,
         Err(e) => {
-            eprintln!("esc-node: {e}");
+            tracing::error!("{e}");
             return ExitCode::from(2);
         }
     };
     let (flavour, robots) = match config.validate() {
         Ok(v) => v,
         Err(e) => {
-            eprintln!("esc-node: invalid configuration: {e}");
+            tracing::error!("invalid configuration: {e}");
             return ExitCode::from(2);
         }
     };
     let zenoh_config = match session::zenoh_config(config.transport.zenoh_config.as_deref(), &args.session) {
         Ok(z) => z,
         Err(e) => {
-            eprintln!("esc-node: {e}");
+            tracing::error!("{e}");
             return ExitCode::from(2);
         }
     };
@@ -92,7 +93,7 @@ async fn main() -> ExitCode {
     match serve(zenoh_config, flavour, &robots, &config).await {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("esc-node: {e}");
+            tracing::error!("{e}");
             ExitCode::FAILURE
         }
     }
@@ -104,7 +105,10 @@ async fn serve(
     robots: &[esc_zenoh_node::config::ValidRobot],
     config: &NodeConfig,
 ) -> Result<(), String> {
-    let session = session::open(zenoh_config).await.map_err(|e| e.to_string())?;
+    let Some(session) = open_retrying(zenoh_config).await else {
+        tracing::info!("stopped before a session opened: nothing was commanded");
+        return Ok(());
+    };
     let transport = &config.transport;
     let clock = if transport.use_sim_time {
         NodeClock::sim()
@@ -119,7 +123,7 @@ async fn serve(
                 .map_err(|e| e.to_string())?,
         );
     }
-    eprintln!("esc-node: {} robot(s) running ({})", nodes.len(), session.zid());
+    tracing::info!("{} robot(s) running ({})", nodes.len(), session.zid());
     let shutdown = Arc::new(AtomicBool::new(false));
     let stop = shutdown.clone();
     let worker = if transport.use_sim_time {
@@ -145,8 +149,32 @@ async fn serve(
         .await
         .map_err(|e| e.to_string())?
         .map_err(|_| "the control loop panicked".to_string())?;
-    eprintln!("esc-node: stopped, zero velocity sent");
+    tracing::info!("stopped, zero velocity sent");
     session.close().await.map_err(|e| e.to_string())
+}
+
+/// The zenoh session, retried with back-off (1 s, doubling to 30 s) while it cannot open (a
+/// router or bridge not reachable yet), each failure logged with the endpoints; `None` when a
+/// signal arrives first.
+async fn open_retrying(config: zenoh::Config) -> Option<zenoh::Session> {
+    let endpoints = config
+        .get_json("connect/endpoints")
+        .unwrap_or_else(|_| "[]".into());
+    let mut delay = std::time::Duration::from_secs(1);
+    loop {
+        match session::open(config.clone()).await {
+            Ok(s) => return Some(s),
+            Err(e) => tracing::warn!(
+                "cannot open the zenoh session to {endpoints}: {e}; retrying in {} s",
+                delay.as_secs()
+            ),
+        }
+        tokio::select! {
+            _ = tokio::time::sleep(delay) => {}
+            _ = wait_for_signal() => return None,
+        }
+        delay = (delay * 2).min(std::time::Duration::from_secs(30));
+    }
 }
 
 async fn wait_for_signal() {

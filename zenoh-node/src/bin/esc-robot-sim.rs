@@ -37,12 +37,13 @@ struct Args {
 
 #[tokio::main]
 async fn main() -> ExitCode {
+    esc_zenoh_node::logging::init();
     let args = Args::parse();
     let mut config = match &args.config {
         Some(p) => match SimConfig::from_file(p) {
             Ok(c) => c,
             Err(e) => {
-                eprintln!("esc-robot-sim: {e}");
+                tracing::error!("{e}");
                 return ExitCode::from(2);
             }
         },
@@ -59,21 +60,21 @@ async fn main() -> ExitCode {
     let (flavour, scenarios) = match config.validate() {
         Ok(v) => v,
         Err(e) => {
-            eprintln!("esc-robot-sim: invalid configuration: {e}");
+            tracing::error!("invalid configuration: {e}");
             return ExitCode::from(2);
         }
     };
     let zenoh_config = match session::zenoh_config(config.transport.zenoh_config.as_deref(), &args.session) {
         Ok(z) => z,
         Err(e) => {
-            eprintln!("esc-robot-sim: {e}");
+            tracing::error!("{e}");
             return ExitCode::from(2);
         }
     };
     let session = match session::open(zenoh_config).await {
         Ok(s) => s,
         Err(e) => {
-            eprintln!("esc-robot-sim: {e}");
+            tracing::error!("{e}");
             return ExitCode::FAILURE;
         }
     };
@@ -90,7 +91,7 @@ async fn main() -> ExitCode {
         match SimRobot::declare(&session, flavour, cfg, scenario, sim_time.clone(), delivery).await {
             Ok(r) => robots.push(r),
             Err(e) => {
-                eprintln!("esc-robot-sim: {e}");
+                tracing::error!("{e}");
                 return ExitCode::FAILURE;
             }
         }
@@ -100,18 +101,14 @@ async fn main() -> ExitCode {
         match RosPublisher::declare::<Clock>(&session, flavour, &name, delivery).await {
             Ok(c) => Some(c),
             Err(e) => {
-                eprintln!("esc-robot-sim: {e}");
+                tracing::error!("{e}");
                 return ExitCode::FAILURE;
             }
         }
     } else {
         None
     };
-    eprintln!(
-        "esc-robot-sim: {} robot(s) at {}x real time",
-        robots.len(),
-        config.speedup
-    );
+    tracing::info!("{} robot(s) at {}x real time", robots.len(), config.speedup);
     let shutdown = Arc::new(AtomicBool::new(false));
     let stop = shutdown.clone();
     let worker = tokio::task::spawn_blocking(move || {
@@ -134,15 +131,16 @@ async fn main() -> ExitCode {
     let (t, robots) = match worker.await {
         Ok(v) => v,
         Err(e) => {
-            eprintln!("esc-robot-sim: the simulation stopped: {e}");
+            tracing::error!("the simulation stopped: {e}");
             return ExitCode::FAILURE;
         }
     };
     for r in &robots {
         let (received, rejected) = r.counters();
-        eprintln!(
-            "esc-robot-sim: t = {t:.2} s, pose ({:.4}, {:.4}), {received} commands, {rejected} rejected",
-            r.pose.x, r.pose.y
+        tracing::info!(
+            "t = {t:.2} s, pose ({:.4}, {:.4}), {received} commands, {rejected} rejected",
+            r.pose.x,
+            r.pose.y
         );
     }
     drop(robots);
