@@ -11,7 +11,8 @@
 //! * [`clock`]: wall time or the clock topic.
 //! * [`watchdog`], [`control`]: one robot's step, failing safe to zero velocity.
 //! * [`telemetry`], [`params`]: what the node tells and what it lets change;
-//!   [`visualisation`]: J, J̃, the averaged path and the target for rviz2 and Foxglove.
+//!   [`visualisation`]: J, J̃, the averaged path and the target for rviz2 and Foxglove;
+//!   [`record`]: `--record FILE.mcap` with the [`msgdefs`] schemas.
 //! * [`node`]: the `esc-node` loops (wall clock, clock topic); [`realtime`]: SCHED_FIFO for
 //!   the wall-clock loop; [`robot_sim`]: the `esc-robot-sim` virtual robot.
 
@@ -22,10 +23,12 @@ pub mod control;
 pub mod graph;
 pub mod keys;
 pub mod logging;
+pub mod msgdefs;
 pub mod node;
 pub mod params;
 pub mod publisher;
 pub mod realtime;
+pub mod record;
 pub mod robot_sim;
 pub mod session;
 pub mod telemetry;

@@ -12,12 +12,13 @@ use crate::graph::{GraphNode, Role};
 use crate::keys::{admits, esc_key, topic_key, topic_name, Attachment, Flavour};
 use crate::params;
 use crate::publisher::{Delivery, RosPublisher};
+use crate::record::{Channel, RecordError, Recorder};
 use crate::session::{declare_error, SessionError};
 use crate::telemetry::Telemetry;
 use crate::visualisation::Visualisation;
 use esc_core::unicycle::Pose;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, OnceLock};
 use std::time::{Duration, Instant};
 use zenoh::liveliness::LivelinessToken;
 use zenoh::pubsub::{Publisher, Subscriber};
@@ -31,8 +32,21 @@ pub(crate) fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
 }
 
 /// One robot: its control state and its zenoh entities.
+/// Where an input or output is recorded, once recording starts ([`RobotNode::record`]).
+type Tap = Arc<OnceLock<(Arc<Recorder>, Channel)>>;
+
+/// A recorded stream of one robot: its tap, ROS topic and type.
+struct Recorded {
+    tap: Tap,
+    topic: String,
+    ros_type: &'static str,
+}
+
 pub struct RobotNode {
     pub namespace: String,
+    /// Pose, measurement (if read), command last.
+    recorded: Vec<Recorded>,
+    telemetry_tap: Tap,
     pub control: Arc<Mutex<RobotControl>>,
     period: f64,
     cmd_vel: RosPublisher,
@@ -68,7 +82,7 @@ fn pose_of_stamped(p: &PoseStamped) -> Pose {
 async fn subscribe<M, F>(
     session: &zenoh::Session,
     flavour: Flavour,
-    (key, input): (String, Input),
+    (key, input, tap): (String, Input, Tap),
     control: Arc<Mutex<RobotControl>>,
     clock: NodeClock,
     take: F,
@@ -85,12 +99,16 @@ where
             let attachment = sample.attachment().map(|a| a.to_bytes());
             // The size first: an oversized sample is never copied.
             let fits = sample.payload().len() <= MAX_SAMPLE_BYTES;
+            let payload = sample.payload().to_bytes();
             let decoded = (fits && admits(flavour, attachment.as_deref()))
-                .then(|| M::from_cdr(&sample.payload().to_bytes()).ok())
+                .then(|| M::from_cdr(&payload).ok())
                 .flatten();
             let mut c = lock(&control);
             match decoded {
                 Some(m) => {
+                    if let Some((recorder, channel)) = tap.get() {
+                        recorder.write(*channel, &payload);
+                    }
                     let publisher = attachment.as_deref().and_then(|a| Attachment::from_bytes(a).ok());
                     if let Some(line) = publisher.and_then(|a| c.source_seen(input, a.gid)) {
                         tracing::warn!("{name}: {line}");
@@ -197,14 +215,40 @@ impl RobotNode {
             .map_err(|e| declare_error(&telemetry_key, e))?;
 
         let mut subscribers = Vec::new();
+        let mut recorded = Vec::new();
+        let mut recorded_as = |topic: &str, ros_type: &'static str| -> Tap {
+            let tap = Tap::default();
+            recorded.push(Recorded {
+                tap: tap.clone(),
+                topic: topic.to_string(),
+                ros_type,
+            });
+            tap
+        };
         let pose_name = topic_name(&ns, cfg.pose_topic());
+        let pose_type = match cfg.pose_source {
+            PoseSource::Odom => Odometry::ROS_TYPE,
+            PoseSource::Pose => PoseStamped::ROS_TYPE,
+        };
+        let pose_tap = recorded_as(&pose_name, pose_type);
+        let m_name = topic_name(&ns, &cfg.measurement_topic);
+        let m_tap = match cfg.measurement {
+            MeasurementSource::Known => Tap::default(),
+            MeasurementSource::Float32 => recorded_as(&m_name, Float32::ROS_TYPE),
+            MeasurementSource::Float64 => recorded_as(&m_name, Float64::ROS_TYPE),
+        };
+        let cmd_type = match cfg.cmd_vel_type {
+            CmdVelType::Twist => Twist::ROS_TYPE,
+            CmdVelType::TwistStamped => TwistStamped::ROS_TYPE,
+        };
+        recorded_as(&cmd_name, cmd_type);
         subscribers.push(match cfg.pose_source {
             PoseSource::Odom => {
                 let key = topic_key::<Odometry>(flavour, &pose_name);
                 subscribe::<Odometry, _>(
                     session,
                     flavour,
-                    (key, Input::Pose),
+                    (key, Input::Pose, pose_tap.clone()),
                     control.clone(),
                     clock.clone(),
                     |c, m, now, stamp_now| {
@@ -219,7 +263,7 @@ impl RobotNode {
                 subscribe::<PoseStamped, _>(
                     session,
                     flavour,
-                    (key, Input::Pose),
+                    (key, Input::Pose, pose_tap),
                     control.clone(),
                     clock.clone(),
                     |c, m, now, stamp_now| {
@@ -230,7 +274,6 @@ impl RobotNode {
                 .await?
             }
         });
-        let m_name = topic_name(&ns, &cfg.measurement_topic);
         match cfg.measurement {
             MeasurementSource::Known => {}
             MeasurementSource::Float32 => {
@@ -239,7 +282,7 @@ impl RobotNode {
                     subscribe::<Float32, _>(
                         session,
                         flavour,
-                        (key, Input::Measurement),
+                        (key, Input::Measurement, m_tap.clone()),
                         control.clone(),
                         clock.clone(),
                         |c, m, now, _| c.measurement_arrived(f64::from(m.data), now),
@@ -253,7 +296,7 @@ impl RobotNode {
                     subscribe::<Float64, _>(
                         session,
                         flavour,
-                        (key, Input::Measurement),
+                        (key, Input::Measurement, m_tap.clone()),
                         control.clone(),
                         clock.clone(),
                         |c, m, now, _| c.measurement_arrived(m.data, now),
@@ -304,6 +347,8 @@ impl RobotNode {
         };
         Ok(Self {
             visualisation,
+            recorded,
+            telemetry_tap: Tap::default(),
             namespace: ns,
             control,
             period: 1.0 / cfg.rate_hz,
@@ -342,7 +387,22 @@ impl RobotNode {
 
     /// Publishes (v, Ω), with the rmw_zenoh attachment when that is the flavour.
     pub fn publish_command(&self, v: f64, omega: f64, t: f64) {
-        self.cmd_vel.put(self.command_payload(v, omega, t));
+        let payload = self.command_payload(v, omega, t);
+        if let Some((recorder, channel)) = self.recorded.last().and_then(|r| r.tap.get()) {
+            recorder.write(*channel, &payload);
+        }
+        self.cmd_vel.put(payload);
+    }
+
+    /// Records this robot's pose and measurement samples, commands and telemetry from now on.
+    pub fn record(&self, recorder: &Arc<Recorder>) -> Result<(), RecordError> {
+        for r in &self.recorded {
+            let channel = recorder.ros_channel(&r.topic, r.ros_type)?;
+            let _ = r.tap.set((recorder.clone(), channel));
+        }
+        let channel = recorder.telemetry_channel(&esc_key(&self.namespace, "telemetry"))?;
+        let _ = self.telemetry_tap.set((recorder.clone(), channel));
+        Ok(())
     }
 
     /// One control step at node time `t`: command, then telemetry. Returns the step and when
@@ -364,6 +424,11 @@ impl RobotNode {
         self.publish_command(step.v, step.omega, t);
         let commanded = Instant::now();
         let _ = self.telemetry.put(record.to_cbor()).wait();
+        if let Some((recorder, channel)) = self.telemetry_tap.get() {
+            if let Ok(json) = serde_json::to_vec(&record) {
+                recorder.write(*channel, &json);
+            }
+        }
         if let Some(v) = &self.visualisation {
             v.publish(&step);
         }

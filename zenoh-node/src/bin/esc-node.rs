@@ -6,6 +6,7 @@ use clap::Parser;
 use esc_zenoh_node::clock::NodeClock;
 use esc_zenoh_node::config::NodeConfig;
 use esc_zenoh_node::node::{self, ClockDriven, RobotNode};
+use esc_zenoh_node::record::Recorder;
 use esc_zenoh_node::session::{self, SessionFlags};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -34,6 +35,10 @@ struct Args {
     /// Validate, print the keys and exit.
     #[arg(long)]
     check: bool,
+    /// Record every robot's pose and measurement samples, commands and telemetry to this MCAP
+    /// file (Foxglove, rosbag2's MCAP storage).
+    #[arg(long, value_name = "FILE.mcap")]
+    record: Option<PathBuf>,
     #[command(flatten)]
     session: SessionFlags,
 }
@@ -90,7 +95,14 @@ async fn main() -> ExitCode {
         }
         return ExitCode::SUCCESS;
     }
-    match serve(zenoh_config, flavour, &robots, &config).await {
+    let recorder = match args.record.as_deref().map(Recorder::create).transpose() {
+        Ok(r) => r.map(Arc::new),
+        Err(e) => {
+            tracing::error!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    match serve(zenoh_config, flavour, &robots, &config, recorder).await {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             tracing::error!("{e}");
@@ -104,6 +116,7 @@ async fn serve(
     flavour: esc_zenoh_node::keys::Flavour,
     robots: &[esc_zenoh_node::config::ValidRobot],
     config: &NodeConfig,
+    recorder: Option<Arc<Recorder>>,
 ) -> Result<(), String> {
     let Some(session) = open_retrying(zenoh_config).await else {
         tracing::info!("stopped before a session opened: nothing was commanded");
@@ -122,6 +135,11 @@ async fn serve(
                 .await
                 .map_err(|e| e.to_string())?,
         );
+    }
+    if let Some(r) = &recorder {
+        for node in &nodes {
+            node.record(r).map_err(|e| e.to_string())?;
+        }
     }
     tracing::info!("{} robot(s) running ({})", nodes.len(), session.zid());
     let shutdown = Arc::new(AtomicBool::new(false));
@@ -150,6 +168,9 @@ async fn serve(
         .map_err(|e| e.to_string())?
         .map_err(|_| "the control loop panicked".to_string())?;
     tracing::info!("stopped, zero velocity sent");
+    if let Some(r) = &recorder {
+        r.finish().map_err(|e| e.to_string())?;
+    }
     session.close().await.map_err(|e| e.to_string())
 }
 
