@@ -974,9 +974,11 @@ pub unsafe extern "C" fn fmi3DoStep(
     })
 }
 
+const NOT_MODEL_EXCHANGE: &str = "model exchange is not supported: this is a co-simulation FMU";
+
 /// What these co-simulation FMUs do not provide: the call is legal, the answer fmi3Error.
 macro_rules! not_provided {
-    ($($name:ident($($arg:ident: $ty:ty),*) => $why:literal),* $(,)?) => {$(
+    ($($name:ident($($arg:ident: $ty:ty),*) => $why:expr),* $(,)?) => {$(
         /// # Safety
         /// `instance` must be a live instance.
         #[no_mangle]
@@ -1001,25 +1003,25 @@ not_provided!(
     ) => "output derivatives are not provided (maxOutputDerivativeOrder=\"0\")",
     fmi3EnterConfigurationMode() => "these FMUs have no structural parameters",
     fmi3ExitConfigurationMode() => "these FMUs have no structural parameters",
-    fmi3EnterContinuousTimeMode() => "model exchange is not supported: this is a co-simulation FMU",
+    fmi3EnterContinuousTimeMode() => NOT_MODEL_EXCHANGE,
     fmi3CompletedIntegratorStep(
         _no_set_fmu_state_prior: bool, _enter_event_mode: *mut bool, _terminate_simulation: *mut bool
-    ) => "model exchange is not supported: this is a co-simulation FMU",
-    fmi3SetTime(_time: f64) => "model exchange is not supported: this is a co-simulation FMU",
+    ) => NOT_MODEL_EXCHANGE,
+    fmi3SetTime(_time: f64) => NOT_MODEL_EXCHANGE,
     fmi3SetContinuousStates(_states: *const f64, _n: usize)
-        => "model exchange is not supported: this is a co-simulation FMU",
+        => NOT_MODEL_EXCHANGE,
     fmi3GetContinuousStateDerivatives(_derivatives: *mut f64, _n: usize)
-        => "model exchange is not supported: this is a co-simulation FMU",
+        => NOT_MODEL_EXCHANGE,
     fmi3GetEventIndicators(_indicators: *mut f64, _n: usize)
-        => "model exchange is not supported: this is a co-simulation FMU",
+        => NOT_MODEL_EXCHANGE,
     fmi3GetContinuousStates(_states: *mut f64, _n: usize)
-        => "model exchange is not supported: this is a co-simulation FMU",
+        => NOT_MODEL_EXCHANGE,
     fmi3GetNominalsOfContinuousStates(_nominals: *mut f64, _n: usize)
-        => "model exchange is not supported: this is a co-simulation FMU",
+        => NOT_MODEL_EXCHANGE,
     fmi3GetNumberOfEventIndicators(_n: *mut usize)
-        => "model exchange is not supported: this is a co-simulation FMU",
+        => NOT_MODEL_EXCHANGE,
     fmi3GetNumberOfContinuousStates(_n: *mut usize)
-        => "model exchange is not supported: this is a co-simulation FMU",
+        => NOT_MODEL_EXCHANGE,
     fmi3ActivateModelPartition(_clock_reference: u32, _activation_time: f64)
         => "scheduled execution is not supported: this is a co-simulation FMU",
 );
