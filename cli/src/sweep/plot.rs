@@ -22,6 +22,9 @@ struct Series {
     line: bool,
 }
 
+/// The points of one group of runs (their indices).
+type GroupPoints<'a> = dyn Fn(&[usize]) -> Vec<(f64, f64)> + 'a;
+
 /// Writes every plot that has data and returns their file names.
 pub fn write_all(
     dir: &Path,
@@ -65,23 +68,29 @@ pub fn write_all(
     };
     let palette = [CONVERGED, NOT_CONVERGED, AVERAGED, THEOREM, DIVERGED];
 
-    let time_series: Vec<Series> = groups
-        .iter()
-        .enumerate()
-        .map(|(g, (label, members))| Series {
-            label: if label.is_empty() {
-                "time_to_0.01 (converged runs)".to_string()
-            } else {
-                label.clone()
-            },
-            color: palette[g % palette.len()],
-            points: members
-                .iter()
-                .filter_map(|&i| records[i].summary.time_to_tolerance.map(|t| (xs[i], t)))
-                .collect(),
-            line: false,
-        })
-        .collect();
+    // One series per group (ring), named by it, or by `single` when there is one group.
+    let per_group = |single: &str, line: bool, points: &GroupPoints| -> Vec<Series> {
+        groups
+            .iter()
+            .enumerate()
+            .map(|(g, (label, members))| Series {
+                label: if label.is_empty() {
+                    single.to_string()
+                } else {
+                    label.clone()
+                },
+                color: palette[g % palette.len()],
+                points: points(members),
+                line,
+            })
+            .collect()
+    };
+    let time_series = per_group("time_to_0.01 (converged runs)", false, &|members| {
+        members
+            .iter()
+            .filter_map(|&i| records[i].summary.time_to_tolerance.map(|t| (xs[i], t)))
+            .collect()
+    });
     plot(
         dir,
         "time_to_0.01.svg",
@@ -122,24 +131,13 @@ pub fn write_all(
     )?;
     written.push("final_distance.svg".to_string());
 
-    let success: Vec<Series> = groups
-        .iter()
-        .enumerate()
-        .map(|(g, (label, members))| Series {
-            label: if label.is_empty() {
-                "converged fraction".to_string()
-            } else {
-                label.clone()
-            },
-            color: palette[g % palette.len()],
-            points: success_rate(
-                members
-                    .iter()
-                    .map(|&i| (xs[i], records[i].summary.time_to_tolerance.is_some())),
-            ),
-            line: true,
-        })
-        .collect();
+    let success = per_group("converged fraction", true, &|members| {
+        success_rate(
+            members
+                .iter()
+                .map(|&i| (xs[i], records[i].summary.time_to_tolerance.is_some())),
+        )
+    });
     plot(
         dir,
         "success_rate.svg",
