@@ -138,3 +138,34 @@ class Slave:
 
     def free(self):
         self.fmu.freeInstance()
+
+
+def check_lifecycles_under_valgrind(tmp_path, unpacked, driver_source, real_type, platform):
+    """Builds the C importer `driver_source` and runs 1000 lifecycles of the four FMUs under
+    valgrind: no error, no definitely lost bytes (skipped, and saying so, without valgrind or
+    a C compiler)."""
+    import shutil
+
+    import pytest
+
+    if shutil.which("valgrind") is None:
+        pytest.skip("valgrind is not installed (apt-get install valgrind): the memory check did not run")
+    compiler = shutil.which("cc") or shutil.which("gcc")
+    if compiler is None:
+        pytest.skip("no C compiler (cc or gcc) to build the lifecycle driver: the memory check did not run")
+    driver = tmp_path / Path(driver_source).stem
+    subprocess.run([compiler, "-O1", "-g", "-o", str(driver), str(ROOT / driver_source), "-ldl"], check=True)
+    specs = []
+    for model, step in [("EscUnicycle", 0.001), ("EscController", 0.01), ("Unicycle", 0.01), ("Objective", 0.01)]:
+        md = unpacked[model].md
+        vrs = ",".join(str(v.valueReference) for v in md.modelVariables if v.type == real_type)
+        specs.append(f"{md.guid}:{step}:{vrs}")
+    library = f"{unpacked['EscUnicycle'].dir}/binaries/{platform}/EscUnicycle.so"
+    run = subprocess.run(
+        ["valgrind", "--error-exitcode=1", "--leak-check=full", "--errors-for-leak-kinds=definite", "-q",
+         str(driver), library, "1000", *specs],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert run.returncode == 0, run.stderr[-4000:] + run.stdout[-2000:]
+    assert "1000 cycles" in run.stdout
+    assert "definitely lost" not in run.stderr and "Invalid" not in run.stderr

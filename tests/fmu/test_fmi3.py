@@ -13,7 +13,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 
-from fmu_helpers import MODELS, ROOT, Unpacked, esc_scenario, esc_simulate, start_values
+from fmu_helpers import MODELS, ROOT, Unpacked, check_lifecycles_under_valgrind, esc_scenario, esc_simulate, start_values
 from test_fmu_simulate import assert_same_rows
 
 FMI3_DIR = ROOT / "target" / "fmu" / "fmi3"
@@ -372,30 +372,7 @@ def test_eight_fmi3_instances_in_eight_threads_match_one(unpacked3):
 
 
 def test_valgrind_finds_no_error_over_1000_fmi3_lifecycles(tmp_path, unpacked3):
-    import shutil
-    import subprocess
-
-    if shutil.which("valgrind") is None:
-        pytest.skip("valgrind is not installed (apt-get install valgrind): the memory check did not run")
-    compiler = shutil.which("cc") or shutil.which("gcc")
-    if compiler is None:
-        pytest.skip("no C compiler (cc or gcc) to build the lifecycle driver: the memory check did not run")
-    driver = tmp_path / "lifecycle3"
-    subprocess.run([compiler, "-O1", "-g", "-o", str(driver), str(ROOT / "tests/fmu/lifecycle3.c"), "-ldl"], check=True)
-    specs = []
-    for model, step in [("EscUnicycle", 0.001), ("EscController", 0.01), ("Unicycle", 0.01), ("Objective", 0.01)]:
-        md = unpacked3[model].md
-        vrs = ",".join(str(v.valueReference) for v in md.modelVariables if v.type == "Float64")
-        specs.append(f"{md.guid}:{step}:{vrs}")
-    library = f"{unpacked3['EscUnicycle'].dir}/binaries/x86_64-linux/EscUnicycle.so"
-    run = subprocess.run(
-        ["valgrind", "--error-exitcode=1", "--leak-check=full", "--errors-for-leak-kinds=definite", "-q",
-         str(driver), library, "1000", *specs],
-        capture_output=True, text=True, timeout=600,
-    )
-    assert run.returncode == 0, run.stderr[-4000:] + run.stdout[-2000:]
-    assert "1000 cycles" in run.stdout
-    assert "definitely lost" not in run.stderr and "Invalid" not in run.stderr
+    check_lifecycles_under_valgrind(tmp_path, unpacked3, "tests/fmu/lifecycle3.c", "Float64", "x86_64-linux")
 
 
 def clocked_controller(unpacked3, parameters, name="clocked"):

@@ -5,8 +5,6 @@ FMI 2.0 §2.1.3, which only fmi2Reset, fmi2SetFMUstate and fmi2FreeInstance leav
 crashes; valgrind finds no error and no definitely lost bytes over 1000 instantiate/step/free
 cycles of a C importer."""
 
-import shutil
-import subprocess
 from ctypes import byref, c_double, c_int, c_uint
 
 import numpy as np
@@ -15,7 +13,7 @@ from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Terminated, fmi2LastSuccessfulTime
 
-from fmu_helpers import MESSAGES, MODELS, ROOT, Slave, _log
+from fmu_helpers import MESSAGES, MODELS, ROOT, Slave, _log, check_lifecycles_under_valgrind
 
 ILLEGAL = "Illegal call sequence"
 
@@ -282,24 +280,4 @@ def test_null_arguments_and_unsupported_functions_are_errors(unpacked):
 
 
 def test_valgrind_finds_no_error_over_1000_lifecycles(tmp_path, fmus, unpacked):
-    if shutil.which("valgrind") is None:
-        pytest.skip("valgrind is not installed (apt-get install valgrind): the memory check did not run")
-    compiler = shutil.which("cc") or shutil.which("gcc")
-    if compiler is None:
-        pytest.skip("no C compiler (cc or gcc) to build the lifecycle driver: the memory check did not run")
-    driver = tmp_path / "lifecycle"
-    subprocess.run([compiler, "-O1", "-g", "-o", str(driver), str(ROOT / "tests/fmu/lifecycle.c"), "-ldl"], check=True)
-    specs = []
-    for model, step in [("EscUnicycle", 0.001), ("EscController", 0.01), ("Unicycle", 0.01), ("Objective", 0.01)]:
-        md = unpacked[model].md
-        vrs = ",".join(str(v.valueReference) for v in md.modelVariables if v.type == "Real")
-        specs.append(f"{md.guid}:{step}:{vrs}")
-    library = f"{unpacked['EscUnicycle'].dir}/binaries/linux64/EscUnicycle.so"
-    run = subprocess.run(
-        ["valgrind", "--error-exitcode=1", "--leak-check=full", "--errors-for-leak-kinds=definite", "-q",
-         str(driver), library, "1000", *specs],
-        capture_output=True, text=True, timeout=600,
-    )
-    assert run.returncode == 0, run.stderr[-4000:]
-    assert "1000 cycles" in run.stdout
-    assert "definitely lost" not in run.stderr and "Invalid" not in run.stderr
+    check_lifecycles_under_valgrind(tmp_path, unpacked, "tests/fmu/lifecycle.c", "Real", "linux64")
