@@ -19,6 +19,11 @@ pub struct CheckArgs {
     #[command(flatten)]
     pub source: ScenarioSource,
 
+    /// Judge the loop composed of FMUs by a fixed-step master at this communication step (s):
+    /// the master delays it by up to two steps (condition `composed_loop`)
+    #[arg(long, value_name = "SECONDS", value_parser = positive_seconds)]
+    pub master_step: Option<f64>,
+
     /// Print the report as JSON: {"status", "conditions": [{"name", "status", "message", "values"}]}
     #[arg(long)]
     pub json: bool,
@@ -26,7 +31,7 @@ pub struct CheckArgs {
 
 pub fn run(args: CheckArgs) -> Result<()> {
     let (name, scenario) = args.source.resolve()?;
-    let report = tuning::check(&scenario);
+    let report = tuning::check_composed(&scenario, args.master_step);
     let text = if args.json {
         serde_json::to_string_pretty(&report)? + "\n"
     } else {
@@ -65,6 +70,13 @@ pub fn status_word(status: Status) -> &'static str {
         Status::Pass => "pass",
         Status::Warn => "warn",
         Status::Fail => "FAIL",
+    }
+}
+
+fn positive_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(step) if step.is_finite() && step > 0.0 => Ok(step),
+        _ => Err(format!("`{text}` is not a positive, finite number of seconds")),
     }
 }
 

@@ -74,6 +74,22 @@ fn check_fails_with_non_zero_exit_on_a_half_period_delay_and_a_slow_control_rate
 }
 
 /// Tunes table1 for a delay, then runs the written scenario through `esc simulate`.
+#[test]
+fn check_judges_a_co_simulation_masters_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let (ok, report) = check_json(&["--preset", "table1", "--master-step", "1e-4"], dir.path());
+    assert!(!ok);
+    let c = condition(&report, "composed_loop");
+    assert_eq!(c["status"], "fail");
+    assert_eq!(c["values"]["added_delay"], 2e-4);
+    let (ok, report) = check_json(&["--preset", "table1", "--master-step", "2e-5"], dir.path());
+    assert!(ok);
+    assert_eq!(condition(&report, "composed_loop")["status"], "pass");
+    let refused = esc(&["check", "--preset", "table1", "--master-step=0"], dir.path());
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("`0` is not a positive"));
+}
+
 fn tuned_run(delay: f64, dir: &Path) -> serde_json::Value {
     let file = dir.join(format!("tuned-{delay}.toml"));
     let delay_text = delay.to_string();

@@ -411,6 +411,18 @@ mod tests {
     }
 
     #[test]
+    fn each_sets_step_keeps_the_composed_loop_passing_esc_check() {
+        for name in PARAMETER_SETS {
+            let s = scenario_of(name);
+            let step = communication_step(&s);
+            assert!(
+                step <= esc_core::tuning::largest_master_step(&s),
+                "{name}: {step}"
+            );
+        }
+    }
+
+    #[test]
     fn the_ssd_declares_the_ssp_namespaces_and_version() {
         let ssd = system_structure("table1");
         for ns in [SSD, SSC, SSV] {

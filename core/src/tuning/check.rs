@@ -5,6 +5,13 @@ use crate::law::VelocityLaw;
 
 /// Checks every condition the paper states or implies.
 pub fn check(s: &Scenario) -> CheckReport {
+    check_composed(s, None)
+}
+
+/// [`check`], with the scenario's loop composed of FMUs by a fixed-step master: with
+/// `master_step`, the `composed_loop` condition judges that communication step; without, it
+/// states the largest step that keeps the delay condition passing.
+pub fn check_composed(s: &Scenario, master_step: Option<f64>) -> CheckReport {
     let law = s.velocity_law();
     let omega = executed_turn_rate(s);
     let dither = law.dither_speed_amplitude();
@@ -20,6 +27,7 @@ pub fn check(s: &Scenario) -> CheckReport {
     conditions.push(quantum_condition(s, dither));
     conditions.push(turn_rate_condition(s, omega));
     conditions.push(delay_condition(s));
+    conditions.push(composed_loop_condition(s, master_step));
     if s.filter.enabled {
         conditions.push(filter_condition(s, law.dither_frequency));
     }
@@ -370,7 +378,18 @@ fn delay_condition(s: &Scenario) -> Condition {
     if tau == 0.0 {
         return condition("delay", Status::Pass, "no delay".to_string(), values);
     }
-    let status = match s.law.order {
+    let status = delay_status(s, &p);
+    let message = match status {
+        Status::Pass => format!("{describe}: inside a convergence window"),
+        Status::Warn => format!("{describe}: near the edge of a convergence window; {advice}"),
+        Status::Fail => format!("{describe}: outside the convergence windows, the drift reverses; {advice}"),
+    };
+    condition("delay", status, message, values)
+}
+
+/// The delay condition's verdict on `p`, the delay phase of `s` (a non-zero effective delay).
+fn delay_status(s: &Scenario, p: &DelayPhase) -> Status {
+    match s.law.order {
         Order::Third => {
             let (u, m) = (p.window_position, p.compensation_error.abs());
             let near = |x: f64, y: f64| (x - y).abs() <= 0.01;
@@ -397,13 +416,77 @@ fn delay_condition(s: &Scenario) -> Condition {
             e if e <= 60.0 => Status::Warn,
             _ => Status::Fail,
         },
+    }
+}
+
+/// A fixed-step master couples EscController, Unicycle and Objective with up to this many
+/// communication steps of delay around the loop (J to the controller, v and Ω to the robot).
+pub const MASTER_DELAY_STEPS: f64 = 2.0;
+
+/// Scan resolution for the largest step: this many steps up to half a dither period.
+const MASTER_STEP_SCAN: u32 = 1000;
+
+fn master_step_status(s: &Scenario, step: f64) -> Status {
+    let mut composed = s.clone();
+    composed.measurement.delay += MASTER_DELAY_STEPS * step;
+    if effective_delay(&composed) == 0.0 {
+        Status::Pass
+    } else {
+        delay_status(&composed, &delay_phase(&composed))
+    }
+}
+
+/// The largest communication step up to which every step keeps the delay condition passing;
+/// 0 when it fails without a master.
+pub fn largest_master_step(s: &Scenario) -> f64 {
+    let period = s.law.epsilon / f64::from(s.law.kappa);
+    let step = |k: u32| period * f64::from(k) / (2.0 * f64::from(MASTER_STEP_SCAN));
+    (0..=MASTER_STEP_SCAN)
+        .take_while(|&k| master_step_status(s, step(k)) == Status::Pass)
+        .last()
+        .map_or(0.0, step)
+}
+
+fn composed_loop_condition(s: &Scenario, master_step: Option<f64>) -> Condition {
+    let largest = largest_master_step(s);
+    let limit = if largest > 0.0 {
+        format!("steps up to {largest:.3e} s keep the delay condition passing")
+    } else {
+        "the delay condition fails even without a master's delay".to_string()
     };
-    let message = match status {
-        Status::Pass => format!("{describe}: inside a convergence window"),
-        Status::Warn => format!("{describe}: near the edge of a convergence window; {advice}"),
-        Status::Fail => format!("{describe}: outside the convergence windows, the drift reverses; {advice}"),
+    let Some(step) = master_step else {
+        return condition(
+            "composed_loop",
+            Status::Pass,
+            format!(
+                "a fixed-step master coupling EscController, Unicycle and Objective (EscLoop.ssp) \
+                 delays the loop by up to two communication steps: {limit} (`--master-step` judges one)"
+            ),
+            json!({"largest_step": largest}),
+        );
     };
-    condition("delay", status, message, values)
+    let added = MASTER_DELAY_STEPS * step;
+    let mut composed = s.clone();
+    composed.measurement.delay += added;
+    let tau = effective_delay(&composed);
+    let fraction = delay_phase(&composed).fraction;
+    let status = master_step_status(s, step);
+    let verdict = match status {
+        Status::Pass => "inside a convergence window".to_string(),
+        Status::Warn => format!("near the edge of a convergence window; {limit}"),
+        Status::Fail => {
+            format!("outside the convergence windows, the composed loop does not converge; {limit}")
+        }
+    };
+    condition(
+        "composed_loop",
+        status,
+        format!(
+            "a fixed-step master at {step:.3e} s adds up to {added:.3e} s of loop delay (effective \
+             {tau:.4e} s = {fraction:.4} dither periods): {verdict}"
+        ),
+        json!({"master_step": step, "added_delay": added, "effective_delay": tau, "largest_step": largest}),
+    )
 }
 
 fn filter_condition(s: &Scenario, dither_frequency: f64) -> Condition {

@@ -29,7 +29,7 @@ mod bounded;
 mod check;
 mod tune;
 pub use bounded::BoundedDesign;
-pub use check::check;
+pub use check::{check, check_composed, largest_master_step, MASTER_DELAY_STEPS};
 pub use tune::{tune, Proposal, TuneError, TuneRequest};
 
 /// The outcome of one condition.
@@ -334,6 +334,28 @@ mod tests {
         let ratio = law.feedback_speed_amplitude(0.2592) / law.dither_speed_amplitude();
         assert!((ratio - 1.0 / 3.0).abs() < 1e-9, "{ratio}");
         assert!(theorem1(24.0 * p.c * p.a.powi(3), 24.0 * p.c * p.a.powi(3), p.omega).holds);
+    }
+
+    /// libcosim runs of EscLoop.ssp (see `fmu/src/ssp.rs`): table1 ends 7 mm from the source at
+    /// 20 s with a 2e-5 s step, 0.3 m with 4e-5 s, and diverges with 1e-4 s; table2 ends 0.10 m
+    /// from it at 1200 s with 2 ms and 0.70 m with 10 ms.
+    #[test]
+    fn the_composed_loop_condition_follows_libcosims_steps() {
+        let judged = |name: &str, step: f64| {
+            let report = check_composed(&preset(name).unwrap(), Some(step));
+            report.condition("composed_loop").unwrap().status
+        };
+        assert_eq!(judged("table1", 2e-5), Status::Pass);
+        assert_eq!(judged("table1", 4e-5), Status::Warn);
+        assert_eq!(judged("table1", 1e-4), Status::Fail);
+        assert_eq!(judged("table2", 0.002), Status::Pass);
+        assert_eq!(judged("table2", 0.01), Status::Fail);
+        let largest = largest_master_step(&preset("table1").unwrap());
+        assert!((2e-5..4e-5).contains(&largest), "{largest}");
+        let stated = check(&preset("table1").unwrap());
+        let c = stated.condition("composed_loop").unwrap();
+        assert_eq!(c.status, Status::Pass);
+        assert!(c.message.contains(&format!("{largest:.3e} s")), "{}", c.message);
     }
 
     #[test]
