@@ -423,6 +423,18 @@ pub(crate) fn render3(info: &ModelInfo, token: &str) -> String {
         )
         .unwrap();
     }
+    for a in &info.arrays {
+        writeln!(
+            w,
+            r#"    <Float64 name="{}" valueReference="{}" causality="output" variability="continuous" initial="calculated" description="{}">"#,
+            escape(a.name),
+            a.value_reference,
+            escape(a.description)
+        )
+        .unwrap();
+        writeln!(w, r#"      <Dimension start="{}"/>"#, a.elements.len()).unwrap();
+        writeln!(w, "    </Float64>").unwrap();
+    }
     writeln!(w, "  </ModelVariables>").unwrap();
     writeln!(w, "  <ModelStructure>").unwrap();
     let outputs: Vec<&Variable> = info
@@ -447,6 +459,22 @@ pub(crate) fn render3(info: &ModelInfo, token: &str) -> String {
         )
         .unwrap();
     }
+    for a in &info.arrays {
+        // The elements are the robot's state, which no input changes at the same instant.
+        assert!(
+            a.elements
+                .iter()
+                .all(|e| info.variables[index_of(info, e) - 1].depends_on.is_empty()),
+            "`{}`: an array over outputs with direct feedthrough",
+            a.name
+        );
+        writeln!(
+            w,
+            r#"    <Output valueReference="{}" dependencies=""/>"#,
+            a.value_reference
+        )
+        .unwrap();
+    }
     let clocked = |v: &Variable| info.clock.as_ref().is_some_and(|c| c.clocked.contains(&v.name));
     for v in &outputs {
         // Clocked outputs are computed at ticks, not at initialisation.
@@ -458,6 +486,14 @@ pub(crate) fn render3(info: &ModelInfo, token: &str) -> String {
             )
             .unwrap();
         }
+    }
+    for a in &info.arrays {
+        writeln!(
+            w,
+            r#"    <InitialUnknown valueReference="{}"/>"#,
+            a.value_reference
+        )
+        .unwrap();
     }
     writeln!(w, "  </ModelStructure>").unwrap();
     writeln!(w, "</fmiModelDescription>").unwrap();
@@ -497,6 +533,17 @@ pub fn markdown_table(info: &ModelInfo) -> String {
             out,
             "| `{}` | {} | Clock (FMI 3.0 only) | input | discrete |  |  | {} (interval fixed at initialisation from `{}`) |",
             clock.name, clock.value_reference, clock.description, clock.rate
+        )
+        .unwrap();
+    }
+    for a in &info.arrays {
+        writeln!(
+            out,
+            "| `{}` | {} | Float64[{}] (FMI 3.0 only) | output | continuous |  |  | {} |",
+            a.name,
+            a.value_reference,
+            a.elements.len(),
+            a.description
         )
         .unwrap();
     }

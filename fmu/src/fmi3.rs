@@ -339,8 +339,25 @@ pub unsafe extern "C" fn fmi3Reset(instance: Fmi3Instance) -> Status {
     with_instance(instance, "fmi3Reset", ANY_STATE, |i| i.reset("fmi3Reset"))
 }
 
-/// Reads `vrs` of family `wanted` into `out` (`n_values` must equal the count: every variable
-/// is a scalar).
+/// `vrs` with each Float64 array's value reference replaced by its elements' (FMI 3.0: an
+/// array's values follow one another in `values[]`).
+fn scalar_references(info: &ModelInfo, wanted: &str, vrs: &[u32]) -> Vec<u32> {
+    let mut scalars = Vec::with_capacity(vrs.len());
+    for &vr in vrs {
+        match info.array_elements(vr).filter(|_| wanted == "Float64") {
+            Some(elements) => scalars.extend(elements.iter().map(|&e| info.variables[e].value_reference)),
+            None => scalars.push(vr),
+        }
+    }
+    scalars
+}
+
+fn count_mismatch(n_values: usize, n_scalars: usize) -> String {
+    format!("nValues = {n_values} but the value references hold {n_scalars} values")
+}
+
+/// Reads `vrs` of family `wanted` into `out` (`n_values` must equal the number of values they
+/// hold: one per scalar, three for `pose`).
 unsafe fn get_values<T>(
     instance: Fmi3Instance,
     function: &'static str,
@@ -353,17 +370,11 @@ unsafe fn get_values<T>(
         let (Some(vrs), Some(out)) = (slice(vrs.0, vrs.1), slice_mut(out.0, out.1)) else {
             return i.fail(function, "valueReferences[] or values[] is NULL");
         };
+        let vrs = scalar_references(&i.info, wanted, vrs);
         if vrs.len() != out.len() {
-            return i.fail(
-                function,
-                &format!(
-                    "nValues = {} but nValueReferences = {}: every variable is a scalar",
-                    out.len(),
-                    vrs.len()
-                ),
-            );
+            return i.fail(function, &count_mismatch(out.len(), vrs.len()));
         }
-        match i.lookup(function, vrs, find(wanted)) {
+        match i.lookup(function, &vrs, find(wanted)) {
             Ok(indices) => i.get(function, &indices, out, convert),
             Err(status) => status,
         }
@@ -383,17 +394,11 @@ unsafe fn set_values<T: Copy + std::fmt::Display>(
         let (Some(vrs), Some(values)) = (slice(vrs.0, vrs.1), slice(values.0, values.1)) else {
             return i.fail(function, "valueReferences[] or values[] is NULL");
         };
+        let vrs = scalar_references(&i.info, wanted, vrs);
         if vrs.len() != values.len() {
-            return i.fail(
-                function,
-                &format!(
-                    "nValues = {} but nValueReferences = {}: every variable is a scalar",
-                    values.len(),
-                    vrs.len()
-                ),
-            );
+            return i.fail(function, &count_mismatch(values.len(), vrs.len()));
         }
-        let indices = match i.lookup(function, vrs, find(wanted)) {
+        let indices = match i.lookup(function, &vrs, find(wanted)) {
             Ok(indices) => indices,
             Err(status) => return status,
         };
@@ -765,6 +770,17 @@ clock_refuses!(
 /// The inputs output `vr` depends on at the same instant, or why there are none to ask for.
 fn dependencies(i: &Instance, vr: Fmi3ValueReference) -> Result<Vec<u32>, String> {
     let info = &i.info;
+    if let Some(elements) = info.array_elements(vr) {
+        let mut inputs = Vec::new();
+        for e in elements {
+            for d in dependencies(i, info.variables[e].value_reference)? {
+                if !inputs.contains(&d) {
+                    inputs.push(d);
+                }
+            }
+        }
+        return Ok(inputs);
+    }
     let index = info
         .variable_of(vr)
         .ok_or_else(|| format!("no variable has value reference {vr}"))?;

@@ -351,6 +351,31 @@ pub struct ClockInfo {
     pub clocked: &'static [&'static str],
 }
 
+/// An FMI 3.0 array variable over scalar variables of the table, which stay as its aliases
+/// (FMI 2.0 has no arrays: there only the scalars exist). Reading it reads its elements in order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArrayVariable {
+    pub name: &'static str,
+    pub value_reference: u32,
+    pub description: &'static str,
+    /// The scalar variables it is made of, by name.
+    pub elements: &'static [&'static str],
+}
+
+impl ArrayVariable {
+    /// The pose `[x, y, theta]` over the scalar outputs of the same names, at the first value
+    /// reference after `variables`'.
+    pub fn pose(variables: &[Variable]) -> ArrayVariable {
+        let last = variables.iter().map(|v| v.value_reference).max().unwrap_or(0);
+        ArrayVariable {
+            name: "pose",
+            value_reference: last + 1,
+            description: "Robot pose [x, y, theta] (m, m, rad): the scalar outputs x, y, theta as one array",
+            elements: &["x", "y", "theta"],
+        }
+    }
+}
+
 /// One FMU: its identity, its variable table and how to build it.
 pub struct ModelInfo {
     pub identifier: &'static str,
@@ -362,6 +387,8 @@ pub struct ModelInfo {
     pub build: Build,
     /// The input clock of its FMI 3.0 version, if it has one.
     pub clock: Option<ClockInfo>,
+    /// Its FMI 3.0 version's array variables.
+    pub arrays: Vec<ArrayVariable>,
 }
 
 impl ModelInfo {
@@ -381,6 +408,18 @@ impl ModelInfo {
         self.variables
             .iter()
             .position(|v| v.kind.base() == base && v.value_reference == vr)
+    }
+
+    /// The table indices of the elements of the array variable with value reference `vr`.
+    pub fn array_elements(&self, vr: u32) -> Option<Vec<usize>> {
+        let array = self.arrays.iter().find(|a| a.value_reference == vr)?;
+        let index = |name: &&str| {
+            self.variables
+                .iter()
+                .position(|v| v.name == *name)
+                .unwrap_or_else(|| panic!("array `{}` names no variable `{name}`", array.name))
+        };
+        Some(array.elements.iter().map(index).collect())
     }
 
     /// The variable with value reference `vr` of any type (FMI 3.0: they are unique).

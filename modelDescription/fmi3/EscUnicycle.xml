@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EscUnicycle" instantiationToken="{1503b9df-672d-9c02-fc0d-beaafe64c7ed}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="EscUnicycle" instantiationToken="{22d55d01-0811-1928-c832-4717ebe02f6d}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="EscUnicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -105,6 +105,9 @@
     <Int32 name="objective.profile_item" valueReference="60" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.profile (1 = flat-top, 2 = gaussian) for masters that ignore Enumeration variables; 0: objective.profile decides" start="0"/>
     <Int32 name="control.mode_item" valueReference="61" causality="parameter" variability="fixed" initial="exact" description="Item number of control.mode (1 = continuous, 2 = sampled) for masters that ignore Enumeration variables; 0: control.mode decides" start="0"/>
     <Int32 name="control.quantisation_item" valueReference="62" causality="parameter" variability="fixed" initial="exact" description="Item number of control.quantisation (1 = truncate, 2 = error-feedback) for masters that ignore Enumeration variables; 0: control.quantisation decides" start="0"/>
+    <Float64 name="pose" valueReference="63" causality="output" variability="continuous" initial="calculated" description="Robot pose [x, y, theta] (m, m, rad): the scalar outputs x, y, theta as one array">
+      <Dimension start="3"/>
+    </Float64>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="42" dependencies=""/>
@@ -116,6 +119,7 @@
     <Output valueReference="48" dependencies=""/>
     <Output valueReference="49" dependencies=""/>
     <Output valueReference="50" dependencies=""/>
+    <Output valueReference="63" dependencies=""/>
     <InitialUnknown valueReference="42"/>
     <InitialUnknown valueReference="43"/>
     <InitialUnknown valueReference="44"/>
@@ -125,5 +129,6 @@
     <InitialUnknown valueReference="48"/>
     <InitialUnknown valueReference="49"/>
     <InitialUnknown valueReference="50"/>
+    <InitialUnknown valueReference="63"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Unicycle" instantiationToken="{fd26d59d-d3d7-e7e7-1cc9-4b7a6124941a}" description="Unicycle kinematics with speed limits and command quantisation, exact arcs" generationTool="esc-fmu" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="Unicycle" instantiationToken="{39e76b6c-5211-3aa0-1906-e0ecb3060097}" description="Unicycle kinematics with speed limits and command quantisation, exact arcs" generationTool="esc-fmu" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Unicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -29,13 +29,18 @@
     <Float64 name="x" valueReference="10" causality="output" variability="continuous" initial="calculated" description="Robot x" unit="m"/>
     <Float64 name="y" valueReference="11" causality="output" variability="continuous" initial="calculated" description="Robot y" unit="m"/>
     <Float64 name="theta" valueReference="12" causality="output" variability="continuous" initial="calculated" description="Robot heading" unit="rad"/>
+    <Float64 name="pose" valueReference="13" causality="output" variability="continuous" initial="calculated" description="Robot pose [x, y, theta] (m, m, rad): the scalar outputs x, y, theta as one array">
+      <Dimension start="3"/>
+    </Float64>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="10" dependencies=""/>
     <Output valueReference="11" dependencies=""/>
     <Output valueReference="12" dependencies=""/>
+    <Output valueReference="13" dependencies=""/>
     <InitialUnknown valueReference="10"/>
     <InitialUnknown valueReference="11"/>
     <InitialUnknown valueReference="12"/>
+    <InitialUnknown valueReference="13"/>
   </ModelStructure>
 </fmiModelDescription>

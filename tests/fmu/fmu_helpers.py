@@ -158,7 +158,9 @@ def check_lifecycles_under_valgrind(tmp_path, unpacked, driver_source, real_type
     specs = []
     for model, step in [("EscUnicycle", 0.001), ("EscController", 0.01), ("Unicycle", 0.01), ("Objective", 0.01)]:
         md = unpacked[model].md
-        vrs = ",".join(str(v.valueReference) for v in md.modelVariables if v.type == real_type)
+        # Scalars only: the harness passes one value per reference.
+        scalars = [v for v in md.modelVariables if v.type == real_type and not v.dimensions]
+        vrs = ",".join(str(v.valueReference) for v in scalars)
         specs.append(f"{md.guid}:{step}:{vrs}")
     library = f"{unpacked['EscUnicycle'].dir}/binaries/{platform}/EscUnicycle.so"
     run = subprocess.run(

@@ -18,6 +18,7 @@ from test_fmu_simulate import assert_same_rows
 
 FMI3_DIR = ROOT / "target" / "fmu" / "fmi3"
 ILLEGAL = "Illegal call sequence"
+POSE_MODELS = ["Unicycle", "EscUnicycle"]
 
 
 @pytest.fixture(scope="module")
@@ -92,7 +93,9 @@ def test_fmi3_fmus_validate_clean_with_the_fmi2_value_references(fmus, fmus3, mo
     refs3 = {v.name: v.valueReference for v in md3.modelVariables}
     clocks = [v.name for v in md3.modelVariables if v.type == "Clock"]
     assert clocks == (["tick"] if model == "EscController" else [])
-    assert {n: r for n, r in refs3.items() if n not in clocks} == refs2
+    arrays = [v.name for v in md3.modelVariables if v.dimensions]
+    assert arrays == (["pose"] if model in POSE_MODELS else [])
+    assert {n: r for n, r in refs3.items() if n not in clocks + arrays} == refs2
     assert len(set(refs3.values())) == len(refs3)
     types = {v.name: v.type for v in md3.modelVariables}
     assert types["time"] == "Float64"
@@ -102,8 +105,9 @@ def test_fmi3_fmus_validate_clean_with_the_fmi2_value_references(fmus, fmus3, mo
 
 def test_table1_in_fmi3_is_esc_simulate_and_the_fmi2_run_bit_for_bit(fmus, fmus3, tmp_path):
     cli = esc_simulate(tmp_path, "table1")
-    fmi3 = simulate_fmu(str(fmus3["EscUnicycle"]), output_interval=0.01)
     fmi2 = simulate_fmu(str(fmus["EscUnicycle"]), output_interval=0.01)
+    scalars = [n for n in fmi2.dtype.names if n != "time"]
+    fmi3 = simulate_fmu(str(fmus3["EscUnicycle"]), output_interval=0.01, output=scalars)
     assert fmi3["time"][-1] == 100.0
     assert_same_rows(fmi3, cli)
     assert fmi3.tolist() == fmi2.tolist()
@@ -236,19 +240,21 @@ def test_fmu_state_round_trips_in_memory_and_serialised(unpacked3, model):
     s = Slave3(unpacked3[model], f"state-{model}")
     s.start(stop_time=10.0)
     f = s.fmu
-    reals = [v.valueReference for v in s.md.modelVariables if v.type == "Float64"]
+    floats = [v for v in s.md.modelVariables if v.type == "Float64"]
+    reals = [v.valueReference for v in floats]
+    n = sum(int(np.prod(v.shape)) if v.shape else 1 for v in floats)
     f.doStep(0.0, 0.25)
     state = f.getFMUState()
     blob = f.serializeFMUState(state)
     f.doStep(0.25, 0.25)
-    after = f.getFloat64(reals)
+    after = f.getFloat64(reals, n)
     f.setFMUState(state)
     f.doStep(0.25, 0.25)
-    assert f.getFloat64(reals) == after
+    assert f.getFloat64(reals, n) == after
     restored = f.deserializeFMUState(blob)
     f.setFMUState(restored)
     f.doStep(0.25, 0.25)
-    assert f.getFloat64(reals) == after
+    assert f.getFloat64(reals, n) == after
     corrupt = bytes(blob[:-3]) + b"xyz"
     with pytest.raises(FMICallException):
         f.deserializeFMUState(corrupt)
@@ -327,6 +333,47 @@ def test_every_fmi3_function_of_the_standard_is_exported(unpacked3):
     missing = [name for name in standard if not hasattr(fmu.dll, name)]
     fmu.freeLibrary()
     assert len(standard) == 75 and missing == []
+
+
+@pytest.mark.parametrize("model", POSE_MODELS)
+def test_the_pose_array_is_the_scalar_pose_in_fmpy(fmus3, model):
+    md = read_model_description(str(fmus3[model]))
+    pose = next(v for v in md.modelVariables if v.name == "pose")
+    assert (pose.type, pose.causality, pose.shape) == ("Float64", "output", (3,))
+    assert pose.valueReference > max(v.valueReference for v in md.modelVariables if v.name != "pose")
+    inputs = {"v": 0.3, "omega": 0.5} if model == "Unicycle" else {}
+    result = simulate_fmu(
+        str(fmus3[model]),
+        stop_time=5.0,
+        output_interval=0.01,
+        start_values=inputs,
+        output=["x", "y", "theta", "pose"],
+    )
+    assert result["pose"].shape == (len(result), 3)
+    assert np.array_equal(result["pose"], np.column_stack([result["x"], result["y"], result["theta"]]))
+    assert np.ptp(result["x"]) > 0.1 and np.ptp(result["theta"]) > 0.1
+
+
+def test_the_pose_array_reads_with_scalars_and_is_checked(unpacked3):
+    s = Slave3(unpacked3["Unicycle"], "pose")
+    s.start(v=0.2, omega=0.4)
+    s.fmu.doStep(0.0, 1.0)
+    pose, v = s.vr("pose"), s.vr("v")
+    assert s.fmu.getFloat64([pose], nValues=3) == s.get("x", "y", "theta")
+    assert s.fmu.getFloat64([v, pose, v], nValues=5) == s.get("v", "x", "y", "theta", "v")
+    with pytest.raises(FMICallException):
+        s.fmu.getFloat64([pose], nValues=1)
+    assert any("nValues = 1 but the value references hold 3 values" in m for m in s.errors())
+    s.free()
+    s = Slave3(unpacked3["Unicycle"], "pose-set")
+    s.start()
+    n = c_size_t(7)
+    assert s.fmu.dll.fmi3GetNumberOfVariableDependencies(s.fmu.component, c_uint(pose), byref(n)) == 0
+    assert n.value == 0
+    with pytest.raises(FMICallException):
+        s.fmu.setFloat64([pose], [1.0, 2.0, 3.0])
+    assert any("`x`" in m and "not settable" in m for m in s.errors()), s.errors()
+    s.free()
 
 
 def test_dependencies_name_the_inputs_of_each_output(unpacked3):

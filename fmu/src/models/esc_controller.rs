@@ -108,6 +108,7 @@ pub fn info() -> ModelInfo {
             rate: "control.rate_hz",
             clocked: &["v", "omega", "h"],
         }),
+        arrays: Vec::new(),
     }
 }
 

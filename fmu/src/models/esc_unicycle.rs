@@ -9,8 +9,8 @@ use super::scenario_parameters::{
     gains, item_aliases, parameters, scenario, BOUNDED_LAW_KEYS, LATER_LAW_KEYS,
 };
 use crate::model::{
-    restore_state, save_state, DefaultExperiment, Kind, ModelError, ModelInfo, RealVar, Running, StepEnd,
-    Value, Values, Variable,
+    restore_state, save_state, ArrayVariable, DefaultExperiment, Kind, ModelError, ModelInfo, RealVar,
+    Running, StepEnd, Value, Values, Variable,
 };
 use esc_core::objective::Field;
 use esc_core::scenario::ControlMode;
@@ -115,6 +115,7 @@ pub fn info() -> ModelInfo {
     variables.extend(parameters(&table1, LATER_LAW_KEYS, next));
     let next = variables.len() as u32;
     variables.extend(item_aliases(SCENARIO_KEYS, next));
+    let pose = ArrayVariable::pose(&variables);
     ModelInfo {
         identifier: "EscUnicycle",
         description: "Extremum-seeking source seeking by a unicycle: the closed loop of a scenario",
@@ -134,6 +135,7 @@ pub fn info() -> ModelInfo {
         },
         build,
         clock: None,
+        arrays: vec![pose],
     }
 }
 

@@ -51,6 +51,7 @@ pub fn info() -> ModelInfo {
         },
         build,
         clock: None,
+        arrays: Vec::new(),
     }
 }
 

@@ -4,8 +4,8 @@
 
 use super::scenario_parameters::{parameters, scenario};
 use crate::model::{
-    restore_state, save_state, DefaultExperiment, ModelError, ModelInfo, RealVar, Running, StepEnd, Values,
-    Variable,
+    restore_state, save_state, ArrayVariable, DefaultExperiment, ModelError, ModelInfo, RealVar, Running,
+    StepEnd, Values, Variable,
 };
 use esc_core::unicycle::{Command, Limits, Pose};
 use esc_core::Scenario;
@@ -44,6 +44,7 @@ pub fn info() -> ModelInfo {
         Variable::output("y", next + 3, Some("m"), "Robot y"),
         Variable::output("theta", next + 4, Some("rad"), "Robot heading"),
     ]);
+    let pose = ArrayVariable::pose(&variables);
     ModelInfo {
         identifier: "Unicycle",
         description: "Unicycle kinematics with speed limits and command quantisation, exact arcs",
@@ -58,6 +59,7 @@ pub fn info() -> ModelInfo {
         },
         build,
         clock: None,
+        arrays: vec![pose],
     }
 }
 
