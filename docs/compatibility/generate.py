@@ -68,10 +68,60 @@ def run(fmu_path, model):
     return times, signals, result
 
 
+def libcosim_rows(fmu_path, model):
+    """The FMI 2.0 FMU run by libcosim (fixed step, the inputs of each communication point set by
+    an override manipulator before the step): the outputs after each step, as _ref.csv's rows
+    after the first (libcosim observes no row at the start time)."""
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimManipulator import CosimManipulator
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    # libcosim's FMI Library (before fmi-library#129) reports the independent variable `time`
+    # as lacking a start value, which FMI 2.0 forbids it to have; the FMU loads regardless.
+    log_output_level(CosimLogLevel.FATAL)
+    stop, step, outputs, _ = EXPERIMENTS[model]
+    times = np.round(np.arange(0.0, stop + step / 2, step), 12)
+    signals = inputs(model, times) or {}
+    execution = CosimExecution.from_step_size(int(round(step * 1e9)))
+    index = execution.add_local_slave(CosimLocalSlave(str(fmu_path), model))
+    refs = {v.name.decode(): v.reference for v in execution.slave_variables(index)}
+    override = CosimManipulator.create_override()
+    execution.add_manipulator(override)
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer)
+    rows = []
+    for k in range(len(times) - 1):
+        if signals:
+            override.slave_real_values(index, [refs[n] for n in signals], [float(x[k]) for x in signals.values()])
+        if not execution.step():
+            break
+        rows.append(observer.last_real_values(index, [refs[n] for n in outputs]))
+    return np.array(rows)
+
+
+def reproduces(rows, result, outputs):
+    """`rows` equal `result`'s output columns after the first row, within the tolerances."""
+    wanted = np.column_stack([result[n] for n in outputs])[1:]
+    return rows.shape == wanted.shape and np.allclose(rows, wanted, rtol=RTOL, atol=ATOL)
+
+
+def masters(fmi, fmu_path, model, result):
+    """The masters and versions that reproduced `result`, one line each."""
+    lines = [f"  fmpy {version('fmpy')} (simulate_fmu, {'FMU2Slave' if fmi == 'fmi2' else 'FMU3Slave'})"]
+    outputs = EXPERIMENTS[model][2]
+    if fmi == "fmi2" and reproduces(libcosim_rows(fmu_path, model), result, outputs):
+        lines.append(f"  libcosim of libcosimpy {version('libcosimpy')} (fixed step, inputs by an override "
+                     "manipulator; every row after the start time)")
+    return "".join(line + "\n" for line in lines)
+
+
 def files_for(fmi, model):
     """{file name: text} of one FMU's compatibility folder."""
     stop, step, outputs, what = EXPERIMENTS[model]
-    times, signals, result = run(FMUS[fmi] / f"{model}.fmu", model)
+    fmu_path = FMUS[fmi] / f"{model}.fmu"
+    times, signals, result = run(fmu_path, model)
     files = {
         f"{model}_ref.csv": csv_text(["time", *outputs], [result["time"], *(result[n] for n in outputs)]),
         f"{model}_ref.opt": f"StartTime, 0.0\nStopTime, {number(stop)}\nStepSize, {number(step)}\nRelTol, {RTOL}\n",
@@ -87,7 +137,7 @@ def files_for(fmi, model):
         f"the other parameters at their start values.\n"
         + (f"Inputs: {model}_in.csv, one row per communication point.\n" if signals is not None else "")
         + f"\nReproduced within rtol {RTOL}, atol {ATOL} on every value (tests/fmu/test_compatibility.py):\n"
-        f"  fmpy {version('fmpy')} (simulate_fmu, {'FMU2Slave' if fmi == 'fmi2' else 'FMU3Slave'})\n"
+        + masters(fmi, fmu_path, model, result)
     )
     return files
 

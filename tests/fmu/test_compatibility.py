@@ -39,3 +39,15 @@ def test_both_versions_give_the_same_reference(generate):
     for path, text in wanted.items():
         if path.parts[0] == "fmi3" and path.name.endswith(".csv"):
             assert text == wanted[type(path)("fmi2", *path.parts[1:])], path
+
+
+@pytest.mark.parametrize("model", ["EscUnicycle", "EscController", "Unicycle", "Objective"])
+def test_libcosim_reproduces_each_fmi2_reference_and_a_changed_one_does_not(generate, model):
+    fmu = generate.FMUS["fmi2"] / f"{model}.fmu"
+    outputs = generate.EXPERIMENTS[model][2]
+    result = generate.run(fmu, model)[2]
+    rows = generate.libcosim_rows(fmu, model)
+    assert len(rows) == len(result) - 1
+    assert generate.reproduces(rows, result, outputs)
+    rows[-1, 0] *= 1 + 1e-6
+    assert not generate.reproduces(rows, result, outputs)
