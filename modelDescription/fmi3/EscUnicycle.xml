@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EscUnicycle" instantiationToken="{22d55d01-0811-1928-c832-4717ebe02f6d}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="EscUnicycle" instantiationToken="{e3f48ecf-5ab1-a575-7d97-53ed841ef7a6}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="EscUnicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -105,7 +105,8 @@
     <Int32 name="objective.profile_item" valueReference="60" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.profile (1 = flat-top, 2 = gaussian) for masters that ignore Enumeration variables; 0: objective.profile decides" start="0"/>
     <Int32 name="control.mode_item" valueReference="61" causality="parameter" variability="fixed" initial="exact" description="Item number of control.mode (1 = continuous, 2 = sampled) for masters that ignore Enumeration variables; 0: control.mode decides" start="0"/>
     <Int32 name="control.quantisation_item" valueReference="62" causality="parameter" variability="fixed" initial="exact" description="Item number of control.quantisation (1 = truncate, 2 = error-feedback) for masters that ignore Enumeration variables; 0: control.quantisation decides" start="0"/>
-    <Float64 name="pose" valueReference="63" causality="output" variability="continuous" initial="calculated" description="Robot pose [x, y, theta] (m, m, rad): the scalar outputs x, y, theta as one array">
+    <Float64 name="arrival_distance" valueReference="63" causality="parameter" variability="fixed" initial="exact" description="End the run at the first integration step (external objective: control period) within this distance of the target: FMI 3.0 returns early with terminateSimulation, FMI 2.0 gives fmi2Discard with fmi2Terminated; 0: never" unit="m" start="0.0"/>
+    <Float64 name="pose" valueReference="64" causality="output" variability="continuous" initial="calculated" description="Robot pose [x, y, theta] (m, m, rad): the scalar outputs x, y, theta as one array">
       <Dimension start="3"/>
     </Float64>
   </ModelVariables>
@@ -119,7 +120,7 @@
     <Output valueReference="48" dependencies=""/>
     <Output valueReference="49" dependencies=""/>
     <Output valueReference="50" dependencies=""/>
-    <Output valueReference="63" dependencies=""/>
+    <Output valueReference="64" dependencies=""/>
     <InitialUnknown valueReference="42"/>
     <InitialUnknown valueReference="43"/>
     <InitialUnknown valueReference="44"/>
@@ -129,6 +130,6 @@
     <InitialUnknown valueReference="48"/>
     <InitialUnknown valueReference="49"/>
     <InitialUnknown valueReference="50"/>
-    <InitialUnknown valueReference="63"/>
+    <InitialUnknown valueReference="64"/>
   </ModelStructure>
 </fmiModelDescription>

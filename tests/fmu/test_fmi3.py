@@ -228,6 +228,65 @@ def test_a_divergence_returns_early_or_discards_and_asks_to_terminate(unpacked3,
     s.free()
 
 
+def test_arrival_returns_early_at_the_first_grid_point_within_the_distance(unpacked3, tmp_path):
+    """Table 1 closes from 0.85 m to 0.3 m within about a second. With arrival_distance = 0.3 the
+    step returns early at the first integration grid point within 0.3 m: the first such row of
+    `esc simulate` written at every grid point (1e-5 s), with the same pose."""
+    s = Slave3(unpacked3["EscUnicycle"], "arrive", early_return=True)
+    s.start(arrival_distance=0.3)
+    t, h = 0.0, 0.01
+    while t < 20.0:
+        _, terminate, returned_early, last = s.fmu.doStep(t, h)
+        if terminate:
+            break
+        t = round(t + h, 10)
+    assert (terminate, returned_early) == (True, True), "the robot never arrived"
+    assert any("arrived at t = " in m for _, _, m in s.messages)
+    x, y = s.get("x", "y")
+    s.free()
+    cli = esc_simulate(tmp_path, "table1", f"sim.t_end={t + h}", "sim.output_interval=1e-5")
+    within = np.flatnonzero(np.hypot(cli["x"] - 1, cli["y"] + 2) <= 0.3)
+    first = within[0]
+    assert t < cli["time"][first] <= t + h
+    assert last == pytest.approx(cli["time"][first], abs=1e-12)
+    assert (x, y) == pytest.approx((cli["x"][first], cli["y"][first]), abs=1e-9)
+
+
+def test_arrival_with_an_external_objective_ends_at_a_control_period(unpacked3):
+    """The sampled Table 2 loop fed J by the importer every 10 ms stops at the first control
+    period whose move ends within 2 cm closer than its start."""
+    md = unpacked3["EscUnicycle"].md
+    parameters = start_values(md, esc_scenario("table2"))
+    start = np.hypot(parameters["robot.x0"] - 1, parameters["robot.y0"] + 2)
+    within = start - 0.02
+    s = Slave3(unpacked3["EscUnicycle"], "arrive-external", early_return=True)
+    s.start(arrival_distance=within, use_external_objective=True, **parameters)
+    t, h, period = 0.0, 0.01, 1.0 / parameters["control.rate_hz"]
+    while t < 200.0:
+        x, y = s.get("x", "y")
+        s.set(J_external=(x - 1) ** 4 + (y + 2) ** 4)
+        _, terminate, returned_early, last = s.fmu.doStep(t, h)
+        if terminate:
+            break
+        t = round(t + h, 10)
+    assert (terminate, returned_early) == (True, True), "the robot never arrived"
+    x, y = s.get("x", "y")
+    assert np.hypot(x - 1, y + 2) <= within
+    assert t < last <= t + h and abs(last / period - round(last / period)) < 1e-6
+    assert any("arrived at t = " in m for _, _, m in s.messages)
+    s.free()
+
+
+def test_a_negative_arrival_distance_is_refused_by_name(unpacked3):
+    s = Slave3(unpacked3["EscUnicycle"], "arrival-bad")
+    s.fmu.enterInitializationMode(startTime=0.0)
+    s.set(arrival_distance=-1.0)
+    with pytest.raises(FMICallException):
+        s.fmu.exitInitializationMode()
+    assert any("`arrival_distance` = -1" in m for m in s.errors()), s.errors()
+    s.free()
+
+
 def test_an_undisturbed_step_reports_no_early_return(unpacked3):
     s = Slave3(unpacked3["EscUnicycle"], "whole", early_return=True)
     s.start()

@@ -181,6 +181,27 @@ def test_divergence_ends_the_step_with_discard_and_the_last_successful_time(fmus
     assert result["time"][-1] == stopped
 
 
+def test_arrival_ends_the_step_with_discard_and_terminated(unpacked):
+    s = fresh(unpacked)
+    s.start(arrival_distance=0.3)
+    f, t = s.fmu, 0.0
+    while t < 20.0:
+        try:
+            f.doStep(t, 0.5)
+        except FMICallException as e:
+            assert "status 2" in str(e)
+            break
+        t += 0.5
+    assert f.getBooleanStatus(fmi2Terminated)
+    stopped = f.getRealStatus(fmi2LastSuccessfulTime)
+    assert t < stopped <= t + 0.5
+    x, y = s.get("x", "y")
+    assert np.hypot(x - 1, y + 2) <= 0.3
+    rejected(s, f.doStep, stopped, 0.01)
+    f.terminate()
+    s.free()
+
+
 @pytest.mark.parametrize("model", MODELS)
 def test_instantiate_returns_null_on_wrong_arguments(unpacked, model):
     u = unpacked[model]

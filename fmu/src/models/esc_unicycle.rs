@@ -115,6 +115,16 @@ pub fn info() -> ModelInfo {
     variables.extend(parameters(&table1, LATER_LAW_KEYS, next));
     let next = variables.len() as u32;
     variables.extend(item_aliases(SCENARIO_KEYS, next));
+    let next = variables.len() as u32;
+    variables.push(Variable::parameter(
+        "arrival_distance",
+        next,
+        Kind::Real { unit: Some("m") },
+        Value::Real(0.0),
+        "End the run at the first integration step (external objective: control period) within this \
+         distance of the target: FMI 3.0 returns early with terminateSimulation, FMI 2.0 gives \
+         fmi2Discard with fmi2Terminated; 0: never",
+    ));
     let pose = ArrayVariable::pose(&variables);
     ModelInfo {
         identifier: "EscUnicycle",
@@ -144,10 +154,13 @@ fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {
     let omega = Limits::limit(s.law.omega, s.robot.omega_max, s.robot.omega_quantum);
     let target = s.objective().target();
     let outputs = Outputs::resolve(values);
+    let arrival = arrival_distance(values)?;
     if values.boolean("use_external_objective") {
         let j_external = values.real_var("J_external");
         let j0 = values.get(j_external);
-        Ok(Box::new(ExternalLoop::new(&s, j0, target, outputs, j_external)))
+        Ok(Box::new(ExternalLoop::new(
+            &s, j0, target, outputs, j_external, arrival,
+        )))
     } else {
         let simulation = Simulation::new(&s)?;
         Ok(Box::new(Internal {
@@ -155,8 +168,36 @@ fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {
             omega,
             target,
             outputs,
+            arrival: arrival.map(|distance| Arrival {
+                distance,
+                grid_step: s.step(),
+            }),
         }))
     }
+}
+
+/// `arrival_distance`, or None for 0 (never).
+fn arrival_distance(values: &Values) -> Result<Option<f64>, ModelError> {
+    let distance = values.get(values.real_var("arrival_distance"));
+    if !(distance.is_finite() && distance >= 0.0) {
+        return Err(ModelError::Parameter {
+            key: "arrival_distance".into(),
+            value: distance.to_string(),
+            reason: "must be a finite distance ≥ 0 (0: never)".into(),
+        });
+    }
+    Ok((distance > 0.0).then_some(distance))
+}
+
+fn arrived(distance: f64, within: f64, t: f64) -> String {
+    format!("arrived at t = {t}: {distance} m from the target, within arrival_distance = {within} m")
+}
+
+/// Where the internal loop ends a run on arrival: checked at every integration grid point.
+#[derive(Clone, Copy)]
+struct Arrival {
+    distance: f64,
+    grid_step: f64,
 }
 
 /// The outputs x, y, theta, v, omega, J, J_measured, h, distance, resolved once.
@@ -198,17 +239,46 @@ struct Internal {
     omega: f64,
     target: (f64, f64),
     outputs: Outputs,
+    arrival: Option<Arrival>,
+}
+
+impl Internal {
+    /// Advances to `t`; why the run ends there, if it does.
+    fn advance(&mut self, t: f64) -> Option<String> {
+        self.simulation.advance_to(t);
+        if let Some(d) = self.simulation.divergence() {
+            return Some(format!("the loop diverged at t = {} ({:?})", d.time, d.reason));
+        }
+        let within = self.arrival?.distance;
+        let sample = self.simulation.sample();
+        let distance = distance(sample.x, sample.y, self.target);
+        (distance <= within).then(|| arrived(distance, within, self.simulation.time()))
+    }
+
+    fn stopped(&self, reason: String) -> StepEnd {
+        StepEnd::Stopped {
+            time: self.simulation.time(),
+            reason,
+        }
+    }
 }
 
 impl Running for Internal {
     fn step(&mut self, _values: &Values, _from: f64, to: f64) -> Result<StepEnd, ModelError> {
-        self.simulation.advance_to(to);
-        Ok(match self.simulation.divergence() {
+        if let Some(arrival) = self.arrival {
+            // Grid point by grid point (the trajectory does not depend on where it stops).
+            let h = arrival.grid_step;
+            let mut k = (self.simulation.time() / h + 1e-6).floor() + 1.0;
+            while k * h < to - 1e-6 * h {
+                if let Some(reason) = self.advance(k * h) {
+                    return Ok(self.stopped(reason));
+                }
+                k += 1.0;
+            }
+        }
+        Ok(match self.advance(to) {
             None => StepEnd::Completed,
-            Some(d) => StepEnd::Stopped {
-                time: self.simulation.time(),
-                reason: format!("the loop diverged at t = {} ({:?})", d.time, d.reason),
-            },
+            Some(reason) => self.stopped(reason),
         })
     }
 
@@ -251,6 +321,7 @@ struct ExternalLoop {
     period: f64,
     target: (f64, f64),
     max_distance: f64,
+    arrival: Option<f64>,
     dynamic: ExternalState,
     outputs: Outputs,
     j_external: RealVar,
@@ -266,7 +337,14 @@ struct ExternalState {
 }
 
 impl ExternalLoop {
-    fn new(s: &Scenario, j0: f64, target: (f64, f64), outputs: Outputs, j_external: RealVar) -> Self {
+    fn new(
+        s: &Scenario,
+        j0: f64,
+        target: (f64, f64),
+        outputs: Outputs,
+        j_external: RealVar,
+        arrival: Option<f64>,
+    ) -> Self {
         let controller = Controller::from_scenario(s);
         Self {
             dynamic: ExternalState {
@@ -287,6 +365,7 @@ impl ExternalLoop {
             },
             target,
             max_distance: s.divergence_bound(),
+            arrival,
             outputs,
             j_external,
         }
@@ -304,7 +383,9 @@ impl ExternalLoop {
         }
         d.pose = pose;
         d.t = t;
-        None
+        self.arrival
+            .filter(|&within| far <= within)
+            .map(|within| arrived(far, within, t))
     }
 }
 
