@@ -380,6 +380,75 @@ def test_a_second_odometry_publisher_is_named_and_stops_the_robot(tmp_path, proc
     assert len(lines) == 1 and spoof_gid.hex() in lines[0] and real_gid.hex() in lines[0], err
 
 
+def test_a_second_clock_publisher_is_named_and_stops_the_robot(tmp_path, processes):
+    """With `use_sim_time` a second publisher on the clock (a far-future time) is a second
+    source like a spoofed pose: one log line naming both GIDs, the telemetry flag `clock`, and
+    zero velocity from then on although the real clock and robot keep publishing."""
+    port = free_port()
+    endpoint = f"tcp/127.0.0.1:{port}"
+    session = zenoh.open(zenoh_peer_config(listen=[endpoint]))
+    commands, telemetry = queue.Queue(), []
+    session.declare_subscriber(
+        rmw_key("tb3_0/cmd_vel", "geometry_msgs/msg/TwistStamped"),
+        lambda s: commands.put(TS.deserialize_cdr(bytes(s.payload.to_bytes()), "geometry_msgs/msg/TwistStamped").twist.linear.x),
+    )
+    session.declare_subscriber("tb3_0/esc/telemetry", lambda s: telemetry.append(cbor2.loads(bytes(s.payload.to_bytes()))))
+    odom = session.declare_publisher(rmw_key("tb3_0/odom", "nav_msgs/msg/Odometry"))
+    clock = session.declare_publisher(rmw_key("clock", "rosgraph_msgs/msg/Clock"))
+    robot_gid, clock_gid, spoof_gid = bytes(range(16)), bytes([0x11] * 16), bytes([0xEE] * 16)
+    seq = {robot_gid: 1, clock_gid: 1, spoof_gid: 1}
+    Clock = TS.types["rosgraph_msgs/msg/Clock"]
+    Time = TS.types["builtin_interfaces/msg/Time"]
+
+    def attachment(gid):
+        seq[gid] += 1
+        return struct.pack("<qqB", seq[gid], time.time_ns(), 16) + gid
+
+    def tick(t, gid=clock_gid):
+        sec = int(t)
+        message = Clock(clock=Time(sec=sec, nanosec=int(round((t - sec) * 1e9))))
+        clock.put(bytes(TS.serialize_cdr(message, "rosgraph_msgs/msg/Clock")), attachment=attachment(gid))
+
+    t = 0.0
+
+    def step():
+        nonlocal t
+        t += 0.02
+        odom.put(odometry(1.6, -1.4), attachment=attachment(robot_gid))
+        tick(t)
+        time.sleep(0.02)
+
+    cfg = tmp_path / "node.toml"
+    cfg.write_text(SPOOF_NODE.format(policy="fault").replace("[[robots]]", "use_sim_time = true\n\n[[robots]]"))
+    node = processes([binary("esc-node"), "--config", str(cfg), *net_flags(connect=[endpoint])])
+    try:
+        deadline = time.monotonic() + 20
+        while commands.empty() or all(v == 0.0 for v in list(commands.queue)):
+            assert time.monotonic() < deadline and node.proc.poll() is None, "no command"
+            step()
+        for _ in range(25):
+            step()
+        assert telemetry[-1]["state"] == "running" and telemetry[-1]["second_source"] is None
+        tick(2.0**31 - 1, spoof_gid)
+        for _ in range(5):
+            step()
+        while not commands.empty():
+            commands.get()
+        for _ in range(20):
+            step()
+        after = []
+        while not commands.empty():
+            after.append(commands.get())
+        assert telemetry[-1]["second_source"] == "clock", telemetry[-1]
+        assert telemetry[-1]["state"] == "fault" and after and all(v == 0.0 for v in after), after
+    finally:
+        session.close()
+    _, _, err = node.stop()
+    lines = [line for line in err.splitlines() if "second publisher" in line]
+    assert len(lines) == 1 and "clock input" in lines[0], err
+    assert spoof_gid.hex() in lines[0] and clock_gid.hex() in lines[0], err
+
+
 def test_an_unreachable_endpoint_is_named_and_retried_until_it_answers(tmp_path, processes):
     """A client node started before its router: it stays up, logs the endpoint and retries with
     back-off; once something listens there, it connects and drives the robot."""

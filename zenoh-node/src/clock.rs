@@ -1,7 +1,7 @@
 //! Node time: seconds since the node started (wall clock), or the clock topic (`use_sim_time`).
 
 use crate::cdr::{Clock, Message};
-use crate::keys::{topic_key, topic_name, Flavour};
+use crate::keys::{topic_key, topic_name, Attachment, Flavour};
 use crate::session::{declare_error, SessionError};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
@@ -42,6 +42,8 @@ impl NodeClock {
 pub struct ClockSample {
     pub t: f64,
     pub arrived: Instant,
+    /// Its publisher's GID, where the sample names one (rmw_zenoh's attachment).
+    pub source: Option<[u8; 16]>,
 }
 
 impl NodeClock {
@@ -75,9 +77,14 @@ impl SimClock {
                 if let Ok(c) = Clock::from_cdr(&sample.payload().to_bytes()) {
                     let t = c.clock.seconds();
                     bits.store(t.to_bits(), Ordering::Release);
+                    let source = sample
+                        .attachment()
+                        .and_then(|a| Attachment::from_bytes(&a.to_bytes()).ok())
+                        .map(|a| a.gid);
                     on_sample(ClockSample {
                         t,
                         arrived: Instant::now(),
+                        source,
                     });
                 }
             })

@@ -41,6 +41,18 @@ impl State {
 pub enum Input {
     Pose,
     Measurement,
+    /// The clock topic of `use_sim_time`, shared by every robot of the node.
+    Clock,
+}
+
+impl Input {
+    pub fn name(self) -> &'static str {
+        match self {
+            Input::Pose => "pose",
+            Input::Measurement => "measurement",
+            Input::Clock => "clock",
+        }
+    }
 }
 
 /// What a second publisher on one input does: a fault (zero velocity until the node restarts)
@@ -58,6 +70,7 @@ pub enum SecondSource {
 pub struct Sources {
     pose: Option<[u8; 16]>,
     measurement: Option<[u8; 16]>,
+    clock: Option<[u8; 16]>,
     /// The input, its first publisher and the second one.
     pub conflict: Option<(Input, [u8; 16], [u8; 16])>,
 }
@@ -197,6 +210,7 @@ impl RobotControl {
         let first = match input {
             Input::Pose => &mut self.sources.pose,
             Input::Measurement => &mut self.sources.measurement,
+            Input::Clock => &mut self.sources.clock,
         };
         let known = *first.get_or_insert(gid);
         if known == gid || self.sources.conflict.is_some() {
@@ -209,10 +223,7 @@ impl RobotControl {
         };
         Some(format!(
             "a second publisher on the {} input: {} after {} ({what})",
-            match input {
-                Input::Pose => "pose",
-                Input::Measurement => "measurement",
-            },
+            input.name(),
             hex(&gid),
             hex(&known)
         ))
@@ -402,6 +413,22 @@ mod tests {
         w.source_seen(Input::Pose, [1; 16]);
         assert!(w.source_seen(Input::Pose, [3; 16]).unwrap().contains("warn"));
         assert_eq!(w.step(0.02).state, State::Running);
+    }
+
+    #[test]
+    fn a_second_clock_publisher_faults_like_a_second_pose() {
+        let mut r = burger();
+        r.pose_arrived(at(1.6, -1.4), 0.0);
+        assert_eq!(r.source_seen(Input::Clock, [1; 16]), None);
+        assert_eq!(r.step(0.02).state, State::Running);
+        let line = r.source_seen(Input::Clock, [9; 16]).expect("a conflict");
+        assert!(
+            line.contains("clock input") && line.contains(&"09".repeat(16)),
+            "{line}"
+        );
+        r.pose_arrived(at(1.6, -1.4), 0.03);
+        let s = r.step(0.04);
+        assert_eq!((s.state, s.v, s.omega), (State::Fault, 0.0, 0.0));
     }
 
     #[test]

@@ -580,6 +580,18 @@ impl ClockDriven {
         Ok((driven, subscriber))
     }
 
+    /// Every robot records the clock's publisher; a second one faults each (one log line).
+    fn track_clock_source(&self, gid: [u8; 16]) {
+        let lines: Vec<String> = self
+            .nodes
+            .iter()
+            .filter_map(|node| lock(&node.control).source_seen(Input::Clock, gid))
+            .collect();
+        if let Some(line) = lines.first() {
+            tracing::warn!("clock: {line}");
+        }
+    }
+
     pub fn on_sample(&self, sample: ClockSample) {
         if !sample.t.is_finite() {
             return;
@@ -588,6 +600,9 @@ impl ClockDriven {
         let steps = &mut *guard;
         if steps.closed {
             return;
+        }
+        if let Some(gid) = sample.source {
+            self.track_clock_source(gid);
         }
         steps.arrived = Some(sample.arrived);
         steps.stalled = false;

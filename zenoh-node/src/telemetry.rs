@@ -59,13 +59,7 @@ impl Telemetry {
             stamp_rejected: counters.stamp_rejected,
             pose_age_median: ages.summary().map(|s| s.0),
             pose_age_p99: ages.summary().map(|s| s.1),
-            second_source: second_source.map(|i| {
-                match i {
-                    Input::Pose => "pose",
-                    Input::Measurement => "measurement",
-                }
-                .to_string()
-            }),
+            second_source: second_source.map(|i| i.name().to_string()),
         }
     }
 
