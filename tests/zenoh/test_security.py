@@ -4,7 +4,10 @@ gets no cmd_vel and cannot inject odom; an access-control configuration that all
 robot's keys blocks a put on another key (`tb3_0/esc/enable`)."""
 
 import json
+import socket
+import struct
 import subprocess
+import threading
 import time
 
 import cbor2
@@ -270,3 +273,206 @@ def test_the_least_privilege_example_lets_each_identity_do_its_part_only(tmp_pat
     finally:
         for p in (robot, operator, intruder):
             p.close()
+
+
+class ManInTheMiddle:
+    """A TCP relay on `port` to `upstream_port` that records both directions and rewrites
+    `find` into `replace` on the way to the node (an attacker on the path)."""
+
+    def __init__(self, port, upstream_port, find=b"", replace=b""):
+        self.upstream_port, self.find, self.replace = upstream_port, find, replace
+        self.seen, self.rewrites = bytearray(), 0
+        self.lock = threading.Lock()
+        self.server = socket.create_server(("127.0.0.1", port))
+        threading.Thread(target=self.accept, daemon=True).start()
+
+    def accept(self):
+        while True:
+            try:
+                client, _ = self.server.accept()
+            except OSError:
+                return
+            node = socket.create_connection(("127.0.0.1", self.upstream_port))
+            threading.Thread(target=self.pump, args=(client, node, True), daemon=True).start()
+            threading.Thread(target=self.pump, args=(node, client, False), daemon=True).start()
+
+    def pump(self, source, sink, to_node):
+        try:
+            while data := source.recv(65536):
+                with self.lock:
+                    self.seen += data
+                    if to_node and self.find and self.find in data:
+                        self.rewrites += data.count(self.find)
+                        data = data.replace(self.find, self.replace)
+                sink.sendall(data)
+        except OSError:
+            pass
+        finally:
+            for s in (source, sink):
+                s.close()
+
+    def close(self):
+        self.server.close()
+
+
+# What a listener on the path would read in the clear: key expressions, telemetry field names.
+MARKERS = [b"tb3_0/odom", b"tb3_0/cmd_vel", b"tb3_0/esc/telemetry", b"pose_age_median"]
+
+
+@pytest.mark.parametrize("link", ["tcp-usrpwd", "tls"])
+def test_a_man_in_the_middle_reads_and_rewrites_tcp_but_not_tls(tmp_path, processes, link):
+    """On the path between the robot and the node: over TCP with user/password (authentication
+    only) the relay reads every key and field name and rewrites the odometry's x = 1.6 into 2.5,
+    which the node then follows; over mutual TLS it sees none of them and finds nothing to
+    rewrite."""
+    port, relay_port = free_port(), free_port()
+    if link == "tls":
+        d = tmp_path / "certs"
+        d.mkdir()
+        make_certificates(d)
+        tls = {
+            "root_ca_certificate": str(d / "ca.pem"),
+            "listen_private_key": str(d / "node-key.pem"),
+            "listen_certificate": str(d / "node.pem"),
+            "enable_mtls": True,
+        }
+        start_node(tmp_path, processes, {"transport": {"link": {"tls": tls}}}, f"tls/localhost:{port}")
+        endpoint, extra = f"tls/localhost:{relay_port}", tls_identity(d, "robot")
+    else:
+        creds = tmp_path / "credentials.txt"
+        creds.write_text("esc:node-secret\nrobot:robot-secret\n")
+        usrpwd = {"user": "esc", "password": "node-secret", "dictionary_file": str(creds)}
+        start_node(tmp_path, processes, {"transport": {"auth": {"usrpwd": usrpwd}}}, f"tcp/127.0.0.1:{port}")
+        endpoint = f"tcp/127.0.0.1:{relay_port}"
+        extra = {"transport/auth/usrpwd/user": "robot", "transport/auth/usrpwd/password": "robot-secret"}
+    relay = ManInTheMiddle(relay_port, port, find=struct.pack("<d", 1.6), replace=struct.pack("<d", 2.5))
+    time.sleep(1.0)
+    robot = Peer(endpoint, extra)
+    try:
+        wait_for(lambda: robot.telemetry, 20, "telemetry through the relay")
+        robot.feed(1.0)
+        last = robot.telemetry[-1]
+        with relay.lock:
+            seen = bytes(relay.seen)
+        assert len(seen) > 10_000, "the traffic went through the relay"
+        readable = [m.decode() for m in MARKERS if m in seen]
+        if link == "tls":
+            assert readable == [] and relay.rewrites == 0 and last["x"] == 1.6, (readable, last)
+        else:
+            assert readable == [m.decode() for m in MARKERS]
+            assert relay.rewrites > 0 and last["x"] == 2.5, last
+    finally:
+        robot.close()
+        relay.close()
+
+
+RMW_NODE = """
+flavour = "rmw_zenoh"
+domain_id = 0
+distro = "jazzy"
+
+[[robots]]
+namespace = "tb3_0"
+model = "burger"
+cmd_vel_type = "Twist"
+measurement = "known"
+rate_hz = 50.0
+preset = "table2"
+"""
+
+
+class RmwPeer:
+    """A client of the rmw_zenoh router with the certificate CN=`name`: it publishes odometry on
+    the domain-0 key with rmw_zenoh's attachment and hears cmd_vel and telemetry."""
+
+    def __init__(self, endpoint, d, name):
+        from test_faults import rmw_key
+
+        self.commands, self.telemetry, self.seq = [], [], 0
+        extra = {"mode": "client", **tls_identity(d, name)}
+        self.session = zenoh.open(zenoh_peer_config(connect=[endpoint], extra=extra))
+        self.subs = [
+            self.session.declare_subscriber(
+                rmw_key("tb3_0/cmd_vel", "geometry_msgs/msg/Twist"), lambda s: self.commands.append(bytes(s.payload.to_bytes()))
+            ),
+            self.session.declare_subscriber(
+                "tb3_0/esc/telemetry", lambda s: self.telemetry.append(cbor2.loads(bytes(s.payload.to_bytes())))
+            ),
+        ]
+        self.odom = self.session.declare_publisher(rmw_key("tb3_0/odom", "nav_msgs/msg/Odometry"))
+        self.gid = bytes([len(name)] * 16)
+
+    def feed(self, seconds):
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self.seq += 1
+            attachment = struct.pack("<qqB", self.seq, time.time_ns(), 16) + self.gid
+            self.odom.put(odometry(1.6, -1.4), attachment=attachment)
+            time.sleep(0.02)
+
+    def close(self):
+        self.session.close()
+
+
+def test_the_rmw_zenoh_least_privilege_router_lets_each_identity_do_its_part_only(tmp_path, processes):
+    """examples/zenoh/least-privilege-rmw-zenoh-{router,node}.json5 as shipped (only the ports
+    and the certificates' folder changed): a zenoh router with the router file (as rmw_zenohd
+    would load it), esc-node with the node file. The robot drives and cannot tune or disable;
+    the operator sees telemetry and the token, tunes and disables, and cannot drive; a client
+    with a valid certificate of the same CA but another name can do nothing."""
+    import json5
+
+    router_conf = json5.loads((ROOT / "examples" / "zenoh" / "least-privilege-rmw-zenoh-router.json5").read_text())
+    node_conf = json5.loads((ROOT / "examples" / "zenoh" / "least-privilege-rmw-zenoh-node.json5").read_text())
+    shipped_acl = json.dumps(router_conf["access_control"], sort_keys=True)
+    d = tmp_path / "certs"
+    d.mkdir()
+    make_certificates(d, ("router", "node", "robot", "operator", "intruder"))
+    port = free_port()
+    router_conf["listen"]["endpoints"] = [f"tls/localhost:{port}"]
+    tls = router_conf["transport"]["link"]["tls"]
+    for key in ("root_ca_certificate", "listen_private_key", "listen_certificate"):
+        tls[key] = str(tmp_path / tls[key])
+    assert json.dumps(router_conf["access_control"], sort_keys=True) == shipped_acl
+    router = zenoh.open(zenoh.Config.from_json5(json.dumps(router_conf)))
+    node_conf["connect"]["endpoints"] = [f"tls/localhost:{port}"]
+    (tmp_path / "zenoh.json5").write_text(json.dumps(node_conf))
+    (tmp_path / "node.toml").write_text(RMW_NODE)
+    processes([binary("esc-node"), "--config", "node.toml", "--zenoh-config", "zenoh.json5"], cwd=tmp_path)
+    endpoint = f"tls/localhost:{port}"
+    robot, operator, intruder = (RmwPeer(endpoint, d, n) for n in ("robot", "operator", "intruder"))
+
+    def params(peer, selector="tb3_0/esc/params"):
+        return [r for r in peer.session.get(selector, timeout=2.0) if r.ok is not None]
+
+    try:
+        wait_for(lambda: operator.telemetry, 20, "telemetry at the operator")
+        robot.feed(0.6)
+        t = operator.telemetry[-1]
+        assert t["state"] == "running" and t["enabled"], t
+        assert any(decode_v(c) != 0.0 for c in robot.commands[-10:]), "the robot is not driven"
+        assert list(operator.session.liveliness().get("tb3_0/esc/alive", timeout=2.0))
+        assert len(params(operator)) == 1 and params(robot) == [] and params(intruder) == []
+        assert list(intruder.session.liveliness().get("tb3_0/esc/alive", timeout=1.0)) == []
+        received = operator.telemetry[-1]["received"]
+        intruder.feed(0.5)
+        operator.feed(0.5)
+        assert operator.telemetry[-1]["received"] == received
+        assert intruder.commands == [] and intruder.telemetry == [] and operator.commands == []
+        assert robot.telemetry == []
+        assert params(robot, "tb3_0/esc/params?law.c=25") == []
+        assert params(intruder, "tb3_0/esc/params?law.c=25") == []
+        for peer in (robot, intruder):
+            peer.session.put("tb3_0/esc/enable", "false")
+        robot.feed(0.4)
+        assert operator.telemetry[-1]["enabled"] and operator.telemetry[-1]["state"] == "running"
+        [reply] = params(operator, "tb3_0/esc/params?law.c=25")
+        assert json.loads(reply.ok.payload.to_string())["law.c"] == 25.0
+        operator.session.put("tb3_0/esc/enable", "false")
+        robot.feed(0.4)
+        assert not operator.telemetry[-1]["enabled"] and operator.telemetry[-1]["state"] == "disabled"
+        assert all(decode_v(c) == 0.0 for c in robot.commands[-5:])
+    finally:
+        for p in (robot, operator, intruder):
+            p.close()
+        router.close()
