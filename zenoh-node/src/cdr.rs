@@ -79,6 +79,32 @@ impl Writer {
         self.buf.extend_from_slice(&v.to_le_bytes());
     }
 
+    pub fn u8(&mut self, v: u8) {
+        self.buf.push(v);
+    }
+
+    pub fn bool(&mut self, v: bool) {
+        self.buf.push(u8::from(v));
+    }
+
+    pub fn i64(&mut self, v: i64) {
+        self.align(8);
+        self.buf.extend_from_slice(&v.to_le_bytes());
+    }
+
+    pub fn u64(&mut self, v: u64) {
+        self.align(8);
+        self.buf.extend_from_slice(&v.to_le_bytes());
+    }
+
+    /// A sequence: its length, then each element.
+    pub fn sequence<T>(&mut self, items: &[T], mut each: impl FnMut(&mut Self, &T)) {
+        self.u32(items.len() as u32);
+        for item in items {
+            each(self, item);
+        }
+    }
+
     pub fn string(&mut self, s: &str) {
         self.u32(s.len() as u32 + 1);
         self.buf.extend_from_slice(s.as_bytes());
@@ -146,6 +172,44 @@ impl<'a> Reader<'a> {
         let mut a = [0u8; 8];
         a.copy_from_slice(b);
         Ok(f64::from_le_bytes(a))
+    }
+
+    pub fn u8(&mut self, field: &'static str) -> Result<u8, CdrError> {
+        Ok(self.take(field, 1, 1)?[0])
+    }
+
+    pub fn bool(&mut self, field: &'static str) -> Result<bool, CdrError> {
+        Ok(self.u8(field)? != 0)
+    }
+
+    pub fn i64(&mut self, field: &'static str) -> Result<i64, CdrError> {
+        Ok(self.u64(field)? as i64)
+    }
+
+    pub fn u64(&mut self, field: &'static str) -> Result<u64, CdrError> {
+        let b = self.take(field, 8, 8)?;
+        let mut a = [0u8; 8];
+        a.copy_from_slice(b);
+        Ok(u64::from_le_bytes(a))
+    }
+
+    /// A sequence: its length (at most what the rest of the sample could hold), then each
+    /// element.
+    pub fn sequence<T>(
+        &mut self,
+        field: &'static str,
+        mut each: impl FnMut(&mut Self) -> Result<T, CdrError>,
+    ) -> Result<Vec<T>, CdrError> {
+        let n = self.u32(field)? as usize;
+        if n > self.body.len() - self.pos {
+            return Err(CdrError::Truncated {
+                field,
+                offset: self.pos + 4,
+                needed: n,
+                len: self.body.len() + 4,
+            });
+        }
+        (0..n).map(|_| each(self)).collect()
     }
 
     /// Succeeds when nothing but up to 3 zero bytes (the padding to a 4-byte boundary) is left.

@@ -94,6 +94,21 @@ impl GraphNode {
     }
 }
 
+impl GraphNode {
+    /// The token of a service server on `name` (namespaced, no leading `/`) of DDS type
+    /// `dds_type`, with the parameter services' QoS (keep last 1000).
+    pub fn service_token(&self, name: &str, dds_type: &str, type_hash: &str) -> String {
+        format!(
+            "{}/{}/{dds_type}/{type_hash}/{SERVICE_QOS}",
+            self.prefix(next_id(), "SS"),
+            mangle(&qualified(name)),
+        )
+    }
+}
+
+/// rmw_zenoh's encoding of rclcpp's parameter-service QoS (reliable, volatile, keep last 1000).
+pub const SERVICE_QOS: &str = "::,1000:,:,:,,";
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -116,6 +131,19 @@ mod tests {
             fields[5..].join("/"),
             "MP/%/%tb3_0/esc_node/%tb3_0%cmd_vel/geometry_msgs::msg::dds_::Twist_/\
              RIHS01_9c45bf16fe0983d80e3cfe750d6835843d265a9a6c46bd2e609fcddde6fb8d2a/::,10:,:,:,,"
+        );
+        // As rmw_zenoh 0.10.6 announced talker's get_parameters in the root namespace.
+        let talker = GraphNode::new(87, Distro::Jazzy, "78cf7f7f723020cd89f943acf3eb2710", "");
+        let ss = talker.service_token(
+            "talker/get_parameters",
+            "rcl_interfaces::srv::dds_::GetParameters_",
+            "RIHS01_bf9803d5c74cf989a5de3e0c2e99444599a627c7ff75f97b8c05b01003675cbc",
+        );
+        let (_, tail) = ss.split_once("/SS/").expect("a service token");
+        assert_eq!(
+            tail.replacen("esc_node", "talker", 1),
+            "%/%/talker/%talker%get_parameters/rcl_interfaces::srv::dds_::GetParameters_/\
+             RIHS01_bf9803d5c74cf989a5de3e0c2e99444599a627c7ff75f97b8c05b01003675cbc/::,1000:,:,:,,"
         );
         let humble = GraphNode::new(3, Distro::Humble, "1f", "");
         let ms = humble.topic_token::<Odometry>(Role::Subscription, "odom");

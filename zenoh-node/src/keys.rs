@@ -66,6 +66,10 @@ pub const TYPE_HASHES: &[(&str, &str)] = &[
         Path::ROS_TYPE,
         "RIHS01_1957a5bb3cee5da65c4e52e52b65a93df227efce4c20f8458b36e73066ca334b",
     ),
+    (
+        "rcl_interfaces/msg/ParameterEvent",
+        "RIHS01_043e627780fcad87a22d225bc2a037361dba713fca6a6b9f4b869a5aa0393204",
+    ),
 ];
 
 /// What Humble's rmw_zenoh writes in place of a hash.

@@ -10,7 +10,8 @@
 //!   `tracing` to stderr, filtered by `RUST_LOG`.
 //! * [`clock`]: wall time or the clock topic.
 //! * [`watchdog`], [`control`]: one robot's step, failing safe to zero velocity.
-//! * [`telemetry`], [`params`]: what the node tells and what it lets change;
+//! * [`telemetry`], [`params`]: what the node tells and what it lets change; [`ros_params`]:
+//!   the same parameters as ROS 2 parameter services (`ros2 param`) in the rmw_zenoh flavour;
 //!   [`visualisation`]: J, J̃, the averaged path and the target for rviz2 and Foxglove;
 //!   [`record`]: `--record FILE.mcap` with the [`msgdefs`] schemas.
 //! * [`node`]: the `esc-node` loops (wall clock, clock topic); [`realtime`]: SCHED_FIFO for
@@ -30,6 +31,7 @@ pub mod publisher;
 pub mod realtime;
 pub mod record;
 pub mod robot_sim;
+pub mod ros_params;
 pub mod session;
 pub mod telemetry;
 pub mod visualisation;

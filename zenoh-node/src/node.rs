@@ -13,6 +13,7 @@ use crate::keys::{admits, esc_key, topic_key, topic_name, Attachment, Flavour};
 use crate::params;
 use crate::publisher::{Delivery, RosPublisher};
 use crate::record::{Channel, RecordError, Recorder};
+use crate::ros_params::{ParameterEvent, RosParameters, Service};
 use crate::session::{declare_error, SessionError};
 use crate::telemetry::Telemetry;
 use crate::visualisation::Visualisation;
@@ -55,6 +56,7 @@ pub struct RobotNode {
     sim_time: bool,
     _subscribers: Vec<Subscriber<()>>,
     _params: Queryable<()>,
+    _ros_parameters: Option<RosParameters>,
     _alive: LivelinessToken,
     _graph: Vec<LivelinessToken>,
     visualisation: Option<Visualisation>,
@@ -166,6 +168,8 @@ async fn declare_graph(
         MeasurementSource::Float32 => keys.push(node.topic_token::<Float32>(Role::Subscription, &reading)),
         MeasurementSource::Float64 => keys.push(node.topic_token::<Float64>(Role::Subscription, &reading)),
     }
+    keys.push(node.topic_token::<ParameterEvent>(Role::Publisher, "parameter_events"));
+    keys.extend(Service::ALL.map(|s| node.service_token(&s.name(ns), &s.dds_type(), s.type_hash(distro))));
     let mut tokens = Vec::new();
     for key in keys {
         tokens.push(
@@ -318,13 +322,14 @@ impl RobotNode {
                 .await
                 .map_err(|e| declare_error(&enable_key, e))?,
         );
-        let params = params::declare(
-            session,
-            esc_key(&ns, "params"),
-            robot.scenario.clone(),
-            control.clone(),
-        )
-        .await?;
+        let tuning = params::Tuning::new(robot.scenario.clone(), control.clone());
+        let params = params::declare(session, esc_key(&ns, "params"), tuning.clone()).await?;
+        let ros_parameters = match flavour {
+            Flavour::RmwZenoh { domain_id, distro } => {
+                Some(RosParameters::declare(session, domain_id, distro, &ns, tuning).await?)
+            }
+            Flavour::Ros2dds => None,
+        };
         let alive_key = esc_key(&ns, "alive");
         let alive = session
             .liveliness()
@@ -358,6 +363,7 @@ impl RobotNode {
             sim_time: matches!(clock, NodeClock::Sim(..)),
             _subscribers: subscribers,
             _params: params,
+            _ros_parameters: ros_parameters,
             _alive: alive,
             _graph: graph,
         })

@@ -105,14 +105,49 @@ pub fn describe(s: &Scenario, enabled: bool) -> String {
     )
 }
 
+/// The gains the robot runs with: the configured scenario, the current one, and the control
+/// loop they reach. Both parameter interfaces (this queryable and the ROS 2 services) change
+/// them through [`Tuning::apply`], so one safe range holds for both.
+pub struct Tuning {
+    pub configured: Scenario,
+    current: Mutex<Scenario>,
+    control: Arc<Mutex<RobotControl>>,
+}
+
+impl Tuning {
+    pub fn new(scenario: Scenario, control: Arc<Mutex<RobotControl>>) -> Arc<Self> {
+        Arc::new(Self {
+            configured: scenario.clone(),
+            current: Mutex::new(scenario),
+            control,
+        })
+    }
+
+    pub fn current(&self) -> Scenario {
+        lock(&self.current).clone()
+    }
+
+    pub fn enabled(&self) -> bool {
+        lock(&self.control).enabled
+    }
+
+    /// Applies `assignments` within the safe range; the next command uses the new gains.
+    pub fn apply(&self, assignments: &[(String, String)]) -> Result<Scenario, String> {
+        let mut current = lock(&self.current);
+        let next = update_within(&self.configured, &current, assignments)?;
+        let mut c = lock(&self.control);
+        c.controller.law.a = next.law.a;
+        c.controller.law.c = next.law.c;
+        *current = next.clone();
+        Ok(next)
+    }
+}
+
 pub async fn declare(
     session: &zenoh::Session,
     key: String,
-    scenario: Scenario,
-    control: Arc<Mutex<RobotControl>>,
+    tuning: Arc<Tuning>,
 ) -> Result<Queryable<()>, SessionError> {
-    let configured = scenario.clone();
-    let scenario = Mutex::new(scenario);
     session
         .declare_queryable(key.clone())
         .callback(move |query| {
@@ -121,19 +156,14 @@ pub async fn declare(
                 .iter()
                 .map(|(k, v)| (k.to_string(), v.to_string()))
                 .collect();
-            let mut current = lock(&scenario);
             let answer = if assignments.is_empty() {
-                Ok(current.clone())
+                Ok(tuning.current())
             } else {
-                update_within(&configured, &current, &assignments)
+                tuning.apply(&assignments)
             };
             let sent = match answer {
                 Ok(next) => {
-                    let mut c = lock(&control);
-                    c.controller.law.a = next.law.a;
-                    c.controller.law.c = next.law.c;
-                    let text = describe(&next, c.enabled);
-                    *current = next;
+                    let text = describe(&next, tuning.enabled());
                     query.reply(query.key_expr().clone(), text).wait()
                 }
                 Err(reason) => query.reply_err(reason).wait(),
