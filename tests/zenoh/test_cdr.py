@@ -183,3 +183,13 @@ def test_type_hashes_match_rosbags(tmp_path):
     for dds, digest in found.items():
         pkg, _, _, name = dds.split("::")
         assert TS.hash_rihs01(f"{pkg}/msg/{name[:-1]}") == digest
+
+
+def test_bad_hex_is_an_error_line_not_a_crash(codec):
+    """Non-ASCII (a 2-byte character at an odd byte position), non-hex and odd-length input
+    each answer an error, and the codec keeps answering."""
+    assert codec("decode Twist aéa") == "error: byte 1 is not a hex digit"
+    assert codec("decode Twist ééé") == "error: byte 0 is not a hex digit"
+    assert codec("decode Twist zz") == "error: byte 0 is not a hex digit"
+    assert codec("decode Twist 000") == "error: odd hex length 3"
+    assert codec("decode Float64 00010000" + "00" * 8) == '{"data":0.0}'

@@ -33,6 +33,7 @@ pub mod record;
 pub mod robot_sim;
 pub mod ros_params;
 pub mod session;
+pub mod sync;
 pub mod telemetry;
 pub mod visualisation;
 pub mod watchdog;

@@ -15,6 +15,7 @@ use crate::publisher::{Delivery, RosPublisher};
 use crate::record::{Channel, RecordError, Recorder};
 use crate::ros_params::{ParameterEvent, RosParameters, Service};
 use crate::session::{declare_error, SessionError};
+use crate::sync::lock;
 use crate::telemetry::Telemetry;
 use crate::visualisation::Visualisation;
 use esc_core::unicycle::Pose;
@@ -26,11 +27,6 @@ use zenoh::pubsub::{Publisher, Subscriber};
 use zenoh::qos::CongestionControl;
 use zenoh::query::Queryable;
 use zenoh::Wait;
-
-/// Locks, recovering the data of a poisoned lock (a panic elsewhere must not stop the loop).
-pub(crate) fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
-    m.lock().unwrap_or_else(|p| p.into_inner())
-}
 
 /// One robot: its control state and its zenoh entities.
 /// Where an input or output is recorded, once recording starts ([`RobotNode::record`]).

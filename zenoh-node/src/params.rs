@@ -7,8 +7,8 @@
 //! Theorem 1's Ω bound grows with c a³). A refusal names the range.
 
 use crate::control::RobotControl;
-use crate::node::lock;
 use crate::session::{declare_error, SessionError};
+use crate::sync::lock;
 use esc_core::Scenario;
 use std::sync::{Arc, Mutex};
 use zenoh::query::Queryable;

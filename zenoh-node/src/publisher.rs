@@ -3,8 +3,8 @@
 
 use crate::cdr::Message;
 use crate::keys::{publisher_gid, topic_key, AttachmentSequence, Flavour};
-use crate::node::lock;
 use crate::session::{declare_error, SessionError};
+use crate::sync::lock;
 use std::sync::Mutex;
 use zenoh::pubsub::Publisher;
 use zenoh::qos::{CongestionControl, Priority};

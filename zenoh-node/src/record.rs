@@ -56,7 +56,7 @@ impl Recorder {
         schema: (&str, &str, &str),
         message_encoding: &str,
     ) -> Result<Channel, RecordError> {
-        let mut guard = crate::node::lock(&self.open);
+        let mut guard = crate::sync::lock(&self.open);
         let open = guard
             .as_mut()
             .ok_or_else(|| RecordError::Write("already finished".into()))?;
@@ -94,7 +94,7 @@ impl Recorder {
         let now = SystemTime::now()
             .duration_since(UNIX_EPOCH)
             .map_or(0, |d| d.as_nanos() as u64);
-        let mut guard = crate::node::lock(&self.open);
+        let mut guard = crate::sync::lock(&self.open);
         let Some(open) = guard.as_mut() else {
             return;
         };
@@ -113,7 +113,7 @@ impl Recorder {
 
     /// Writes the summary and closes the file.
     pub fn finish(&self) -> Result<(), RecordError> {
-        match crate::node::lock(&self.open).take() {
+        match crate::sync::lock(&self.open).take() {
             Some(mut open) => open
                 .writer
                 .finish()

@@ -13,9 +13,9 @@ use crate::config::{
     ScenarioOverrides, TransportConfig,
 };
 use crate::keys::{admits, topic_key, topic_name, Flavour};
-use crate::node::lock;
 use crate::publisher::{Delivery, RosPublisher};
 use crate::session::{declare_error, SessionError};
+use crate::sync::lock;
 use esc_core::measurement::HeldNoise;
 use esc_core::objective::{Field, Objective};
 use esc_core::unicycle::{Command, Limits, Pose};

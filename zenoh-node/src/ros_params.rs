@@ -466,7 +466,7 @@ impl Events {
             changed_parameters: changed,
             deleted_parameters: Vec::new(),
         };
-        let attachment = crate::node::lock(&self.sequence).next_attachment();
+        let attachment = crate::sync::lock(&self.sequence).next_attachment();
         if let Err(e) = self
             .publisher
             .put(event.to_cdr())

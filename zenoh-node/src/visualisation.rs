@@ -77,7 +77,7 @@ impl Visualisation {
     pub fn publish(&self, step: &Step) {
         self.j.put(Float64 { data: step.j }.to_cdr());
         self.j_tilde.put(Float64 { data: step.j_tilde }.to_cdr());
-        let mut a = crate::node::lock(&self.state);
+        let mut a = crate::sync::lock(&self.state);
         if step.x.is_finite() && step.y.is_finite() {
             a.sum = (a.sum.0 + step.x, a.sum.1 + step.y);
             a.count += 1;

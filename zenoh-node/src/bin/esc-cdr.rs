@@ -13,13 +13,22 @@ fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
 
+/// Hex digit pairs as bytes; anything else (odd length, a non-hex or non-ASCII character) is an
+/// error naming where, never a panic.
 fn unhex(text: &str) -> Result<Vec<u8>, String> {
-    if !text.len().is_multiple_of(2) {
-        return Err(format!("odd hex length {}", text.len()));
+    let digits = text.as_bytes();
+    if !digits.len().is_multiple_of(2) {
+        return Err(format!("odd hex length {}", digits.len()));
     }
-    (0..text.len())
+    let digit = |i: usize| {
+        char::from(digits[i])
+            .to_digit(16)
+            .filter(|_| digits[i].is_ascii())
+            .ok_or_else(|| format!("byte {i} is not a hex digit"))
+    };
+    (0..digits.len())
         .step_by(2)
-        .map(|i| u8::from_str_radix(&text[i..i + 2], 16).map_err(|e| format!("hex at {i}: {e}")))
+        .map(|i| Ok((digit(i)? * 16 + digit(i + 1)?) as u8))
         .collect()
 }
 
