@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 mod check;
 mod fmu;
+mod mcap;
 mod output;
 mod plot;
 mod presets;

@@ -1,5 +1,6 @@
 //! `esc simulate`: one scenario (or both laws of it) to a run directory.
 
+use crate::mcap::McapRun;
 use crate::output::{
     write_scenario, write_summary, RunSummary, TrajectoryCsv, SCENARIO_TOML, SUMMARY_JSON, TRAJECTORY_CSV,
     TRAJECTORY_SVG,
@@ -48,6 +49,12 @@ pub struct SimulateArgs {
     /// those of the scenario's own law.order, and DIR/trajectory.svg overlays both laws
     #[arg(long)]
     pub compare: bool,
+
+    /// Also write the run as ROS 2 topics in an MCAP file (Foxglove, rosbag2), on simulated
+    /// time: /odom, /cmd_vel, /esc/j, /esc/j_measured at every row, /esc/path (the averaged
+    /// path) at the end
+    #[arg(long, value_name = "FILE.mcap", conflicts_with = "compare")]
+    pub mcap: Option<PathBuf>,
 }
 
 /// What a run needs besides its scenario: where it came from, for the summary and the title.
@@ -68,11 +75,14 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         compare(&origin, &scenario, &dir, &bars)
     } else {
         create_dir(&dir)?;
-        let outcome = simulate(&scenario, &dir, &bars, &origin.name)?;
+        let outcome = simulate(&scenario, &dir, &bars, &origin.name, args.mcap.as_deref())?;
         write_run_files(&dir, &origin, &scenario, &outcome)?;
         let mut report = Report::default();
         report_run(&mut report, &origin.name, &scenario, &outcome);
         report.line(format_args!("  wrote {}: {}", dir.display(), file_list()));
+        if let Some(mcap) = &args.mcap {
+            report.line(format_args!("  wrote {}", mcap.display()));
+        }
         report.print()
     }
 }
@@ -109,7 +119,7 @@ fn compare(origin: &Origin, scenario: &Scenario, dir: &Path, bars: &Bars) -> Res
     }
     let law_simulation = |run: &LawRun| {
         let label = format!("{} ({})", origin.name, run.order.name());
-        simulate(&run.scenario, &run.dir, bars, &label)
+        simulate(&run.scenario, &run.dir, bars, &label, None)
     };
     let [third, first] = &runs;
     // The laws are independent: one on another thread halves the wall time.
@@ -179,12 +189,22 @@ struct Outcome {
 }
 
 /// Runs `scenario` to `sim.t_end` (or divergence), writing `dir/trajectory.csv` as it goes.
-fn simulate(scenario: &Scenario, dir: &Path, bars: &Bars, label: &str) -> Result<Outcome> {
+fn simulate(
+    scenario: &Scenario,
+    dir: &Path,
+    bars: &Bars,
+    label: &str,
+    mcap: Option<&Path>,
+) -> Result<Outcome> {
     let mut sim = Simulation::new(scenario)?;
     let mut csv = TrajectoryCsv::create(&dir.join(TRAJECTORY_CSV))?;
     let mut summary = SummaryBuilder::new(sim.target());
     let times = output_times(scenario.sim.t_end, scenario.sim.output_interval);
     let rows = times.size_hint().0;
+    let turn_rate = esc_core::tuning::executed_turn_rate(scenario);
+    let mut recording = mcap
+        .map(|path| McapRun::create(path, rows, turn_rate))
+        .transpose()?;
     let mut progress = bars.row_progress(
         label,
         rows as u64,
@@ -200,6 +220,9 @@ fn simulate(scenario: &Scenario, dir: &Path, bars: &Bars, label: &str) -> Result
         let row = sim.sample();
         summary.add(&row);
         csv.write(&row)?;
+        if let Some(r) = recording.as_mut() {
+            r.write(&row);
+        }
         let (xd, yd) = sim.target();
         let point = [row.time, row.x, row.y, (row.x_avg - xd).hypot(row.y_avg - yd)];
         if index % stride == 0 {
@@ -212,6 +235,9 @@ fn simulate(scenario: &Scenario, dir: &Path, bars: &Bars, label: &str) -> Result
         }
     }
     csv.finish()?;
+    if let Some(r) = recording {
+        r.finish()?;
+    }
     let wall_seconds = started.elapsed().as_secs_f64();
     progress.finish();
     if let Some((_, point)) = last.filter(|(index, _)| index % stride != 0) {

@@ -1,7 +1,7 @@
 //! # esc-zenoh-node: the ESC controller on a ROS 2 robot over zenoh
 //!
-//! * [`cdr`]: the CDR codec of the nine messages (Twist, TwistStamped, Odometry, PoseStamped,
-//!   Float32, Float64, Clock, PointStamped, Path).
+//! * [`cdr`], [`msgdefs`], [`record`]: the CDR codec, the message definitions and the MCAP
+//!   recorder, from `esc-ros` (shared with `esc simulate --mcap`).
 //! * [`keys`]: key expressions of zenoh-bridge-ros2dds and rmw_zenoh, type hashes, the
 //!   rmw_zenoh attachment.
 //! * [`config`]: the node's and the virtual robot's configuration files.
@@ -13,23 +13,22 @@
 //! * [`telemetry`], [`params`]: what the node tells and what it lets change; [`ros_params`]:
 //!   the same parameters as ROS 2 parameter services (`ros2 param`) in the rmw_zenoh flavour;
 //!   [`visualisation`]: J, J̃, the averaged path and the target for rviz2 and Foxglove;
-//!   [`record`]: `--record FILE.mcap` with the [`msgdefs`] schemas.
+//!   `--record FILE.mcap` through [`record`].
 //! * [`node`]: the `esc-node` loops (wall clock, clock topic); [`realtime`]: SCHED_FIFO for
 //!   the wall-clock loop; [`robot_sim`]: the `esc-robot-sim` virtual robot.
 
-pub mod cdr;
+pub use esc_ros::{cdr, msgdefs, record};
+
 pub mod clock;
 pub mod config;
 pub mod control;
 pub mod graph;
 pub mod keys;
 pub mod logging;
-pub mod msgdefs;
 pub mod node;
 pub mod params;
 pub mod publisher;
 pub mod realtime;
-pub mod record;
 pub mod robot_sim;
 pub mod ros_params;
 pub mod session;

@@ -1,7 +1,7 @@
-//! `esc-node --record FILE.mcap`: every input the node took (the pose and measurement samples,
-//! as received), every command it sent and its telemetry, in an MCAP file that Foxglove and
-//! rosbag2's MCAP storage open. ROS messages are CDR with their `ros2msg` schemas
-//! ([`crate::msgdefs`]); telemetry is JSON with a JSON schema.
+//! An MCAP recorder with the `ros2` profile, which Foxglove and rosbag2's MCAP storage open:
+//! `esc-node --record FILE.mcap` (every input the node took, as received, every command it sent
+//! and its telemetry) and `esc simulate --mcap FILE.mcap`. ROS messages are CDR with their
+//! `ros2msg` schemas ([`crate::msgdefs`]); telemetry is JSON with a JSON schema.
 
 use crate::msgdefs::definition;
 use std::collections::BTreeMap;
@@ -10,6 +10,11 @@ use std::io::BufWriter;
 use std::path::Path;
 use std::sync::Mutex;
 use std::time::{SystemTime, UNIX_EPOCH};
+
+/// Locks, recovering the data of a poisoned lock (a panic elsewhere must not stop recording).
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|p| p.into_inner())
+}
 
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
@@ -56,7 +61,7 @@ impl Recorder {
         schema: (&str, &str, &str),
         message_encoding: &str,
     ) -> Result<Channel, RecordError> {
-        let mut guard = crate::sync::lock(&self.open);
+        let mut guard = lock(&self.open);
         let open = guard
             .as_mut()
             .ok_or_else(|| RecordError::Write("already finished".into()))?;
@@ -94,7 +99,13 @@ impl Recorder {
         let now = SystemTime::now()
             .duration_since(UNIX_EPOCH)
             .map_or(0, |d| d.as_nanos() as u64);
-        let mut guard = crate::sync::lock(&self.open);
+        self.write_at(channel, data, now);
+    }
+
+    /// One message on `channel`, logged and published at `time_ns` (ns; simulated time for
+    /// `esc simulate --mcap`).
+    pub fn write_at(&self, channel: Channel, data: &[u8], now: u64) {
+        let mut guard = lock(&self.open);
         let Some(open) = guard.as_mut() else {
             return;
         };
@@ -113,7 +124,7 @@ impl Recorder {
 
     /// Writes the summary and closes the file.
     pub fn finish(&self) -> Result<(), RecordError> {
-        match crate::sync::lock(&self.open).take() {
+        match lock(&self.open).take() {
             Some(mut open) => open
                 .writer
                 .finish()
