@@ -320,14 +320,10 @@ def rmw_key(topic, typename):
     return f"0/{topic}/{dds}/{TS.hash_rihs01(typename)}"
 
 
-@pytest.mark.parametrize("policy", ["fault", "warn"])
-def test_a_second_odometry_publisher_is_named_and_stops_the_robot(tmp_path, processes, policy):
-    """rmw_zenoh samples carry their publisher's GID. A second publisher on the pose (a spoofer
-    with a pose at the target): one log line naming both GIDs, the telemetry flag, and with
-    `fault` zero velocity from then on although the real robot keeps publishing; with `warn`
-    the loop goes on."""
-    port = free_port()
-    endpoint = f"tcp/127.0.0.1:{port}"
+def rmw_robot_peer():
+    """A listening rmw_zenoh peer that hears tb3_0's commands (linear.x) and telemetry:
+    (endpoint, session, command queue, telemetry list)."""
+    endpoint = f"tcp/127.0.0.1:{free_port()}"
     session = zenoh.open(zenoh_peer_config(listen=[endpoint]))
     commands, telemetry = queue.Queue(), []
     session.declare_subscriber(
@@ -335,6 +331,16 @@ def test_a_second_odometry_publisher_is_named_and_stops_the_robot(tmp_path, proc
         lambda s: commands.put(TS.deserialize_cdr(bytes(s.payload.to_bytes()), "geometry_msgs/msg/TwistStamped").twist.linear.x),
     )
     session.declare_subscriber("tb3_0/esc/telemetry", lambda s: telemetry.append(cbor2.loads(bytes(s.payload.to_bytes()))))
+    return endpoint, session, commands, telemetry
+
+
+@pytest.mark.parametrize("policy", ["fault", "warn"])
+def test_a_second_odometry_publisher_is_named_and_stops_the_robot(tmp_path, processes, policy):
+    """rmw_zenoh samples carry their publisher's GID. A second publisher on the pose (a spoofer
+    with a pose at the target): one log line naming both GIDs, the telemetry flag, and with
+    `fault` zero velocity from then on although the real robot keeps publishing; with `warn`
+    the loop goes on."""
+    endpoint, session, commands, telemetry = rmw_robot_peer()
     odom = session.declare_publisher(rmw_key("tb3_0/odom", "nav_msgs/msg/Odometry"))
     real_gid, spoof_gid = bytes(range(16)), bytes([0xEE] * 16)
     seq = {real_gid: 1, spoof_gid: 1}
@@ -384,15 +390,7 @@ def test_a_second_clock_publisher_is_named_and_stops_the_robot(tmp_path, process
     """With `use_sim_time` a second publisher on the clock (a far-future time) is a second
     source like a spoofed pose: one log line naming both GIDs, the telemetry flag `clock`, and
     zero velocity from then on although the real clock and robot keep publishing."""
-    port = free_port()
-    endpoint = f"tcp/127.0.0.1:{port}"
-    session = zenoh.open(zenoh_peer_config(listen=[endpoint]))
-    commands, telemetry = queue.Queue(), []
-    session.declare_subscriber(
-        rmw_key("tb3_0/cmd_vel", "geometry_msgs/msg/TwistStamped"),
-        lambda s: commands.put(TS.deserialize_cdr(bytes(s.payload.to_bytes()), "geometry_msgs/msg/TwistStamped").twist.linear.x),
-    )
-    session.declare_subscriber("tb3_0/esc/telemetry", lambda s: telemetry.append(cbor2.loads(bytes(s.payload.to_bytes()))))
+    endpoint, session, commands, telemetry = rmw_robot_peer()
     odom = session.declare_publisher(rmw_key("tb3_0/odom", "nav_msgs/msg/Odometry"))
     clock = session.declare_publisher(rmw_key("clock", "rosgraph_msgs/msg/Clock"))
     robot_gid, clock_gid, spoof_gid = bytes(range(16)), bytes([0x11] * 16), bytes([0xEE] * 16)

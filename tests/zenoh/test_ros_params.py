@@ -14,6 +14,7 @@ import pytest
 import zenoh
 from rosbags.typesys import Stores, get_typestore, get_types_from_msg
 
+from test_security import RMW_NODE as NODE
 from zenoh_helpers import binary, free_port, net_flags, wait_for, zenoh_peer_config
 
 TS = get_typestore(Stores.ROS2_JAZZY)
@@ -34,19 +35,6 @@ for _type, _hash, _request, _response in SERVICES.values():
     TS.register(get_types_from_msg(_request, f"esc_test/msg/{_type}Request"))
     TS.register(get_types_from_msg(_response, f"esc_test/msg/{_type}Response"))
 
-NODE = """
-flavour = "rmw_zenoh"
-domain_id = 0
-distro = "jazzy"
-
-[[robots]]
-namespace = "tb3_0"
-model = "burger"
-cmd_vel_type = "Twist"
-measurement = "known"
-rate_hz = 50.0
-preset = "table2"
-"""
 CLIENT_GID = bytes(range(100, 116))
 
 

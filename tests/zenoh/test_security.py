@@ -215,6 +215,44 @@ def tls_identity(d, name):
     }
 
 
+def check_each_identity_does_its_part_only(robot, operator, intruder):
+    """The robot drives and cannot tune or disable; the operator sees telemetry and the token,
+    tunes and disables, and cannot drive; the intruder can do nothing."""
+
+    def params(peer, selector="tb3_0/esc/params"):
+        return [r for r in peer.session.get(selector, timeout=2.0) if r.ok is not None]
+
+    wait_for(lambda: operator.telemetry, 20, "telemetry at the operator")
+    robot.feed(0.6)
+    t = operator.telemetry[-1]
+    assert t["state"] == "running" and t["enabled"], t
+    assert any(decode_v(c) != 0.0 for c in robot.commands[-10:]), "the robot is not driven"
+    # The operator: the liveliness token and params answer; the robot and the intruder: no.
+    assert list(operator.session.liveliness().get("tb3_0/esc/alive", timeout=2.0))
+    assert len(params(operator)) == 1 and params(robot) == [] and params(intruder) == []
+    assert list(intruder.session.liveliness().get("tb3_0/esc/alive", timeout=1.0)) == []
+    # Nobody but the robot reaches the node with a pose; nobody but it hears commands.
+    received = operator.telemetry[-1]["received"]
+    intruder.feed(0.5)
+    operator.feed(0.5)
+    assert operator.telemetry[-1]["received"] == received
+    assert intruder.commands == [] and intruder.telemetry == [] and operator.commands == []
+    assert robot.telemetry == []
+    # Only the operator tunes and disables.
+    assert params(robot, "tb3_0/esc/params?law.c=25") == []
+    assert params(intruder, "tb3_0/esc/params?law.c=25") == []
+    for peer in (robot, intruder):
+        peer.session.put("tb3_0/esc/enable", "false")
+    robot.feed(0.4)
+    assert operator.telemetry[-1]["enabled"] and operator.telemetry[-1]["state"] == "running"
+    [reply] = params(operator, "tb3_0/esc/params?law.c=25")
+    assert json.loads(reply.ok.payload.to_string())["law.c"] == 25.0
+    operator.session.put("tb3_0/esc/enable", "false")
+    robot.feed(0.4)
+    assert not operator.telemetry[-1]["enabled"] and operator.telemetry[-1]["state"] == "disabled"
+    assert all(decode_v(c) == 0.0 for c in robot.commands[-5:])
+
+
 def test_the_least_privilege_example_lets_each_identity_do_its_part_only(tmp_path, processes):
     """examples/zenoh/least-privilege-ros2dds.json5, loaded as shipped (only its listen port
     changed, the node started in a folder with its certs/): the robot drives and cannot tune or
@@ -237,39 +275,8 @@ def test_the_least_privilege_example_lets_each_identity_do_its_part_only(tmp_pat
     endpoint = f"tls/localhost:{port}"
     robot, operator, intruder = (Peer(endpoint, tls_identity(d, n)) for n in ("robot", "operator", "intruder"))
 
-    def params(peer, selector="tb3_0/esc/params"):
-        return [r for r in peer.session.get(selector, timeout=2.0) if r.ok is not None]
-
     try:
-        wait_for(lambda: operator.telemetry, 20, "telemetry at the operator")
-        robot.feed(0.6)
-        t = operator.telemetry[-1]
-        assert t["state"] == "running" and t["enabled"], t
-        assert any(decode_v(c) != 0.0 for c in robot.commands[-10:]), "the robot is not driven"
-        # The operator: the liveliness token and params answer; the robot and the intruder: no.
-        assert list(operator.session.liveliness().get("tb3_0/esc/alive", timeout=2.0))
-        assert len(params(operator)) == 1 and params(robot) == [] and params(intruder) == []
-        assert list(intruder.session.liveliness().get("tb3_0/esc/alive", timeout=1.0)) == []
-        # Nobody but the robot reaches the node with a pose; nobody but it hears commands.
-        received = operator.telemetry[-1]["received"]
-        intruder.feed(0.5)
-        operator.feed(0.5)
-        assert operator.telemetry[-1]["received"] == received
-        assert intruder.commands == [] and intruder.telemetry == [] and operator.commands == []
-        assert robot.telemetry == []
-        # Only the operator tunes and disables.
-        assert params(robot, "tb3_0/esc/params?law.c=25") == []
-        assert params(intruder, "tb3_0/esc/params?law.c=25") == []
-        for peer in (robot, intruder):
-            peer.session.put("tb3_0/esc/enable", "false")
-        robot.feed(0.4)
-        assert operator.telemetry[-1]["enabled"] and operator.telemetry[-1]["state"] == "running"
-        [reply] = params(operator, "tb3_0/esc/params?law.c=25")
-        assert json.loads(reply.ok.payload.to_string())["law.c"] == 25.0
-        operator.session.put("tb3_0/esc/enable", "false")
-        robot.feed(0.4)
-        assert not operator.telemetry[-1]["enabled"] and operator.telemetry[-1]["state"] == "disabled"
-        assert all(decode_v(c) == 0.0 for c in robot.commands[-5:])
+        check_each_identity_does_its_part_only(robot, operator, intruder)
     finally:
         for p in (robot, operator, intruder):
             p.close()
@@ -442,36 +449,8 @@ def test_the_rmw_zenoh_least_privilege_router_lets_each_identity_do_its_part_onl
     endpoint = f"tls/localhost:{port}"
     robot, operator, intruder = (RmwPeer(endpoint, d, n) for n in ("robot", "operator", "intruder"))
 
-    def params(peer, selector="tb3_0/esc/params"):
-        return [r for r in peer.session.get(selector, timeout=2.0) if r.ok is not None]
-
     try:
-        wait_for(lambda: operator.telemetry, 20, "telemetry at the operator")
-        robot.feed(0.6)
-        t = operator.telemetry[-1]
-        assert t["state"] == "running" and t["enabled"], t
-        assert any(decode_v(c) != 0.0 for c in robot.commands[-10:]), "the robot is not driven"
-        assert list(operator.session.liveliness().get("tb3_0/esc/alive", timeout=2.0))
-        assert len(params(operator)) == 1 and params(robot) == [] and params(intruder) == []
-        assert list(intruder.session.liveliness().get("tb3_0/esc/alive", timeout=1.0)) == []
-        received = operator.telemetry[-1]["received"]
-        intruder.feed(0.5)
-        operator.feed(0.5)
-        assert operator.telemetry[-1]["received"] == received
-        assert intruder.commands == [] and intruder.telemetry == [] and operator.commands == []
-        assert robot.telemetry == []
-        assert params(robot, "tb3_0/esc/params?law.c=25") == []
-        assert params(intruder, "tb3_0/esc/params?law.c=25") == []
-        for peer in (robot, intruder):
-            peer.session.put("tb3_0/esc/enable", "false")
-        robot.feed(0.4)
-        assert operator.telemetry[-1]["enabled"] and operator.telemetry[-1]["state"] == "running"
-        [reply] = params(operator, "tb3_0/esc/params?law.c=25")
-        assert json.loads(reply.ok.payload.to_string())["law.c"] == 25.0
-        operator.session.put("tb3_0/esc/enable", "false")
-        robot.feed(0.4)
-        assert not operator.telemetry[-1]["enabled"] and operator.telemetry[-1]["state"] == "disabled"
-        assert all(decode_v(c) == 0.0 for c in robot.commands[-5:])
+        check_each_identity_does_its_part_only(robot, operator, intruder)
     finally:
         for p in (robot, operator, intruder):
             p.close()
