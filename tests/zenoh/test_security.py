@@ -14,7 +14,7 @@ import cbor2
 import pytest
 import zenoh
 
-from test_faults import odometry
+from test_faults import SPOOF_NODE, odometry
 from zenoh_helpers import ROOT, binary, free_port, wait_for, zenoh_peer_config
 
 NODE = """
@@ -113,18 +113,23 @@ def make_certificates(d, names=("node", "robot")):
                 "-out", f"{name}.pem", "-days", "2", "-extfile", f"{name}.ext", cwd=d)
 
 
-def test_mutual_tls(tmp_path, processes):
-    d = tmp_path / "certs"
-    d.mkdir()
-    make_certificates(d)
-    port = free_port()
+def node_mutual_tls(d):
+    """The node's zenoh settings for a mutual-TLS listener with the certificates in `d`."""
     tls = {
         "root_ca_certificate": str(d / "ca.pem"),
         "listen_private_key": str(d / "node-key.pem"),
         "listen_certificate": str(d / "node.pem"),
         "enable_mtls": True,
     }
-    start_node(tmp_path, processes, {"transport": {"link": {"tls": tls}}}, f"tls/localhost:{port}")
+    return {"transport": {"link": {"tls": tls}}}
+
+
+def test_mutual_tls(tmp_path, processes):
+    d = tmp_path / "certs"
+    d.mkdir()
+    make_certificates(d)
+    port = free_port()
+    start_node(tmp_path, processes, node_mutual_tls(d), f"tls/localhost:{port}")
     time.sleep(1.0)
     endpoint = f"tls/localhost:{port}"
     friend = Peer(
@@ -337,13 +342,7 @@ def test_a_man_in_the_middle_reads_and_rewrites_tcp_but_not_tls(tmp_path, proces
         d = tmp_path / "certs"
         d.mkdir()
         make_certificates(d)
-        tls = {
-            "root_ca_certificate": str(d / "ca.pem"),
-            "listen_private_key": str(d / "node-key.pem"),
-            "listen_certificate": str(d / "node.pem"),
-            "enable_mtls": True,
-        }
-        start_node(tmp_path, processes, {"transport": {"link": {"tls": tls}}}, f"tls/localhost:{port}")
+        start_node(tmp_path, processes, node_mutual_tls(d), f"tls/localhost:{port}")
         endpoint, extra = f"tls/localhost:{relay_port}", tls_identity(d, "robot")
     else:
         creds = tmp_path / "credentials.txt"
@@ -373,19 +372,9 @@ def test_a_man_in_the_middle_reads_and_rewrites_tcp_but_not_tls(tmp_path, proces
         relay.close()
 
 
-RMW_NODE = """
-flavour = "rmw_zenoh"
-domain_id = 0
-distro = "jazzy"
-
-[[robots]]
-namespace = "tb3_0"
-model = "burger"
-cmd_vel_type = "Twist"
-measurement = "known"
-rate_hz = 50.0
-preset = "table2"
-"""
+# The rmw_zenoh node of the spoofing tests, commanding a plain Twist.
+RMW_NODE = SPOOF_NODE.replace('cmd_vel_type = "TwistStamped"', 'cmd_vel_type = "Twist"').replace(
+    'second_source = "{policy}"\n', "")
 
 
 class RmwPeer:
