@@ -12,6 +12,7 @@ import pytest
 import zenoh
 from rosbags.typesys import Stores, get_typestore
 
+from test_ros_params import SERVICES as PARAMETER_SERVICES
 from zenoh_helpers import binary, free_port, net_flags, wait_for, zenoh_peer_config
 
 TS = get_typestore(Stores.ROS2_JAZZY)
@@ -79,8 +80,9 @@ enabled = false
 
 
 def check_graph(peer, cmd_typename):
-    """The node's rmw_zenoh graph tokens: a node /tb3_0/esc_node with its cmd_vel publisher and
-    its odom and light subscriptions, on the node's session id, with rosbags' type hashes."""
+    """The node's rmw_zenoh graph tokens: a node /tb3_0/esc_node with its cmd_vel and
+    /parameter_events publishers, its odom and light subscriptions (rosbags' type hashes) and its
+    five parameter services (rmw_zenoh's hashes), on the node's session id."""
     tokens = [str(r.ok.key_expr) for r in peer.liveliness().get("@ros2_lv/0/**") if r.ok is not None]
     (zid,) = [str(z) for z in peer.info.peers_zid()]
     parts = [t.split("/") for t in tokens]
@@ -100,10 +102,16 @@ def check_graph(peer, cmd_typename):
             entity("MP", "%tb3_0%cmd_vel", cmd_typename),
             entity("MS", "%tb3_0%odom", "nav_msgs/msg/Odometry"),
             entity("MS", "%tb3_0%light", "std_msgs/msg/Float64"),
+            entity("MP", "%parameter_events", "rcl_interfaces/msg/ParameterEvent"),
+        ]
+        + [
+            ["SS", "%", "%tb3_0", "esc_node", f"%tb3_0%esc_node%{leaf}", f"rcl_interfaces::srv::dds_::{type_name}_",
+             f"RIHS01_{hash_}", "::,1000:,:,:,,"]
+            for leaf, (type_name, hash_, _, _) in PARAMETER_SERVICES.items()
         ]
     ), tokens
     ids = [p[4] for p in parts if p[5] != "NN"]
-    assert all(p[3] == nid for p in parts) and len(set(ids + [nid])) == 4, tokens
+    assert all(p[3] == nid for p in parts) and len(set(ids + [nid])) == 5 + len(PARAMETER_SERVICES), tokens
 
 
 @pytest.mark.parametrize("flavour,cmd_type", [("ros2dds", "Twist"), ("rmw_zenoh", "TwistStamped")])
