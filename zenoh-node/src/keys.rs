@@ -72,6 +72,40 @@ pub const TYPE_HASHES: &[(&str, &str)] = &[
     ),
 ];
 
+/// Whether `hash` has RIHS01's form: `RIHS01_` and 64 lowercase hex digits.
+pub const fn is_rihs01(hash: &str) -> bool {
+    let b = hash.as_bytes();
+    let prefix = b"RIHS01_";
+    if b.len() != prefix.len() + 64 {
+        return false;
+    }
+    let mut i = 0;
+    while i < b.len() {
+        let ok = if i < prefix.len() {
+            b[i] == prefix[i]
+        } else {
+            b[i].is_ascii_digit() || (b[i] >= b'a' && b[i] <= b'f')
+        };
+        if !ok {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+// A mistyped hash fails the build, not a robot's discovery.
+const _: () = {
+    let mut i = 0;
+    while i < TYPE_HASHES.len() {
+        assert!(
+            is_rihs01(TYPE_HASHES[i].1),
+            "a TYPE_HASHES entry is not RIHS01_<64 hex>"
+        );
+        i += 1;
+    }
+};
+
 /// What Humble's rmw_zenoh writes in place of a hash.
 pub const HUMBLE_HASH: &str = "TypeHashNotSupported";
 
@@ -244,6 +278,16 @@ mod tests {
         );
         assert_eq!(esc_key("tb3_0", "alive"), "tb3_0/esc/alive");
         assert_eq!(esc_key("", "alive"), "esc/alive");
+    }
+
+    #[test]
+    fn rihs01_form_is_checked() {
+        let good = TYPE_HASHES[0].1;
+        assert!(is_rihs01(good));
+        assert!(!is_rihs01(&good.to_uppercase()));
+        assert!(!is_rihs01(&good[..good.len() - 1]));
+        assert!(!is_rihs01(&good.replacen("RIHS01", "RIHS02", 1)));
+        assert!(!is_rihs01(HUMBLE_HASH));
     }
 
     #[test]

@@ -9,7 +9,7 @@
 
 use crate::cdr::{CdrError, Message, Reader, Time, Writer};
 use crate::graph::NODE_NAME;
-use crate::keys::{topic_key, Attachment, AttachmentSequence, Distro, Flavour, HUMBLE_HASH};
+use crate::keys::{is_rihs01, topic_key, Attachment, AttachmentSequence, Distro, Flavour, HUMBLE_HASH};
 use crate::params::{Tuning, SAFE_FACTOR, TUNABLE};
 use crate::session::{declare_error, SessionError};
 use esc_core::Scenario;
@@ -152,6 +152,47 @@ impl Message for ParameterEvent {
     }
 }
 
+/// `(service name leaf, type name, Jazzy RIHS01 hash)` of each [`Service`], in its order (the
+/// hashes as rmw_zenoh announces Jazzy's rcl_interfaces services).
+const SERVICE_FACTS: [(&str, &str, &str); 5] = [
+    (
+        "get_parameters",
+        "GetParameters",
+        "RIHS01_bf9803d5c74cf989a5de3e0c2e99444599a627c7ff75f97b8c05b01003675cbc",
+    ),
+    (
+        "get_parameter_types",
+        "GetParameterTypes",
+        "RIHS01_da199c878688b3e530bdfe3ca8f74cb9fa0c303101e980a9e8f260e25e1c80ca",
+    ),
+    (
+        "set_parameters",
+        "SetParameters",
+        "RIHS01_56eed9a67e169f9cb6c1f987bc88f868c14a8fc9f743a263bc734c154015d7e0",
+    ),
+    (
+        "list_parameters",
+        "ListParameters",
+        "RIHS01_3e6062bfbb27bfb8730d4cef2558221f51a11646d78e7bb30a1e83afac3aad9d",
+    ),
+    (
+        "describe_parameters",
+        "DescribeParameters",
+        "RIHS01_845b484d71eb0673dae682f2e3ba3c4851a65a3dcfb97bddd82c5b57e91e4cff",
+    ),
+];
+
+const _: () = {
+    let mut i = 0;
+    while i < SERVICE_FACTS.len() {
+        assert!(
+            is_rihs01(SERVICE_FACTS[i].2),
+            "a service hash is not RIHS01_<64 hex>"
+        );
+        i += 1;
+    }
+};
+
 /// The parameter services of a node (rclcpp's, without the atomic set).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Service {
@@ -173,33 +214,7 @@ impl Service {
 
     /// `(service name leaf, type name, Jazzy RIHS01 hash)`.
     fn facts(self) -> (&'static str, &'static str, &'static str) {
-        match self {
-            Service::GetParameters => (
-                "get_parameters",
-                "GetParameters",
-                "RIHS01_bf9803d5c74cf989a5de3e0c2e99444599a627c7ff75f97b8c05b01003675cbc",
-            ),
-            Service::GetParameterTypes => (
-                "get_parameter_types",
-                "GetParameterTypes",
-                "RIHS01_da199c878688b3e530bdfe3ca8f74cb9fa0c303101e980a9e8f260e25e1c80ca",
-            ),
-            Service::SetParameters => (
-                "set_parameters",
-                "SetParameters",
-                "RIHS01_56eed9a67e169f9cb6c1f987bc88f868c14a8fc9f743a263bc734c154015d7e0",
-            ),
-            Service::ListParameters => (
-                "list_parameters",
-                "ListParameters",
-                "RIHS01_3e6062bfbb27bfb8730d4cef2558221f51a11646d78e7bb30a1e83afac3aad9d",
-            ),
-            Service::DescribeParameters => (
-                "describe_parameters",
-                "DescribeParameters",
-                "RIHS01_845b484d71eb0673dae682f2e3ba3c4851a65a3dcfb97bddd82c5b57e91e4cff",
-            ),
-        }
+        SERVICE_FACTS[self as usize]
     }
 
     pub fn leaf(self) -> &'static str {
