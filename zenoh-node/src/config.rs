@@ -2,8 +2,9 @@
 //! plus flags. Robot parameters use the core `Scenario` names (`law.c`, `filter.e`, …) over a
 //! preset; every error names the field and the value, and comes before anything is published.
 
+use crate::cdr::{Float32, Float64, Odometry, PoseStamped, Twist, TwistStamped};
 use crate::control::SecondSource;
-use crate::keys::{Distro, Flavour};
+use crate::keys::{Distro, Flavour, MessageType};
 use esc_core::{preset, Scenario, ScenarioError};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -82,6 +83,35 @@ impl RobotModel {
 pub enum CmdVelType {
     Twist,
     TwistStamped,
+}
+
+impl CmdVelType {
+    pub fn message_type(self) -> MessageType {
+        match self {
+            CmdVelType::Twist => MessageType::of::<Twist>(),
+            CmdVelType::TwistStamped => MessageType::of::<TwistStamped>(),
+        }
+    }
+}
+
+impl PoseSource {
+    pub fn message_type(self) -> MessageType {
+        match self {
+            PoseSource::Odom => MessageType::of::<Odometry>(),
+            PoseSource::Pose => MessageType::of::<PoseStamped>(),
+        }
+    }
+}
+
+impl MeasurementSource {
+    /// The measurement topic's type; None when J comes from the pose.
+    pub fn message_type(self) -> Option<MessageType> {
+        match self {
+            MeasurementSource::Known => None,
+            MeasurementSource::Float32 => Some(MessageType::of::<Float32>()),
+            MeasurementSource::Float64 => Some(MessageType::of::<Float64>()),
+        }
+    }
 }
 
 /// Where the robot's pose comes from.

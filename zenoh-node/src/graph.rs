@@ -7,7 +7,7 @@
 //! inside a name is `%`, an empty namespace or enclave is `/` (so `%`).
 
 use crate::cdr::Message;
-use crate::keys::{type_hash, Distro};
+use crate::keys::{Distro, MessageType};
 use std::sync::atomic::{AtomicU32, Ordering};
 
 /// The ROS node name each robot's controller appears under (in the robot's namespace).
@@ -80,6 +80,11 @@ impl GraphNode {
     /// The token of a publisher or subscription of `M` on topic `name` (namespaced, no
     /// leading `/`), default QoS.
     pub fn topic_token<M: Message>(&self, role: Role, name: &str) -> String {
+        self.token_of(MessageType::of::<M>(), role, name)
+    }
+
+    /// [`GraphNode::topic_token`] of a type known by its names.
+    pub fn token_of(&self, message: MessageType, role: Role, name: &str) -> String {
         let kind = match role {
             Role::Publisher => "MP",
             Role::Subscription => "MS",
@@ -88,8 +93,8 @@ impl GraphNode {
             "{}/{}/{}/{}/{DEFAULT_QOS}",
             self.prefix(next_id(), kind),
             mangle(&qualified(name)),
-            M::DDS_TYPE,
-            type_hash::<M>(self.distro)
+            message.dds_type,
+            message.type_hash(self.distro)
         )
     }
 }

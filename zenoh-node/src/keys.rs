@@ -109,16 +109,48 @@ const _: () = {
 /// What Humble's rmw_zenoh writes in place of a hash.
 pub const HUMBLE_HASH: &str = "TypeHashNotSupported";
 
+/// A message type by its names, for the places that only name it (keys, graph tokens,
+/// recorded channels): the one dispatch from a configured type to its names and hash.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MessageType {
+    pub ros_type: &'static str,
+    pub dds_type: &'static str,
+}
+
+impl MessageType {
+    pub const fn of<M: Message>() -> Self {
+        Self {
+            ros_type: M::ROS_TYPE,
+            dds_type: M::DDS_TYPE,
+        }
+    }
+
+    /// The type hash segment of its key for `distro`.
+    pub fn type_hash(self, distro: Distro) -> &'static str {
+        match distro {
+            Distro::Humble => HUMBLE_HASH,
+            Distro::Jazzy => TYPE_HASHES
+                .iter()
+                .find(|(name, _)| *name == self.ros_type)
+                .map(|(_, hash)| *hash)
+                .expect("every message type has a hash"),
+        }
+    }
+
+    /// The zenoh key of topic `name` (already namespaced, no leading `/`) carrying it.
+    pub fn topic_key(self, flavour: Flavour, name: &str) -> String {
+        match flavour {
+            Flavour::Ros2dds => name.to_string(),
+            Flavour::RmwZenoh { domain_id, distro } => {
+                format!("{domain_id}/{name}/{}/{}", self.dds_type, self.type_hash(distro))
+            }
+        }
+    }
+}
+
 /// The type hash segment of `M`'s key for `distro`.
 pub fn type_hash<M: Message>(distro: Distro) -> &'static str {
-    match distro {
-        Distro::Humble => HUMBLE_HASH,
-        Distro::Jazzy => TYPE_HASHES
-            .iter()
-            .find(|(name, _)| *name == M::ROS_TYPE)
-            .map(|(_, hash)| *hash)
-            .expect("every message type has a hash"),
-    }
+    MessageType::of::<M>().type_hash(distro)
 }
 
 /// `/tb3_0` + `cmd_vel` → `tb3_0/cmd_vel`; an absolute topic (`/clock`) ignores the namespace.
@@ -133,12 +165,7 @@ pub fn topic_name(namespace: &str, topic: &str) -> String {
 
 /// The zenoh key of topic `name` (already namespaced, no leading `/`) carrying `M`.
 pub fn topic_key<M: Message>(flavour: Flavour, name: &str) -> String {
-    match flavour {
-        Flavour::Ros2dds => name.to_string(),
-        Flavour::RmwZenoh { domain_id, distro } => {
-            format!("{domain_id}/{name}/{}/{}", M::DDS_TYPE, type_hash::<M>(distro))
-        }
-    }
+    MessageType::of::<M>().topic_key(flavour, name)
 }
 
 /// `<ns>/esc/<leaf>`: the node's own keys (plain zenoh, not ROS topics).

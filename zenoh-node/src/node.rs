@@ -150,19 +150,11 @@ async fn declare_graph(
     let reading = topic_name(ns, &cfg.measurement_topic);
     let mut keys = vec![
         node.node_token(),
-        match cfg.cmd_vel_type {
-            CmdVelType::Twist => node.topic_token::<Twist>(Role::Publisher, &cmd),
-            CmdVelType::TwistStamped => node.topic_token::<TwistStamped>(Role::Publisher, &cmd),
-        },
-        match cfg.pose_source {
-            PoseSource::Odom => node.topic_token::<Odometry>(Role::Subscription, &pose),
-            PoseSource::Pose => node.topic_token::<PoseStamped>(Role::Subscription, &pose),
-        },
+        node.token_of(cfg.cmd_vel_type.message_type(), Role::Publisher, &cmd),
+        node.token_of(cfg.pose_source.message_type(), Role::Subscription, &pose),
     ];
-    match cfg.measurement {
-        MeasurementSource::Known => {}
-        MeasurementSource::Float32 => keys.push(node.topic_token::<Float32>(Role::Subscription, &reading)),
-        MeasurementSource::Float64 => keys.push(node.topic_token::<Float64>(Role::Subscription, &reading)),
+    if let Some(reading_type) = cfg.measurement.message_type() {
+        keys.push(node.token_of(reading_type, Role::Subscription, &reading));
     }
     keys.push(node.topic_token::<ParameterEvent>(Role::Publisher, "parameter_events"));
     keys.extend(Service::ALL.map(|s| node.service_token(&s.name(ns), &s.dds_type(), s.type_hash(distro))));
@@ -226,22 +218,13 @@ impl RobotNode {
             tap
         };
         let pose_name = topic_name(&ns, cfg.pose_topic());
-        let pose_type = match cfg.pose_source {
-            PoseSource::Odom => Odometry::ROS_TYPE,
-            PoseSource::Pose => PoseStamped::ROS_TYPE,
-        };
-        let pose_tap = recorded_as(&pose_name, pose_type);
+        let pose_tap = recorded_as(&pose_name, cfg.pose_source.message_type().ros_type);
         let m_name = topic_name(&ns, &cfg.measurement_topic);
-        let m_tap = match cfg.measurement {
-            MeasurementSource::Known => Tap::default(),
-            MeasurementSource::Float32 => recorded_as(&m_name, Float32::ROS_TYPE),
-            MeasurementSource::Float64 => recorded_as(&m_name, Float64::ROS_TYPE),
-        };
-        let cmd_type = match cfg.cmd_vel_type {
-            CmdVelType::Twist => Twist::ROS_TYPE,
-            CmdVelType::TwistStamped => TwistStamped::ROS_TYPE,
-        };
-        recorded_as(&cmd_name, cmd_type);
+        let m_tap = cfg
+            .measurement
+            .message_type()
+            .map_or_else(Tap::default, |m| recorded_as(&m_name, m.ros_type));
+        recorded_as(&cmd_name, cfg.cmd_vel_type.message_type().ros_type);
         subscribers.push(match cfg.pose_source {
             PoseSource::Odom => {
                 let key = topic_key::<Odometry>(flavour, &pose_name);
@@ -657,28 +640,17 @@ pub fn describe_keys(flavour: Flavour, cfg: &crate::config::RobotConfig) -> Stri
     let mut lines = vec![
         format!(
             "cmd_vel    {}",
-            match cfg.cmd_vel_type {
-                CmdVelType::Twist => topic_key::<Twist>(flavour, &cmd),
-                CmdVelType::TwistStamped => topic_key::<TwistStamped>(flavour, &cmd),
-            }
+            cfg.cmd_vel_type.message_type().topic_key(flavour, &cmd)
         ),
         format!(
             "pose       {}",
-            match cfg.pose_source {
-                PoseSource::Odom => topic_key::<Odometry>(flavour, &pose),
-                PoseSource::Pose => topic_key::<PoseStamped>(flavour, &pose),
-            }
+            cfg.pose_source.message_type().topic_key(flavour, &pose)
         ),
     ];
-    match cfg.measurement {
-        MeasurementSource::Known => lines.push("measurement known (J from the pose)".into()),
-        MeasurementSource::Float32 => {
-            lines.push(format!("measurement {}", topic_key::<Float32>(flavour, &m)))
-        }
-        MeasurementSource::Float64 => {
-            lines.push(format!("measurement {}", topic_key::<Float64>(flavour, &m)))
-        }
-    }
+    lines.push(match cfg.measurement.message_type() {
+        None => "measurement known (J from the pose)".into(),
+        Some(t) => format!("measurement {}", t.topic_key(flavour, &m)),
+    });
     for leaf in ["telemetry", "enable", "params", "alive"] {
         lines.push(format!("{leaf:<10} {}", esc_key(ns, leaf)));
     }

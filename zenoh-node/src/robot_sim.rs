@@ -12,7 +12,7 @@ use crate::config::{
     build_scenario, check_name, invalid, read_document, resolve, CmdVelType, ConfigError, RobotModel,
     ScenarioOverrides, TransportConfig,
 };
-use crate::keys::{admits, topic_key, topic_name, Flavour};
+use crate::keys::{admits, topic_name, Flavour};
 use crate::publisher::{Delivery, RosPublisher};
 use crate::session::{declare_error, SessionError};
 use crate::sync::lock;
@@ -272,10 +272,8 @@ impl SimRobot {
         let ns = cfg.namespace.trim_matches('/');
         let inbox = Arc::new(Mutex::new(Inbox::default()));
         let cmd_name = topic_name(ns, &cfg.cmd_vel_topic);
-        let (cmd_key, stamped) = match cfg.cmd_vel_type {
-            CmdVelType::Twist => (topic_key::<Twist>(flavour, &cmd_name), false),
-            CmdVelType::TwistStamped => (topic_key::<TwistStamped>(flavour, &cmd_name), true),
-        };
+        let cmd_key = cfg.cmd_vel_type.message_type().topic_key(flavour, &cmd_name);
+        let stamped = cfg.cmd_vel_type == CmdVelType::TwistStamped;
         let arrival = Arc::new(Condvar::new());
         let (sink, notify) = (inbox.clone(), arrival.clone());
         let cmd_vel = session
