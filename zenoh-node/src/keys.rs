@@ -230,6 +230,13 @@ pub fn admits(flavour: Flavour, attachment: Option<&[u8]>) -> bool {
     }
 }
 
+/// The wall clock in ns since the UNIX epoch, as rmw_zenoh stamps attachments.
+pub fn unix_ns() -> i64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos() as i64)
+}
+
 /// Numbers a publisher's samples for rmw_zenoh.
 #[derive(Debug, Clone)]
 pub struct AttachmentSequence {
@@ -244,12 +251,9 @@ impl AttachmentSequence {
 
     /// The attachment of the next sample, stamped with the wall clock.
     pub fn next_attachment(&mut self) -> Attachment {
-        let now = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map_or(0, |d| d.as_nanos() as i64);
         let a = Attachment {
             sequence_number: self.next,
-            source_timestamp_ns: now,
+            source_timestamp_ns: unix_ns(),
             gid: self.gid,
         };
         self.next += 1;

@@ -20,11 +20,89 @@ pub const TUNABLE: &[&str] = &["law.a", "law.c"];
 /// How far a tunable gain may move from its configured value, either way.
 pub const SAFE_FACTOR: f64 = 10.0;
 
+/// A parameter's value, as both interfaces give it (json, ROS 2 ParameterValue).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    Bool(bool),
+    Integer(i64),
+    Double(f64),
+    Text(&'static str),
+}
+
+/// One parameter the node exposes: its name, how to read it from the scenario, and what it is.
+pub struct Entry {
+    pub name: &'static str,
+    pub value: fn(&Scenario) -> Value,
+    pub description: &'static str,
+}
+
+/// Every parameter the node exposes, in the order `<ns>/esc/params` lists them.
+pub const ENTRIES: &[Entry] = &[
+    Entry {
+        name: "law.order",
+        value: |s| Value::Text(s.law.order.name()),
+        description: "velocity law",
+    },
+    Entry {
+        name: "law.a",
+        value: |s| Value::Double(s.law.a),
+        description: "dither amplitude a",
+    },
+    Entry {
+        name: "law.c",
+        value: |s| Value::Double(s.law.c),
+        description: "feedback gain c",
+    },
+    Entry {
+        name: "law.epsilon",
+        value: |s| Value::Double(s.law.epsilon),
+        description: "dither period epsilon, s",
+    },
+    Entry {
+        name: "law.omega",
+        value: |s| Value::Double(s.law.omega),
+        description: "turn rate Omega, rad/s",
+    },
+    Entry {
+        name: "law.kappa",
+        value: |s| Value::Integer(i64::from(s.law.kappa)),
+        description: "dither periods per epsilon",
+    },
+    Entry {
+        name: "filter.enabled",
+        value: |s| Value::Bool(s.filter.enabled),
+        description: "high-pass filter on J",
+    },
+    Entry {
+        name: "filter.e",
+        value: |s| Value::Double(s.filter.e),
+        description: "high-pass filter corner e, rad/s",
+    },
+    Entry {
+        name: "control.rate_hz",
+        value: |s| Value::Double(s.control.rate_hz),
+        description: "control rate, Hz",
+    },
+];
+
+pub fn entry(name: &str) -> Option<&'static Entry> {
+    ENTRIES.iter().find(|e| e.name == name)
+}
+
 fn gain(s: &Scenario, key: &str) -> f64 {
     match key {
         "law.a" => s.law.a,
         _ => s.law.c,
     }
+}
+
+/// The range a tunable gain may take: a tenth to ten times its configured value (None for a
+/// key that is not tunable).
+pub fn safe_range(configured: &Scenario, key: &str) -> Option<(f64, f64)> {
+    TUNABLE.contains(&key).then(|| {
+        let base = gain(configured, key);
+        (base / SAFE_FACTOR, base * SAFE_FACTOR)
+    })
 }
 
 /// The names of `esc check`'s failing conditions.
@@ -42,7 +120,7 @@ fn failing(s: &Scenario) -> Vec<&'static str> {
 fn within_safe_range(configured: &Scenario, next: Scenario) -> Result<Scenario, String> {
     for key in TUNABLE {
         let (base, value) = (gain(configured, key), gain(&next, key));
-        let (low, high) = (base / SAFE_FACTOR, base * SAFE_FACTOR);
+        let (low, high) = safe_range(configured, key).expect("a tunable key");
         if !(low..=high).contains(&value) {
             return Err(format!(
                 "`{key}` = {value}: outside its safe range [{low}, {high}] (a tenth to ten times \
@@ -97,12 +175,19 @@ pub fn update(scenario: &Scenario, assignments: &[(String, String)]) -> Result<S
 
 /// The parameters as a json object.
 pub fn describe(s: &Scenario, enabled: bool) -> String {
-    let order = s.law.order.name();
-    format!(
-        "{{\"law.order\":\"{order}\",\"law.a\":{},\"law.c\":{},\"law.epsilon\":{},\"law.omega\":{},\
-         \"law.kappa\":{},\"filter.enabled\":{},\"filter.e\":{},\"control.rate_hz\":{},\"enabled\":{enabled}}}",
-        s.law.a, s.law.c, s.law.epsilon, s.law.omega, s.law.kappa, s.filter.enabled, s.filter.e, s.control.rate_hz
-    )
+    let fields: Vec<String> = ENTRIES
+        .iter()
+        .map(|e| {
+            let value = match (e.value)(s) {
+                Value::Bool(b) => b.to_string(),
+                Value::Integer(i) => i.to_string(),
+                Value::Double(x) => x.to_string(),
+                Value::Text(t) => format!("\"{t}\""),
+            };
+            format!("\"{}\":{value}", e.name)
+        })
+        .collect();
+    format!("{{{},\"enabled\":{enabled}}}", fields.join(","))
 }
 
 /// The gains the robot runs with: the configured scenario, the current one, and the control
@@ -194,6 +279,27 @@ mod tests {
             .unwrap_err()
             .contains("not a number"));
         assert!(describe(&s, true).contains("\"law.c\":10"));
+    }
+
+    #[test]
+    fn the_json_keeps_its_keys_order_and_number_format() {
+        for name in ["table1", "table2", "burger-light-flat"] {
+            let s = preset(name).unwrap();
+            let expected = format!(
+                "{{\"law.order\":\"{}\",\"law.a\":{},\"law.c\":{},\"law.epsilon\":{},\"law.omega\":{},\
+                 \"law.kappa\":{},\"filter.enabled\":{},\"filter.e\":{},\"control.rate_hz\":{},\"enabled\":false}}",
+                s.law.order.name(),
+                s.law.a,
+                s.law.c,
+                s.law.epsilon,
+                s.law.omega,
+                s.law.kappa,
+                s.filter.enabled,
+                s.filter.e,
+                s.control.rate_hz
+            );
+            assert_eq!(describe(&s, false), expected);
+        }
     }
 
     #[test]

@@ -9,8 +9,10 @@
 
 use crate::cdr::{CdrError, Message, Reader, Time, Writer};
 use crate::graph::NODE_NAME;
-use crate::keys::{is_rihs01, topic_key, Attachment, AttachmentSequence, Distro, Flavour, HUMBLE_HASH};
-use crate::params::{Tuning, SAFE_FACTOR, TUNABLE};
+use crate::keys::{
+    is_rihs01, topic_key, unix_ns, Attachment, AttachmentSequence, Distro, Flavour, HUMBLE_HASH,
+};
+use crate::params::{self, Tuning, TUNABLE};
 use crate::session::{declare_error, SessionError};
 use esc_core::Scenario;
 use std::sync::{Arc, Mutex};
@@ -248,67 +250,19 @@ impl Service {
     }
 }
 
-/// One parameter the node exposes: its name, how to read it from the scenario, and what it is.
-struct Entry {
-    name: &'static str,
-    value: fn(&Scenario) -> ParameterValue,
-    description: &'static str,
+impl From<params::Value> for ParameterValue {
+    fn from(v: params::Value) -> Self {
+        match v {
+            params::Value::Bool(b) => ParameterValue::Bool(b),
+            params::Value::Integer(i) => ParameterValue::Integer(i),
+            params::Value::Double(x) => ParameterValue::Double(x),
+            params::Value::Text(t) => ParameterValue::String(t.to_string()),
+        }
+    }
 }
 
-const ENTRIES: &[Entry] = &[
-    Entry {
-        name: "law.a",
-        value: |s| ParameterValue::Double(s.law.a),
-        description: "dither amplitude a",
-    },
-    Entry {
-        name: "law.c",
-        value: |s| ParameterValue::Double(s.law.c),
-        description: "feedback gain c",
-    },
-    Entry {
-        name: "law.epsilon",
-        value: |s| ParameterValue::Double(s.law.epsilon),
-        description: "dither period epsilon, s",
-    },
-    Entry {
-        name: "law.omega",
-        value: |s| ParameterValue::Double(s.law.omega),
-        description: "turn rate Omega, rad/s",
-    },
-    Entry {
-        name: "law.kappa",
-        value: |s| ParameterValue::Integer(i64::from(s.law.kappa)),
-        description: "dither periods per epsilon",
-    },
-    Entry {
-        name: "law.order",
-        value: |s| ParameterValue::String(s.law.order.name().to_string()),
-        description: "velocity law",
-    },
-    Entry {
-        name: "filter.enabled",
-        value: |s| ParameterValue::Bool(s.filter.enabled),
-        description: "high-pass filter on J",
-    },
-    Entry {
-        name: "filter.e",
-        value: |s| ParameterValue::Double(s.filter.e),
-        description: "high-pass filter corner e, rad/s",
-    },
-    Entry {
-        name: "control.rate_hz",
-        value: |s| ParameterValue::Double(s.control.rate_hz),
-        description: "control rate, Hz",
-    },
-];
-
-fn entry(name: &str) -> Option<&'static Entry> {
-    ENTRIES.iter().find(|e| e.name == name)
-}
-
-fn tunable(name: &str) -> bool {
-    TUNABLE.contains(&name)
+fn value_of(name: &str, s: &Scenario) -> ParameterValue {
+    params::entry(name).map_or(ParameterValue::NotSet, |e| (e.value)(s).into())
 }
 
 fn strings(r: &mut Reader<'_>, field: &'static str) -> Result<Vec<String>, CdrError> {
@@ -333,26 +287,20 @@ pub fn answer(
         Service::GetParameters => {
             let names = strings(&mut r, "names")?;
             r.finish()?;
-            let values: Vec<ParameterValue> = names
-                .iter()
-                .map(|n| entry(n).map_or(ParameterValue::NotSet, |e| (e.value)(&s)))
-                .collect();
+            let values: Vec<ParameterValue> = names.iter().map(|n| value_of(n, &s)).collect();
             w.sequence(&values, |w, v| v.write(w));
         }
         Service::GetParameterTypes => {
             let names = strings(&mut r, "names")?;
             r.finish()?;
-            let types: Vec<u8> = names
-                .iter()
-                .map(|n| entry(n).map_or(NOT_SET, |e| (e.value)(&s).type_id()))
-                .collect();
+            let types: Vec<u8> = names.iter().map(|n| value_of(n, &s).type_id()).collect();
             w.sequence(&types, |w, t| w.u8(*t));
         }
         Service::ListParameters => {
             let prefixes = strings(&mut r, "prefixes")?;
             let _depth = r.u64("depth")?;
             r.finish()?;
-            let names: Vec<&str> = ENTRIES
+            let names: Vec<&str> = params::ENTRIES
                 .iter()
                 .map(|e| e.name)
                 .filter(|n| prefixes.is_empty() || prefixes.iter().any(|p| n.starts_with(&format!("{p}."))))
@@ -398,29 +346,23 @@ pub fn answer(
 
 /// One rcl_interfaces/msg/ParameterDescriptor: a tunable gain carries its safe range.
 fn describe(w: &mut Writer, name: &str, s: &Scenario, configured: &Scenario) {
-    let known = entry(name);
+    let known = params::entry(name);
+    let range = params::safe_range(configured, name);
     w.string(name);
-    w.u8(known.map_or(NOT_SET, |e| (e.value)(s).type_id()));
+    w.u8(value_of(name, s).type_id());
     w.string(known.map_or("", |e| e.description));
-    w.string(if tunable(name) {
+    w.string(if range.is_some() {
         "within a tenth to ten times the configured value, and no esc check condition newly failing"
     } else {
         ""
     });
-    w.bool(known.is_some() && !tunable(name));
+    w.bool(known.is_some() && range.is_none());
     w.bool(false);
-    let configured_value = match (known, tunable(name)) {
-        (Some(e), true) => match (e.value)(configured) {
-            ParameterValue::Double(x) => Some(x),
-            _ => None,
-        },
-        _ => None,
-    };
-    match configured_value {
-        Some(x) => {
+    match range {
+        Some((low, high)) => {
             w.u32(1);
-            w.f64(x / SAFE_FACTOR);
-            w.f64(x * SAFE_FACTOR);
+            w.f64(low);
+            w.f64(high);
             w.f64(0.0);
         }
         None => w.u32(0),
@@ -430,10 +372,10 @@ fn describe(w: &mut Writer, name: &str, s: &Scenario, configured: &Scenario) {
 
 /// Sets one parameter; the value set, or why not.
 fn set(tuning: &Tuning, p: &Parameter) -> Result<f64, String> {
-    if entry(&p.name).is_none() {
+    if params::entry(&p.name).is_none() {
         return Err(format!("`{}`: no such parameter", p.name));
     }
-    if !tunable(&p.name) {
+    if !TUNABLE.contains(&p.name.as_str()) {
         return Err(format!(
             "`{}`: read-only while running (settable: {})",
             p.name,
@@ -471,11 +413,8 @@ impl Events {
         if changed.is_empty() {
             return;
         }
-        let now = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .unwrap_or_default();
         let event = ParameterEvent {
-            stamp: Time::from_seconds(now.as_secs_f64()),
+            stamp: Time::from_seconds(unix_ns() as f64 * 1e-9),
             node: self.node.clone(),
             new_parameters: Vec::new(),
             changed_parameters: changed,
@@ -544,9 +483,7 @@ fn serve(service: Service, tuning: &Tuning, events: &Events, query: &Query) {
         Ok((response, changed)) => {
             let reply = Attachment {
                 sequence_number: request.sequence_number,
-                source_timestamp_ns: std::time::SystemTime::now()
-                    .duration_since(std::time::UNIX_EPOCH)
-                    .map_or(0, |d| d.as_nanos() as i64),
+                source_timestamp_ns: unix_ns(),
                 gid: request.gid,
             };
             let sent = query

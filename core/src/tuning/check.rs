@@ -426,14 +426,17 @@ pub const MASTER_DELAY_STEPS: f64 = 2.0;
 /// Scan resolution for the largest step: this many steps up to half a dither period.
 const MASTER_STEP_SCAN: u32 = 1000;
 
-fn master_step_status(s: &Scenario, step: f64) -> Status {
-    let mut composed = s.clone();
-    composed.measurement.delay += MASTER_DELAY_STEPS * step;
-    if effective_delay(&composed) == 0.0 {
+/// The effective delay with a master's steps of `step` added, and the delay condition's
+/// verdict on it.
+fn master_step_status(s: &Scenario, step: f64) -> (f64, DelayPhase, Status) {
+    let tau = effective_delay(s) + MASTER_DELAY_STEPS * step;
+    let phase = delay_phase_at(s, tau);
+    let status = if tau == 0.0 {
         Status::Pass
     } else {
-        delay_status(&composed, &delay_phase(&composed))
-    }
+        delay_status(s, &phase)
+    };
+    (tau, phase, status)
 }
 
 /// The largest communication step up to which every step keeps the delay condition passing;
@@ -442,7 +445,7 @@ pub fn largest_master_step(s: &Scenario) -> f64 {
     let period = s.law.epsilon / f64::from(s.law.kappa);
     let step = |k: u32| period * f64::from(k) / (2.0 * f64::from(MASTER_STEP_SCAN));
     (0..=MASTER_STEP_SCAN)
-        .take_while(|&k| master_step_status(s, step(k)) == Status::Pass)
+        .take_while(|&k| master_step_status(s, step(k)).2 == Status::Pass)
         .last()
         .map_or(0.0, step)
 }
@@ -466,11 +469,8 @@ fn composed_loop_condition(s: &Scenario, master_step: Option<f64>) -> Condition 
         );
     };
     let added = MASTER_DELAY_STEPS * step;
-    let mut composed = s.clone();
-    composed.measurement.delay += added;
-    let tau = effective_delay(&composed);
-    let fraction = delay_phase(&composed).fraction;
-    let status = master_step_status(s, step);
+    let (tau, phase, status) = master_step_status(s, step);
+    let fraction = phase.fraction;
     let verdict = match status {
         Status::Pass => "inside a convergence window".to_string(),
         Status::Warn => format!("near the edge of a convergence window; {limit}"),

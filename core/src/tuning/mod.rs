@@ -193,9 +193,13 @@ pub struct DelayPhase {
 }
 
 pub fn delay_phase(s: &Scenario) -> DelayPhase {
+    delay_phase_at(s, effective_delay(s))
+}
+
+/// [`delay_phase`] for an effective loop delay `tau` instead of the scenario's own.
+pub fn delay_phase_at(s: &Scenario, tau: f64) -> DelayPhase {
     let period = s.law.epsilon / f64::from(s.law.kappa);
     let harmonic = f64::from(s.law.order.highest_harmonic());
-    let tau = effective_delay(s);
     let fraction = tau / period;
     let wrap = 1.0 / harmonic;
     let raw = (tau - s.law.delay_compensation) / period;
