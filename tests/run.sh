@@ -11,6 +11,20 @@ cargo clippy --release --workspace --all-targets -- -D warnings
 # features without the dev-dependencies and would compile zenoh a second time).
 cargo test --release --workspace
 
+# The bridge tests' harness (tests/bridge: zenoh-bridge-ros2dds's plugin crate) builds Cyclone
+# DDS through cyclors, which needs cmake and libclang; its own workspace keeps the product's
+# zenoh features, so this is its one extra compile (about ten minutes from scratch).
+if ! command -v cmake >/dev/null || ! command -v clang >/dev/null; then
+  if [ "$(id -u)" != 0 ]; then
+    echo "tests/run.sh: the bridge harness needs cmake, clang and libclang-dev: install them" >&2
+    exit 1
+  fi
+  apt-get install -y --no-install-recommends cmake clang libclang-dev >/dev/null \
+    || { apt-get update -qq && apt-get install -y --no-install-recommends cmake clang libclang-dev >/dev/null; }
+fi
+cargo fmt --manifest-path tests/bridge/Cargo.toml -- --check
+cargo build --release --locked --manifest-path tests/bridge/Cargo.toml --target-dir target
+
 if [ -f tests/requirements.txt ]; then
   python3 -m venv .venv
   .venv/bin/pip install --quiet --disable-pip-version-check -r tests/requirements.txt

@@ -1,0 +1,327 @@
+"""The real bridge (issue 11, part 1): esc-node against zenoh-bridge-ros2dds's own code
+(`tests/bridge`, the registry crate zenoh-plugin-ros2dds as a static plugin, Cyclone DDS
+through cyclors) and a TurtleBot3 on plain DDS (PyPI cyclonedds, `dds_robot.py`) with ROS 2
+types and reliable QoS. Everything on loopback, one fixed DDS domain per test, for Humble's
+24-byte and Jazzy's 16-byte GIDs. The DDS side decodes the commands with Cyclone DDS's own
+CDR, independent of the node's."""
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import cbor2
+import pytest
+import zenoh
+
+from dds_robot import Clock_, Float64_, Odometry_, Pose_, PoseWithCovariance_, Point_, RosNode, Twist_
+from dds_robot import Header_, stamp
+from zenoh_helpers import BIN_DIR, ROOT, binary, free_port, wait_for, zenoh_peer_config
+
+LOOPBACK_DDS = (
+    "<CycloneDDS><Domain><General><Interfaces><NetworkInterface name='lo'/></Interfaces>"
+    "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
+    "<MaxAutoParticipantIndex>30</MaxAutoParticipantIndex><Peers><Peer address='127.0.0.1'/></Peers>"
+    "</Discovery></Domain></CycloneDDS>"
+)
+DISTROS = [("humble", 24, 41), ("jazzy", 16, 42)]
+LAMP = (0.8035, -2.202)
+A, C, EPS, OMEGA = 0.01121, 10.0, 0.2992, 1.4
+
+
+def law(t, j):
+    """v = 2 w^(3/4) (3 c J sin 3wt + a cos wt), w = 2 pi / eps (Table 2, filter off, no limits)."""
+    w = 2 * math.pi / EPS
+    return 2 * w**0.75 * (3 * C * j * math.sin(3 * w * t) + A * math.cos(w * t))
+
+
+def bridge_binary():
+    path = BIN_DIR / "esc-test-ros2dds-bridge"
+    if not path.exists():
+        pytest.fail(f"{path} is missing: tests/run.sh builds it from tests/bridge")
+    return str(path)
+
+
+@pytest.fixture
+def dds_env(monkeypatch):
+    monkeypatch.setenv("CYCLONEDDS_URI", LOOPBACK_DDS)
+    return os.environ.copy()
+
+
+def start_bridge(processes, tmp_path, distro, domain, namespace=None):
+    port = free_port()
+    plugin = {"domain": domain}
+    if namespace:
+        plugin["namespace"] = namespace
+    conf = {
+        "mode": "router",
+        "listen": {"endpoints": [f"tcp/127.0.0.1:{port}"]},
+        "scouting": {"multicast": {"enabled": False}, "gossip": {"enabled": False}},
+        "plugins": {"ros2dds": plugin},
+    }
+    path = tmp_path / "bridge.json5"
+    path.write_text(json.dumps(conf))
+    env = dict(os.environ, ROS_DISTRO=distro, RUST_LOG="warn")
+    bridge = processes([bridge_binary(), str(path)], env=env)
+    endpoint = f"tcp/127.0.0.1:{port}"
+    wait_for(lambda: _listening(port) or bridge.proc.poll() is not None, 30, "the bridge to listen")
+    assert bridge.proc.poll() is None, bridge.stop()
+    return bridge, endpoint
+
+
+def _listening(port):
+    import socket
+
+    with socket.socket() as s:
+        return s.connect_ex(("127.0.0.1", port)) == 0
+
+
+def start_node(processes, tmp_path, endpoint, body):
+    (tmp_path / "client.json5").write_text(
+        json.dumps({"mode": "client", "connect": {"endpoints": [endpoint]}, "scouting": {"multicast": {"enabled": False}}})
+    )
+    (tmp_path / "node.toml").write_text(f'zenoh_config = "client.json5"\nflavour = "ros2dds"\n{body}')
+    return processes([binary("esc-node"), "--config", str(tmp_path / "node.toml")])
+
+
+LAW_NODE = """
+use_sim_time = true
+
+[[robots]]
+namespace = "tb3_0"
+model = "unlimited"
+measurement = "float64"
+measurement_topic = "light"
+rate_hz = 100.0
+preset = "table2"
+[robots.scenario.filter]
+enabled = false
+"""
+
+
+def odometry(t, x, y):
+    return Odometry_(
+        header=Header_(stamp=stamp(t), frame_id="odom"),
+        child_frame_id="base_footprint",
+        pose=PoseWithCovariance_(pose=Pose_(position=Point_(x=x, y=y))),
+    )
+
+
+@pytest.mark.parametrize("distro,gid_size,domain", DISTROS)
+def test_commands_over_the_bridge_follow_the_law(tmp_path, processes, dds_env, distro, gid_size, domain):
+    """A lockstep robot on DDS: it publishes /clock, odometry and J, and each cmd_vel the node
+    sends through the bridge is the third-order law at that t and J."""
+    _, endpoint = start_bridge(processes, tmp_path, distro, domain)
+    ros = RosNode(domain, gid_size, "turtlebot3_node")
+    cmd = ros.reader("tb3_0/cmd_vel", Twist_)
+    clock, odom, light = ros.writer("clock", Clock_), ros.writer("tb3_0/odom", Odometry_), ros.writer("tb3_0/light", Float64_)
+    ros.announce()
+    node = start_node(processes, tmp_path, endpoint, LAW_NODE)
+    deadline = time.monotonic() + 30
+    while not cmd.take(N=100):
+        assert node.proc.poll() is None, node.stop()
+        assert time.monotonic() < deadline, "no cmd_vel through the bridge"
+        odom.write(odometry(0.0, 1.6, -1.4))
+        light.write(Float64_(data=0.05))
+        clock.write(Clock_(clock=stamp(0.0)))
+        ros.announce()
+        time.sleep(0.1)
+    time.sleep(0.3)
+    cmd.take(N=1000)
+    for k in range(1, 41):
+        t = round(k * 0.01, 10)
+        j = 0.05 + 0.01 * k
+        odom.write(odometry(t, 1.6, -1.4))
+        light.write(Float64_(data=j))
+        time.sleep(0.02)
+        clock.write(Clock_(clock=stamp(t)))
+        got = take_one(cmd, 5)
+        assert got.linear.x == pytest.approx(law(t, j), rel=1e-12, abs=1e-12), (k, t, j)
+        assert got.angular.z == OMEGA
+        assert (got.linear.y, got.linear.z, got.angular.x, got.angular.y) == (0, 0, 0, 0)
+    code, _, err = node.stop()
+    assert code == 0, err
+
+
+def take_one(reader, timeout):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        got = reader.take(N=10)
+        if got:
+            assert len(got) == 1, got
+            return got[0]
+        time.sleep(0.002)
+    pytest.fail("no cmd_vel through the bridge")
+
+
+class RobotProcess:
+    """dds_robot.py as a process: its command log and pose reports, read on a thread."""
+
+    def __init__(self, processes, tmp_path, cfg):
+        path = tmp_path / f"robot-{time.monotonic_ns()}.json"
+        path.write_text(json.dumps(cfg))
+        script = ROOT / "tests" / "zenoh" / "dds_robot.py"
+        self.process = processes([sys.executable, str(script), str(path)])
+        self.commands, self.poses, self.lock = [], [], threading.Lock()
+        threading.Thread(target=self._read, daemon=True).start()
+        wait_for(lambda: self.poses, 20, "the DDS robot")
+
+    def _read(self):
+        for line in self.process.proc.stdout:
+            msg = json.loads(line)
+            with self.lock:
+                if "pose" in msg:
+                    self.poses.append((msg["t"], *msg["pose"]))
+                elif "v" in msg:
+                    self.commands.append((msg["t"], msg["v"], msg["w"]))
+
+    def last_command(self):
+        with self.lock:
+            return self.commands[-1] if self.commands else None
+
+    def signal(self, sig):
+        self.process.proc.send_signal(sig)
+
+
+LIGHT_NODE = """
+[[robots]]
+namespace = "tb3_0"
+model = "burger"
+cmd_vel_type = "Twist"
+pose_source = "odom"
+measurement = "float64"
+measurement_topic = "light"
+rate_hz = 50.0
+stale_timeout = 0.5
+preset = "burger-light-flat"
+"""
+LIGHT_START = (1.4012210061269879, -1.5976577138454222)
+POSE_AGE = [0.005, 0.025]
+
+
+def humble_example():
+    """examples/zenoh/burger-humble-ros2dds.toml as shipped, behind a bridge with namespace
+    /tb3_0: the node's namespace is the bridge's, its zenoh file is the test's client file."""
+    text = (ROOT / "examples" / "zenoh" / "burger-humble-ros2dds.toml").read_text()
+    for old, new in [('zenoh_config = "client-to-bridge.json5"\n', ""), ('flavour = "ros2dds"\n', ""), ('namespace = ""', 'namespace = "tb3_0"')]:
+        assert old in text, old
+        text = text.replace(old, new)
+    return text
+
+
+CASES = {
+    # The Humble example: motion capture, J known from the pose (the quartic around (1, -2)).
+    "humble": dict(
+        node=humble_example,
+        robot={"x0": 1.6, "y0": -1.4, "mocap_topic": "mocap/pose"},
+        target=(1.0, -2.0),
+        core=["--preset", "burger-light-flat", "--set", "objective.kind=quartic", "--set", "objective.xd=1",
+              "--set", "objective.yd=-2", "--set", "robot.x0=1.6", "--set", "robot.y0=-1.4"],
+    ),
+    # The light sensor on a Float64 topic (preset burger-light-flat as it is).
+    "jazzy": dict(
+        node=lambda: LIGHT_NODE,
+        robot={"x0": LIGHT_START[0], "y0": LIGHT_START[1],
+               "light": {"xd": LAMP[0], "yd": LAMP[1], "ambient": 3000.0, "peak": 2000.0, "width": 0.5}},
+        target=LAMP,
+        core=["--preset", "burger-light-flat"],
+    ),
+}
+
+
+def core_time_to(tmp_path, args, target, radius):
+    """The first output time the core's sampled model (the same design, pose age and limits)
+    puts the robot within `radius` of the target."""
+    out = tmp_path / "core"
+    subprocess.run([binary("esc"), "simulate", *args, "--set", "sim.t_end=90", "--out", str(out)], check=True, capture_output=True)
+    rows = (out / "trajectory.csv").read_text().splitlines()
+    names = rows[0].split(",")
+    for row in rows[1:]:
+        r = dict(zip(names, map(float, row.split(","))))
+        if math.dist((r["x"], r["y"]), target) < radius:
+            return r["time"]
+    return None
+
+
+def telemetry_listener(endpoint):
+    session = zenoh.open(zenoh_peer_config(connect=[endpoint], extra={"mode": "client"}))
+    last = {}
+    sub = session.declare_subscriber("tb3_0/esc/telemetry", lambda s: last.update(cbor2.loads(s.payload.to_bytes())))
+    return session, sub, last
+
+
+@pytest.mark.parametrize("distro,gid_size,domain", DISTROS)
+def test_a_burger_behind_the_bridge_reaches_the_source(tmp_path, processes, dds_env, distro, gid_size, domain):
+    """A design of the examples in real time through the bridge (namespace /tb3_0) with 5–25 ms
+    of pose age: the robot reaches the source about when the core's model says, the node
+    reports the pose age, and stale odometry, SIGTERM and a killed robot each leave the robot
+    commanded to zero."""
+    case = CASES[distro]
+    robot_cfg = {"domain_id": domain, "gid_size": gid_size, "theta0": 0.0, "odom_rate_hz": 50, "pose_age": POSE_AGE, **case["robot"]}
+    expected = core_time_to(tmp_path, case["core"], case["target"], 0.05)
+    _, endpoint = start_bridge(processes, tmp_path, distro, domain, namespace="/tb3_0")
+    robot = RobotProcess(processes, tmp_path, robot_cfg)
+    session, sub, telemetry = telemetry_listener(endpoint)
+    try:
+        node = start_node(processes, tmp_path, endpoint, case["node"]())
+        wait_for(lambda: robot.commands, 30, "commands at the DDS robot")
+        t0 = robot.commands[0][0]
+        reached = None
+        while reached is None and time.time() - t0 < 90:
+            assert node.proc.poll() is None, node.stop()
+            t, x, y, _ = robot.poses[-1]
+            if math.dist((x, y), case["target"]) < 0.05:
+                reached = t - t0
+            time.sleep(0.05)
+        print(f"{distro}: within 0.05 m after {reached} s (core: {expected} s); telemetry {telemetry}")
+        assert reached is not None, (robot.poses[-1], telemetry)
+        assert abs(reached - expected) < 0.3 * expected, (reached, expected)
+        assert 0.010 < telemetry["pose_age_median"] < 0.020 and telemetry["pose_age_p99"] < 0.035, telemetry
+        for t, v, w in robot.commands:
+            assert abs(v) <= 0.22 + 1e-12 and abs(w) <= 2.84 + 1e-12 and round(v * 100) == pytest.approx(v * 100)
+        check_fail_safe(processes, tmp_path, endpoint, robot, node, case["node"](), robot_cfg)
+    finally:
+        sub.undeclare()
+        session.close()
+
+
+def zero_within(robot, seconds, what):
+    wait_for(lambda: robot.last_command() is not None and robot.last_command()[1:] == (0.0, 0.0), seconds, what)
+
+
+def check_fail_safe(processes, tmp_path, endpoint, robot, node, node_body, robot_cfg):
+    # Stale odometry: the driver stops publishing, the process stays up.
+    robot.signal(signal.SIGUSR1)
+    stopped = time.time()
+    zero_within(robot, 2.0, "zero velocity on stale odometry")
+    t_zero = next(t for t, v, w in robot.commands if t > stopped and (v, w) == (0.0, 0.0))
+    print(f"zero velocity {t_zero - stopped:.3f} s after the last odometry")
+    assert t_zero - stopped < 1.0
+    # SIGTERM: the node's last command is zero. A fresh robot so that the node commands again.
+    robot.process.proc.kill()
+    robot2 = RobotProcess(processes, tmp_path, robot_cfg)
+    wait_for(lambda: robot2.commands and robot2.last_command()[1] != 0.0, 20, "commands to a fresh robot")
+    code, _, err = node.stop()
+    assert code == 0, err
+    zero_within(robot2, 2.0, "zero velocity after SIGTERM")
+    # A killed robot: the node, restarted, commands zero once odometry goes stale; a second DDS
+    # node on the robot's side (a monitor) receives it.
+    node = start_node(processes, tmp_path, endpoint, node_body)
+    wait_for(lambda: robot2.last_command()[1] != 0.0, 30, "commands after the restart")
+    monitor = RosNode(robot_cfg["domain_id"], robot_cfg["gid_size"], "cmd_vel_monitor")
+    seen = monitor.reader("cmd_vel", Twist_)
+    monitor.announce()
+    wait_for(lambda: seen.take(N=100), 20, "cmd_vel at the monitor")
+    robot2.process.proc.kill()
+    last = []
+
+    def zero_seen():
+        last.extend(seen.take(N=1000))
+        return last and (last[-1].linear.x, last[-1].angular.z) == (0.0, 0.0)
+
+    wait_for(zero_seen, 3.0, "zero velocity after the robot was killed")
+    assert node.proc.poll() is None, node.stop()
