@@ -325,3 +325,44 @@ def check_fail_safe(processes, tmp_path, endpoint, robot, node, node_body, robot
 
     wait_for(zero_seen, 3.0, "zero velocity after the robot was killed")
     assert node.proc.poll() is None, node.stop()
+
+
+MEASURED_NODE = """
+[[robots]]
+namespace = "tb3_0"
+model = "burger"
+pose_source = "odom"
+measurement = "known"
+rate_hz = 50.0
+preset = "table2"
+delay_compensation = "measured"
+[robots.scenario.objective]
+xd = 1.0
+yd = -2.0
+"""
+
+
+def test_the_node_compensates_the_pose_age_it_measures(tmp_path, processes, dds_env):
+    """Third-order design, `delay_compensation = "measured"`: τc becomes the pose's age when a
+    step uses it plus half a control period. The robot ages its odometry by U(5, 25) ms; at
+    use a 50 Hz pose waits U(0, 20) ms more for the 50 Hz step; the hold adds 10 ms."""
+    distro, gid_size, domain = DISTROS[0]
+    _, endpoint = start_bridge(processes, tmp_path, distro, domain, namespace="/tb3_0")
+    cfg = {"domain_id": domain, "gid_size": gid_size, "x0": 1.6, "y0": -1.4, "theta0": 0.0, "odom_rate_hz": 50, "pose_age": POSE_AGE}
+    robot = RobotProcess(processes, tmp_path, cfg)
+    session, sub, telemetry = telemetry_listener(endpoint)
+    try:
+        node = start_node(processes, tmp_path, endpoint, MEASURED_NODE)
+        wait_for(lambda: robot.commands, 30, "commands at the DDS robot")
+        time.sleep(8.0)
+        snapshot = dict(telemetry)
+        code, _, err = node.stop()
+        assert code == 0, err
+    finally:
+        sub.undeclare()
+        session.close()
+    tau_c, age = snapshot["delay_compensation"], snapshot["pose_age_median"]
+    print(f"pose age median {age * 1e3:.1f} ms, tau_c {tau_c * 1e3:.1f} ms")
+    assert 0.014 < age < 0.020, snapshot
+    assert age + 0.010 + 0.004 < tau_c < age + 0.010 + 0.016, snapshot
+    assert "delay compensation τc = " in err and "median pose age at use" in err, err

@@ -4,6 +4,7 @@
 
 use crate::cdr::{Float32, Float64, Odometry, PoseStamped, Twist, TwistStamped};
 use crate::control::SecondSource;
+use crate::delay::DelayCompensation;
 use crate::keys::{Distro, Flavour, MessageType};
 use esc_core::{preset, Scenario, ScenarioError};
 use serde::Deserialize;
@@ -261,6 +262,8 @@ pub struct RobotConfig {
     /// The loop's known delay from pose to executed command, s: the law is evaluated this far
     /// ahead so that the dither phase the robot executes is the one the law meant.
     pub loop_delay: f64,
+    /// τc of the law: the scenario's, or measured from the pose age (`"measured"`).
+    pub delay_compensation: DelayCompensation,
     /// A pose whose header stamp is more than this before the node's clock is rejected and
     /// counted, s (0: stamps are not checked). The clock is the UNIX time, or the clock topic's
     /// with `use_sim_time`: the robot's clock must agree with it.
@@ -295,6 +298,7 @@ impl Default for RobotConfig {
             stale_timeout: 0.5,
             enabled: true,
             loop_delay: 0.0,
+            delay_compensation: DelayCompensation::Scenario,
             stamp_max_age: 0.0,
             stamp_max_future: 0.05,
             second_source: SecondSource::Fault,
@@ -341,13 +345,21 @@ impl RobotConfig {
         check_name(&f("cmd_vel_topic"), &self.cmd_vel_topic, false)?;
         check_name(&f("pose_topic"), self.pose_topic(), false)?;
         check_name(&f("measurement_topic"), &self.measurement_topic, false)?;
-        build_scenario(
+        let scenario = build_scenario(
             &f("scenario"),
             &self.preset,
             self.model,
             self.rate_hz,
             &self.scenario,
-        )
+        )?;
+        let j_from_pose = self.measurement == MeasurementSource::Known;
+        match self
+            .delay_compensation
+            .unsupported(scenario.law.order, j_from_pose)
+        {
+            Some(why) => Err(invalid(f("delay_compensation"), "\"measured\"", why)),
+            None => Ok(scenario),
+        }
     }
 }
 

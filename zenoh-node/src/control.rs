@@ -3,6 +3,8 @@
 //! Every path that is not a healthy update commands zero velocity.
 
 use crate::config::MeasurementSource;
+pub use crate::delay::Ages;
+use crate::delay::MeasuredDelay;
 use crate::watchdog::{Latest, Watchdog};
 use esc_core::objective::{Field, Objective};
 use esc_core::unicycle::{Command, Pose};
@@ -92,56 +94,6 @@ pub struct Counters {
     pub stamp_rejected: u64,
 }
 
-/// The ages of the latest poses (node clock − header stamp), s.
-#[derive(Debug, Clone, Default)]
-pub struct Ages {
-    recent: std::collections::VecDeque<f64>,
-    /// (median, p99), recomputed after every [`Ages::REFRESH`] new ages, not at every step.
-    summary: Option<(f64, f64)>,
-    since_summary: usize,
-}
-
-impl Ages {
-    /// How many ages the statistics cover.
-    pub const WINDOW: usize = 500;
-    pub const REFRESH: usize = 25;
-
-    pub fn push(&mut self, age: f64) {
-        if self.recent.len() == Self::WINDOW {
-            self.recent.pop_front();
-        }
-        self.recent.push_back(age);
-        self.since_summary += 1;
-        if self.summary.is_none() || self.since_summary >= Self::REFRESH {
-            let sorted = self.sorted();
-            self.summary = nearest_rank(&sorted, 0.5).zip(nearest_rank(&sorted, 0.99));
-            self.since_summary = 0;
-        }
-    }
-
-    /// The median and the 99th percentile as of the last refresh (None before any age).
-    pub fn summary(&self) -> Option<(f64, f64)> {
-        self.summary
-    }
-
-    /// The `q`-quantile (nearest rank) of the recent ages, if any.
-    pub fn quantile(&self, q: f64) -> Option<f64> {
-        nearest_rank(&self.sorted(), q)
-    }
-
-    fn sorted(&self) -> Vec<f64> {
-        let mut sorted: Vec<f64> = self.recent.iter().copied().collect();
-        sorted.sort_by(f64::total_cmp);
-        sorted
-    }
-}
-
-/// The `q`-quantile of `sorted` by nearest rank.
-fn nearest_rank(sorted: &[f64], q: f64) -> Option<f64> {
-    let rank = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len().max(1));
-    sorted.get(rank - 1).copied()
-}
-
 /// The result of one step, for the publisher and the telemetry.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Step {
@@ -174,6 +126,10 @@ pub struct RobotControl {
     pub state: State,
     /// The ages of the poses that carried a stamp.
     pub pose_ages: Ages,
+    /// The latest pose's age when it arrived and its arrival time (None: unstamped).
+    pose_age: Option<(f64, f64)>,
+    /// `delay_compensation = "measured"`: τc follows the pose age.
+    pub measured_delay: Option<MeasuredDelay>,
     /// `(max_age, max_future)`: a pose stamped more than `max_age` before the node's clock or
     /// more than `max_future` after it is rejected (None: stamps are not checked).
     pub stamp_window: Option<(f64, f64)>,
@@ -197,6 +153,8 @@ impl RobotControl {
             counters: Counters::default(),
             state: State::Waiting,
             pose_ages: Ages::default(),
+            pose_age: None,
+            measured_delay: None,
             stamp_window: None,
             sources: Sources::default(),
             second_source: SecondSource::Fault,
@@ -240,6 +198,7 @@ impl RobotControl {
             value: pose,
             arrived: now,
         });
+        self.pose_age = None;
     }
 
     /// A pose stamped `age` seconds before the node's clock arrived at `now`: its age is
@@ -252,10 +211,11 @@ impl RobotControl {
                 return;
             }
         }
+        self.pose_arrived(pose, now);
         if age.is_finite() {
             self.pose_ages.push(age);
+            self.pose_age = Some((age, now));
         }
-        self.pose_arrived(pose, now);
     }
 
     pub fn measurement_arrived(&mut self, j: f64, now: f64) {
@@ -302,6 +262,16 @@ impl RobotControl {
         self.last_t = None;
     }
 
+    /// With a measured delay: the used pose's age at `t` updates τc.
+    fn follow_measured_delay(&mut self, t: f64) {
+        let (Some(delay), Some((age, arrived))) = (self.measured_delay.as_mut(), self.pose_age) else {
+            return;
+        };
+        if let Some(tau_c) = delay.used(age + (t - arrived)) {
+            self.controller.law = self.controller.law.with_delay_compensation(tau_c);
+        }
+    }
+
     /// The step at node time `t`.
     pub fn step(&mut self, t: f64) -> Step {
         if self.last_t.is_some_and(|last| t < last) {
@@ -320,6 +290,9 @@ impl RobotControl {
                 .is_fresh(&self.measurement, t)
                 .then(|| self.measurement.map_or(f64::NAN, |m| m.value)),
         };
+        if fresh_j.is_some() {
+            self.follow_measured_delay(t);
+        }
         let pose_ok = pose.is_none_or(|p| [p.x, p.y, p.theta].iter().all(|v| v.is_finite()));
         let spoofed = self.sources.conflict.is_some() && self.second_source == SecondSource::Fault;
         let (state, command, j) = match fresh_j {
@@ -479,6 +452,28 @@ mod tests {
         assert_eq!(r.pose.unwrap().value.x, 1.6, "a rejected pose is not taken");
         r.stamped_pose_arrived(at(1.5, -1.4), 2.0, 0.02);
         assert_eq!(r.pose.unwrap().value.x, 1.5);
+    }
+
+    #[test]
+    fn a_measured_delay_becomes_the_laws_compensation() {
+        let scenario = preset("table2").unwrap();
+        let mut r = RobotControl::new(&scenario, MeasurementSource::Known, 0.5, true);
+        r.measured_delay = Some(MeasuredDelay::new(50.0, 0.0));
+        // Poses 15 ms old on arrival, used 5 ms later: 20 ms at use, + 10 ms of hold.
+        let mut reference = Controller::from_scenario(&scenario);
+        reference.law = reference.law.with_delay_compensation(0.030);
+        for k in 0..100 {
+            let t = 0.02 * f64::from(k);
+            r.stamped_pose_arrived(at(1.6, -1.4), t - 0.005, 0.015);
+            let s = r.step(t);
+            let expected = reference.update(t, r.objective.value(1.6, -1.4)).unwrap();
+            assert_eq!((s.state, s.v), (State::Running, expected.v), "step {k}");
+        }
+        assert!((r.controller.law.delay_compensation - 0.030).abs() < 1e-12);
+        // An unstamped pose carries no age: τc stays.
+        r.pose_arrived(at(1.6, -1.4), 2.0);
+        r.step(2.01);
+        assert!((r.controller.law.delay_compensation - 0.030).abs() < 1e-12);
     }
 
     #[test]

@@ -9,7 +9,8 @@
 //! * [`session`]: the zenoh session from a zenoh configuration file and flags; [`logging`]:
 //!   `tracing` to stderr, filtered by `RUST_LOG`.
 //! * [`clock`]: wall time or the clock topic.
-//! * [`watchdog`], [`control`]: one robot's step, failing safe to zero velocity.
+//! * [`watchdog`], [`control`]: one robot's step, failing safe to zero velocity; [`delay`]:
+//!   the pose age and the delay compensation measured from it.
 //! * [`telemetry`], [`params`]: what the node tells and what it lets change; [`ros_params`]:
 //!   the same parameters as ROS 2 parameter services (`ros2 param`) in the rmw_zenoh flavour;
 //!   [`visualisation`]: J, J̃, the averaged path and the target for rviz2 and Foxglove;
@@ -22,6 +23,7 @@ pub use esc_ros::{cdr, msgdefs, record};
 pub mod clock;
 pub mod config;
 pub mod control;
+pub mod delay;
 pub mod graph;
 pub mod keys;
 pub mod logging;

@@ -8,6 +8,7 @@ use crate::cdr::{
 use crate::clock::{ClockSample, NodeClock, SimClock};
 use crate::config::{CmdVelType, MeasurementSource, PoseSource, ValidRobot};
 use crate::control::{Input, RobotControl, Step};
+use crate::delay::{DelayCompensation, MeasuredDelay};
 use crate::graph::{GraphNode, Role};
 use crate::keys::{admits, esc_key, topic_key, topic_name, Attachment, Flavour};
 use crate::params;
@@ -182,6 +183,10 @@ impl RobotNode {
         let ns = cfg.namespace.trim_matches('/').to_string();
         let mut state = RobotControl::new(&robot.scenario, cfg.measurement, cfg.stale_timeout, cfg.enabled);
         state.lead = cfg.loop_delay;
+        if cfg.delay_compensation == DelayCompensation::Measured {
+            let initial = robot.scenario.law.delay_compensation;
+            state.measured_delay = Some(MeasuredDelay::new(cfg.rate_hz, initial));
+        }
         state.stamp_window = (cfg.stamp_max_age > 0.0).then_some((cfg.stamp_max_age, cfg.stamp_max_future));
         state.second_source = cfg.second_source;
         let control = Arc::new(Mutex::new(state));
@@ -400,11 +405,21 @@ impl RobotNode {
             if step.state != before {
                 tracing::info!("{}: {} at t = {t:.3} s", self.label(), step.state.name());
             }
+            if let Some(delay) = c.measured_delay.as_mut() {
+                if let Some(tau_c) = delay.take_change() {
+                    let age = delay.median_age_at_use().unwrap_or(f64::NAN);
+                    tracing::info!(
+                        "{}: delay compensation τc = {:.1} ms (median pose age at use {:.1} ms + half a control period)",
+                        self.label(),
+                        tau_c * 1e3,
+                        age * 1e3
+                    );
+                }
+            }
             let conflict = c.sources.conflict.map(|(input, _, _)| input);
-            (
-                step,
-                Telemetry::new(&step, &c.counters, &c.pose_ages, c.enabled, conflict),
-            )
+            let mut record = Telemetry::new(&step, &c.counters, &c.pose_ages, c.enabled, conflict);
+            record.delay_compensation = c.controller.law.delay_compensation;
+            (step, record)
         };
         self.publish_command(step.v, step.omega, t);
         let commanded = Instant::now();

@@ -29,6 +29,9 @@ pub struct Telemetry {
     pub pose_age_median: Option<f64>,
     #[serde(default)]
     pub pose_age_p99: Option<f64>,
+    /// The law's delay compensation τc, s (measured with `delay_compensation = "measured"`).
+    #[serde(default)]
+    pub delay_compensation: f64,
     /// A second publisher was seen on an input (rmw_zenoh): which input, else None.
     #[serde(default)]
     pub second_source: Option<String>,
@@ -59,6 +62,7 @@ impl Telemetry {
             stamp_rejected: counters.stamp_rejected,
             pose_age_median: ages.summary().map(|s| s.0),
             pose_age_p99: ages.summary().map(|s| s.1),
+            delay_compensation: 0.0,
             second_source: second_source.map(|i| i.name().to_string()),
         }
     }
