@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 mod check;
 mod fmu;
+mod keys;
 mod mcap;
 mod output;
 mod plot;
@@ -38,6 +39,7 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     Presets(presets::PresetsArgs),
     Scenario(scenario::ScenarioArgs),
+    Keys(keys::KeysArgs),
     Check(check::CheckArgs),
     Tune(tune::TuneArgs),
     #[command(args_conflicts_with_subcommands = true)]
@@ -52,6 +54,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(args),
         Command::Presets(args) => presets::run(args),
         Command::Scenario(args) => scenario::run(args),
+        Command::Keys(args) => keys::run(args),
         Command::Check(args) => check::run(args),
         Command::Tune(args) => tune::run(args),
         Command::Sweep(args) => sweep::run(args),

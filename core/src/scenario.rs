@@ -7,6 +7,7 @@ use crate::objective::{EvenPower, Light, LightProfile, Objective};
 use crate::unicycle::{Limits, Quantisation};
 use serde::{Deserialize, Serialize};
 
+pub mod keys;
 pub mod presets;
 
 /// A scenario key with a value it cannot take, or a document that is not a scenario.
@@ -404,8 +405,14 @@ impl Scenario {
         Ok(scenario)
     }
 
-    /// Every `section.key` a scenario has.
+    /// Every `section.key` a scenario has, from the key table.
     pub fn known_keys() -> Vec<String> {
+        keys::KEYS.iter().map(|k| k.name.to_string()).collect()
+    }
+
+    /// Every `section.key` a scenario serialises (the key table's test compares).
+    #[cfg(test)]
+    fn serialised_keys() -> Vec<String> {
         let mut full = Scenario::default();
         full.sim.step = Some(1.0);
         let doc = toml::Table::try_from(&full).expect("a scenario always serialises");

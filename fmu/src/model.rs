@@ -28,28 +28,8 @@ pub enum Initial {
     Calculated,
 }
 
-/// An FMI enumeration type: its name and items `(name, description)`, numbered from 1.
-#[derive(Debug, PartialEq, Eq)]
-pub struct EnumType {
-    pub name: &'static str,
-    pub items: &'static [(&'static str, &'static str)],
-}
-
-impl EnumType {
-    pub fn value_of(&self, item: &str) -> Option<i32> {
-        self.items
-            .iter()
-            .position(|(n, _)| *n == item)
-            .map(|i| i as i32 + 1)
-    }
-
-    pub fn item(&self, value: i32) -> Option<&'static str> {
-        usize::try_from(value - 1)
-            .ok()
-            .and_then(|i| self.items.get(i))
-            .map(|(n, _)| *n)
-    }
-}
+/// An FMI enumeration type: a scenario key's choices, numbered from 1.
+pub use esc_core::scenario::keys::Choices as EnumType;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {

@@ -124,3 +124,42 @@ fn a_stale_or_broken_readme_table_is_found() {
     assert!(esc_fmu::description::readme_tables("<!-- fmu-table:Nope -->\n<!-- /fmu-table -->").is_err());
     assert!(esc_fmu::description::readme_tables("<!-- fmu-table:Objective -->\n| a |").is_err());
 }
+
+/// Every FMU parameter named as a scenario key takes its kind, unit, description and
+/// tunability from the core's key table: adding or changing a key there changes them here.
+#[test]
+fn scenario_parameters_follow_the_core_key_table() {
+    use esc_core::scenario::keys::{self, KeyType};
+    use esc_fmu::model::Variability;
+    let mut seen = 0;
+    for info in models::all() {
+        for v in info
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Parameter)
+        {
+            let Some(key) = keys::find(v.name) else { continue };
+            seen += 1;
+            let kind = match key.ty {
+                KeyType::Real => Kind::Real { unit: key.unit },
+                KeyType::Integer => Kind::Integer,
+                KeyType::Boolean => Kind::Boolean,
+                KeyType::Choice(c) => Kind::Enumeration(c),
+            };
+            assert_eq!(v.kind, kind, "{} of {}", v.name, info.identifier);
+            assert_eq!(
+                v.description, key.description,
+                "{} of {}",
+                v.name, info.identifier
+            );
+            assert_eq!(
+                v.variability == Variability::Tunable,
+                key.tunable,
+                "{} of {}",
+                v.name,
+                info.identifier
+            );
+        }
+    }
+    assert!(seen > 60, "{seen} scenario parameters");
+}

@@ -9,13 +9,15 @@
 use crate::control::RobotControl;
 use crate::session::{declare_error, SessionError};
 use crate::sync::lock;
+use esc_core::scenario::keys::{self, Key, KeyType};
 use esc_core::Scenario;
+use std::sync::LazyLock;
 use std::sync::{Arc, Mutex};
 use zenoh::query::Queryable;
 use zenoh::Wait;
 
-/// The keys that may change while the robot runs.
-pub const TUNABLE: &[&str] = &["law.a", "law.c"];
+/// The keys that may change while the robot runs: the core key table's tunable ones.
+pub static TUNABLE: LazyLock<Vec<&'static str>> = LazyLock::new(keys::tunable_keys);
 
 /// How far a tunable gain may move from its configured value, either way.
 pub const SAFE_FACTOR: f64 = 10.0;
@@ -29,71 +31,66 @@ pub enum Value {
     Text(&'static str),
 }
 
-/// One parameter the node exposes: its name, how to read it from the scenario, and what it is.
+/// The scenario keys the node exposes, in the order `<ns>/esc/params` lists them.
+const EXPOSED: &[&str] = &[
+    "law.order",
+    "law.a",
+    "law.c",
+    "law.epsilon",
+    "law.omega",
+    "law.kappa",
+    "filter.enabled",
+    "filter.e",
+    "control.rate_hz",
+];
+
+/// One parameter the node exposes: a scenario key of the core's table.
 pub struct Entry {
     pub name: &'static str,
-    pub value: fn(&Scenario) -> Value,
-    pub description: &'static str,
+    key: &'static Key,
+}
+
+impl Entry {
+    /// Its value in scenario `s`.
+    pub fn value(&self, s: &Scenario) -> Value {
+        let v = keys::value_in(s, self.name);
+        match (self.key.ty, v) {
+            (KeyType::Boolean, Some(toml::Value::Boolean(b))) => Value::Bool(b),
+            (KeyType::Integer, Some(toml::Value::Integer(i))) => Value::Integer(i),
+            (KeyType::Choice(c), Some(toml::Value::String(item))) => {
+                Value::Text(c.items.iter().find(|(n, _)| *n == item).map_or("", |(n, _)| n))
+            }
+            (_, Some(toml::Value::Float(x))) => Value::Double(x),
+            (_, Some(toml::Value::Integer(i))) => Value::Double(i as f64),
+            _ => Value::Double(f64::NAN),
+        }
+    }
+
+    /// What it is (the key table's description).
+    pub fn description(&self) -> &'static str {
+        self.key.description
+    }
 }
 
 /// Every parameter the node exposes, in the order `<ns>/esc/params` lists them.
-pub const ENTRIES: &[Entry] = &[
-    Entry {
-        name: "law.order",
-        value: |s| Value::Text(s.law.order.name()),
-        description: "velocity law",
-    },
-    Entry {
-        name: "law.a",
-        value: |s| Value::Double(s.law.a),
-        description: "dither amplitude a",
-    },
-    Entry {
-        name: "law.c",
-        value: |s| Value::Double(s.law.c),
-        description: "feedback gain c",
-    },
-    Entry {
-        name: "law.epsilon",
-        value: |s| Value::Double(s.law.epsilon),
-        description: "dither period epsilon, s",
-    },
-    Entry {
-        name: "law.omega",
-        value: |s| Value::Double(s.law.omega),
-        description: "turn rate Omega, rad/s",
-    },
-    Entry {
-        name: "law.kappa",
-        value: |s| Value::Integer(i64::from(s.law.kappa)),
-        description: "dither periods per epsilon",
-    },
-    Entry {
-        name: "filter.enabled",
-        value: |s| Value::Bool(s.filter.enabled),
-        description: "high-pass filter on J",
-    },
-    Entry {
-        name: "filter.e",
-        value: |s| Value::Double(s.filter.e),
-        description: "high-pass filter corner e, rad/s",
-    },
-    Entry {
-        name: "control.rate_hz",
-        value: |s| Value::Double(s.control.rate_hz),
-        description: "control rate, Hz",
-    },
-];
+pub static ENTRIES: LazyLock<Vec<Entry>> = LazyLock::new(|| {
+    EXPOSED
+        .iter()
+        .map(|name| Entry {
+            name,
+            key: keys::find(name).expect("the node exposes scenario keys"),
+        })
+        .collect()
+});
 
 pub fn entry(name: &str) -> Option<&'static Entry> {
     ENTRIES.iter().find(|e| e.name == name)
 }
 
 fn gain(s: &Scenario, key: &str) -> f64 {
-    match key {
-        "law.a" => s.law.a,
-        _ => s.law.c,
-    }
+    keys::value_in(s, key)
+        .and_then(|v| v.as_float())
+        .unwrap_or(f64::NAN)
 }
 
 /// The range a tunable gain may take: a tenth to ten times its configured value (None for a
@@ -118,7 +115,7 @@ fn failing(s: &Scenario) -> Vec<&'static str> {
 /// `next` if its gains are within [`SAFE_FACTOR`] of `configured`'s and it fails no condition
 /// of `esc check` that `configured` passes.
 fn within_safe_range(configured: &Scenario, next: Scenario) -> Result<Scenario, String> {
-    for key in TUNABLE {
+    for key in TUNABLE.iter() {
         let (base, value) = (gain(configured, key), gain(&next, key));
         let (low, high) = safe_range(configured, key).expect("a tunable key");
         if !(low..=high).contains(&value) {
@@ -178,7 +175,7 @@ pub fn describe(s: &Scenario, enabled: bool) -> String {
     let fields: Vec<String> = ENTRIES
         .iter()
         .map(|e| {
-            let value = match (e.value)(s) {
+            let value = match e.value(s) {
                 Value::Bool(b) => b.to_string(),
                 Value::Integer(i) => i.to_string(),
                 Value::Double(x) => x.to_string(),

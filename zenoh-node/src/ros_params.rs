@@ -262,7 +262,7 @@ impl From<params::Value> for ParameterValue {
 }
 
 fn value_of(name: &str, s: &Scenario) -> ParameterValue {
-    params::entry(name).map_or(ParameterValue::NotSet, |e| (e.value)(s).into())
+    params::entry(name).map_or(ParameterValue::NotSet, |e| e.value(s).into())
 }
 
 fn strings(r: &mut Reader<'_>, field: &'static str) -> Result<Vec<String>, CdrError> {
@@ -350,7 +350,7 @@ fn describe(w: &mut Writer, name: &str, s: &Scenario, configured: &Scenario) {
     let range = params::safe_range(configured, name);
     w.string(name);
     w.u8(value_of(name, s).type_id());
-    w.string(known.map_or("", |e| e.description));
+    w.string(known.map_or("", |e| e.description()));
     w.string(if range.is_some() {
         "within a tenth to ten times the configured value, and no esc check condition newly failing"
     } else {

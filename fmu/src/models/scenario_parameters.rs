@@ -5,164 +5,26 @@
 //! `inf`), and `sim.step = 0` for the scenario's automatic step.
 
 use crate::model::{EnumType, Kind, ModelError, Value, Values, Variable};
+use esc_core::scenario::keys::{self, Key, KeyType};
 use esc_core::Scenario;
 
-pub static LAW_ORDER: EnumType = EnumType {
-    name: "LawOrder",
-    items: &[
-        ("first", "first order, condition C1 (Dürr et al. 2013)"),
-        ("third", "third order, condition C3 (exponentially convergent)"),
-        (
-            "bounded",
-            "bounded normalised first order: v = A sin(omega t + phi), dphi = kappa dJ / G (sampled mode)",
-        ),
-    ],
-};
+pub use esc_core::scenario::keys::{CONTROL_MODE, LAW_ORDER, LIGHT_PROFILE, OBJECTIVE_KIND, QUANTISATION};
 
-pub static OBJECTIVE_KIND: EnumType = EnumType {
-    name: "ObjectiveKind",
-    items: &[
-        ("quartic", "C1 (x-xd)^4 + C2 (y-yd)^4"),
-        ("quadratic", "C1 (x-xd)^2 + C2 (y-yd)^2"),
-        ("power", "C1 (x-xd)^m + C2 (y-yd)^m, m = objective.power"),
-        ("light", "ambient - peak exp(-shape(r^2/(2 width^2)))"),
-    ],
-};
-
-pub static LIGHT_PROFILE: EnumType = EnumType {
-    name: "LightProfile",
-    items: &[
-        ("flat-top", "quartic near the lamp: the third-order law converges"),
-        ("gaussian", "quadratic near the lamp: use the first-order law"),
-    ],
-};
-
-pub static CONTROL_MODE: EnumType = EnumType {
-    name: "ControlMode",
-    items: &[
-        ("continuous", "the law evaluated inside the integrator"),
-        ("sampled", "the law evaluated at control.rate_hz, commands held"),
-    ],
-};
-
-pub static QUANTISATION: EnumType = EnumType {
-    name: "Quantisation",
-    items: &[
-        (
-            "truncate",
-            "send the command truncated toward zero, as the robot executes it",
-        ),
-        (
-            "error-feedback",
-            "send the nearest multiple of the quantum, carrying the remainder to the next sample",
-        ),
-    ],
-};
-
-const REAL: Kind = Kind::Real { unit: None };
-
-const fn real(unit: &'static str) -> Kind {
-    Kind::Real { unit: Some(unit) }
+/// The FMU variable kind and description of scenario key `key`, from the core's key table.
+fn describe(key: &str) -> (Kind, &'static Key) {
+    let k = keys::find(key).unwrap_or_else(|| panic!("no scenario key `{key}`"));
+    let kind = match k.ty {
+        KeyType::Real => Kind::Real { unit: k.unit },
+        KeyType::Integer => Kind::Integer,
+        KeyType::Boolean => Kind::Boolean,
+        KeyType::Choice(c) => Kind::Enumeration(c),
+    };
+    (kind, k)
 }
 
-/// Keys whose 0 means the scenario's `inf` (no limit).
-const LIMITS: &[&str] = &["robot.v_max", "robot.omega_max"];
-
-fn describe(key: &str) -> (Kind, &'static str) {
-    match key {
-        "law.order" => (
-            Kind::Enumeration(&LAW_ORDER),
-            "Velocity law: first or third order, or the bounded normalised law",
-        ),
-        "law.a" => (REAL, "Dither gain a (g2 = a)"),
-        "law.c" => (REAL, "Feedback gain c (g1 = c J~)"),
-        "law.epsilon" => (
-            real("s"),
-            "Dither period epsilon (dither frequency 2 pi kappa / epsilon)",
-        ),
-        "law.omega" => (real("rad/s"), "Constant turn rate Omega of the unicycle"),
-        "law.kappa" => (Kind::Integer, "Integer frequency multiplier kappa (>= 1)"),
-        "law.delay_compensation" => (
-            real("s"),
-            "Delay compensation: the feedback harmonic is evaluated at t - tau_c (0: none)",
-        ),
-        "law.speed_amplitude" => (real("m/s"), "bounded: speed amplitude A (|v| <= A)"),
-        "law.phase_gain" => (
-            REAL,
-            "bounded: phase gain kappa, rad per normalised change of J (0: 0.3 omega)",
-        ),
-        "law.gradient_time" => (
-            real("s"),
-            "bounded: time constant T_g of the running mean G of |dJ/dt|",
-        ),
-        "law.gradient_floor" => (REAL, "bounded: floor G_min of G, J/s (0: none)"),
-        "law.increment_clip" => (
-            REAL,
-            "bounded: each change of J clipped to +-(this G dt) before it enters G and phi (0: none)",
-        ),
-        "filter.enabled" => (Kind::Boolean, "High-pass filter J~ = J - e h, dh/dt = J - e h"),
-        "filter.e" => (real("rad/s"), "High-pass filter constant e"),
-        "filter.h0" => (REAL, "Initial filter state h(0)"),
-        "objective.kind" => (Kind::Enumeration(&OBJECTIVE_KIND), "Objective field J(x, y)"),
-        "objective.c1" => (REAL, "Coefficient C1 of the x term"),
-        "objective.c2" => (REAL, "Coefficient C2 of the y term"),
-        "objective.xd" => (real("m"), "x of the minimiser (the lamp for light)"),
-        "objective.yd" => (real("m"), "y of the minimiser (the lamp for light)"),
-        "objective.power" => (Kind::Integer, "Even power m of kind = power (2, 4, 6 or 8)"),
-        "objective.offset" => (REAL, "Constant added to J (a sensor's constant reading)"),
-        "objective.ambient" => (REAL, "light: the reading far from the lamp"),
-        "objective.peak" => (REAL, "light: how far the reading falls at the lamp"),
-        "objective.width" => (real("m"), "light: radius scale sigma of the lit spot"),
-        "objective.profile" => (
-            Kind::Enumeration(&LIGHT_PROFILE),
-            "light: local shape of the peak",
-        ),
-        "measurement.noise_variance" => (REAL, "Variance of the zero-mean Gaussian noise on J"),
-        "measurement.noise_sample_time" => (real("s"), "Each noise draw is held this long"),
-        "measurement.seed" => (Kind::Integer, "Seed of the noise (>= 0)"),
-        "measurement.delay" => (real("s"), "Transport delay on J (J(0) is seen before it)"),
-        "measurement.quantum" => (REAL, "J is rounded to a multiple of this (0: off)"),
-        "measurement.sample_rate_hz" => (
-            real("Hz"),
-            "The sensor's own rate (0: J seen continuously); each sample is held",
-        ),
-        "measurement.delay_jitter" => (
-            real("s"),
-            "With sample_rate_hz: each sample is delay + U(0, delay_jitter) old",
-        ),
-        "robot.x0" => (real("m"), "Initial x"),
-        "robot.y0" => (real("m"), "Initial y"),
-        "robot.theta0" => (real("rad"), "Initial heading"),
-        "robot.v_max" => (real("m/s"), "Speed limit (0: none)"),
-        "robot.omega_max" => (real("rad/s"), "Turn-rate limit (0: none)"),
-        "robot.v_quantum" => (
-            real("m/s"),
-            "Speed commands truncated to multiples of this (0: off)",
-        ),
-        "robot.omega_quantum" => (
-            real("rad/s"),
-            "Turn-rate commands truncated to multiples of this (0: off)",
-        ),
-        "control.mode" => (Kind::Enumeration(&CONTROL_MODE), "How the law reaches the robot"),
-        "control.rate_hz" => (real("Hz"), "Control rate of the sampled mode"),
-        "control.quantisation" => (
-            Kind::Enumeration(&QUANTISATION),
-            "How sampled commands meet the robot's quanta",
-        ),
-        "sim.step" => (
-            real("s"),
-            "Internal step (0: epsilon/100 continuous, a tenth of the control period sampled)",
-        ),
-        "sim.divergence_distance" => (
-            real("m"),
-            "A run farther than this from the target stops as diverged",
-        ),
-        "sim.divergence_factor" => (
-            REAL,
-            "... or farther than this many times the initial distance (never less than 0.5 m)",
-        ),
-        other => panic!("no FMU parameter for scenario key `{other}`"),
-    }
+/// Whether 0 stands for the scenario's `inf` for variable `name`.
+fn zero_is_unlimited(name: &str) -> bool {
+    keys::find(name).is_some_and(|k| k.zero_is_unlimited)
 }
 
 fn scenario_value(doc: &toml::Table, key: &str) -> Option<toml::Value> {
@@ -237,7 +99,7 @@ pub fn parameters(s: &Scenario, keys: &[&'static str], first_vr: u32) -> Vec<Var
 }
 
 fn parameter(doc: &toml::Table, key: &'static str, vr: u32) -> Variable {
-    let (kind, description) = describe(key);
+    let (kind, spec) = describe(key);
     let value = scenario_value(doc, key);
     let start = match (kind, value) {
         (Kind::Real { .. }, None) => Value::Real(0.0),
@@ -246,7 +108,7 @@ fn parameter(doc: &toml::Table, key: &'static str, vr: u32) -> Variable {
                 .as_float()
                 .or(v.as_integer().map(|i| i as f64))
                 .expect("a number");
-            Value::Real(if x.is_infinite() && LIMITS.contains(&key) {
+            Value::Real(if x.is_infinite() && spec.zero_is_unlimited {
                 0.0
             } else {
                 x
@@ -266,8 +128,8 @@ fn parameter(doc: &toml::Table, key: &'static str, vr: u32) -> Variable {
         }
         (_, None) => panic!("scenario key `{key}` has no value"),
     };
-    let p = Variable::parameter(key, vr, kind, start, description);
-    if matches!(key, "law.a" | "law.c") {
+    let p = Variable::parameter(key, vr, kind, start, spec.description);
+    if spec.tunable {
         p.tunable()
     } else {
         p
@@ -284,7 +146,7 @@ pub fn scenario(base: &Scenario, values: &Values) -> Result<Scenario, ModelError
             continue;
         }
         let toml_value = match (variable.kind, *value) {
-            (Kind::Real { .. }, Value::Real(x)) if x == 0.0 && LIMITS.contains(&variable.name) => {
+            (Kind::Real { .. }, Value::Real(x)) if x == 0.0 && zero_is_unlimited(variable.name) => {
                 toml::Value::Float(f64::INFINITY)
             }
             (Kind::Real { .. }, Value::Real(x)) if x == 0.0 && variable.name == "sim.step" => continue,
