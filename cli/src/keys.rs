@@ -5,7 +5,7 @@ use esc_core::scenario::keys::markdown_table;
 use std::io::Write;
 use std::path::PathBuf;
 
-/// The README markers between which `esc keys --readme` writes the table.
+/// The markers between which `esc keys --readme` writes the table (docs/simulation.md has them).
 pub const BEGIN: &str = "<!-- scenario-keys -->\n";
 pub const END: &str = "<!-- /scenario-keys -->";
 

@@ -1,4 +1,4 @@
-//! `esc keys` and the README's key table: generated from the core's key table, never edited by
+//! `esc keys` and the key table of docs/simulation.md: generated from the core's key table, never edited by
 //! hand (the README once lacked `control.quantisation` while every other table had it).
 
 mod common;
@@ -7,10 +7,11 @@ use common::{esc, stdout};
 use std::path::Path;
 
 fn readme_block() -> String {
-    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md")).unwrap();
+    let text =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/simulation.md")).unwrap();
     let start = text
         .find("<!-- scenario-keys -->\n")
-        .expect("the README's key table markers")
+        .expect("the key table markers of docs/simulation.md")
         + 23;
     let end = start + text[start..].find("<!-- /scenario-keys -->").unwrap();
     text[start..end].to_string()
@@ -24,7 +25,7 @@ fn the_readmes_key_table_is_the_key_table() {
     assert_eq!(
         readme_block(),
         stdout(&out),
-        "README.md's key table differs from the core's; regenerate with `esc keys --readme README.md`"
+        "docs/simulation.md's key table differs from the core's; regenerate with `esc keys --readme docs/simulation.md`"
     );
 }
 

@@ -10,12 +10,21 @@ use crate::unicycle::{Command, Limits, Quantisation};
 /// Why an update produced no command (the caller must then send [`Command::STOP`]).
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum ControllerError {
+    /// The measurement J is NaN or infinite.
     #[error("measurement J = {0} is not a finite number")]
     NonFiniteMeasurement(f64),
+    /// The update time t is NaN or infinite.
     #[error("time t = {0} is not a finite number")]
     NonFiniteTime(f64),
+    /// The update time is earlier than the previous update's.
     #[error("time went back from t = {previous} to t = {now}")]
-    TimeWentBack { previous: f64, now: f64 },
+    TimeWentBack {
+        /// Time of the previous update, s.
+        previous: f64,
+        /// Time of this update, s.
+        now: f64,
+    },
+    /// The law gave a NaN or infinite speed at time t (s).
     #[error("the law gave a non-finite speed at t = {0}")]
     NonFiniteCommand(f64),
 }
@@ -23,9 +32,13 @@ pub enum ControllerError {
 /// What a controller remembers between updates (for FMU state save and restore).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ControllerState {
+    /// High-pass filter state h (0 without the filter).
     pub filter_state: f64,
+    /// Time and measured J of the last update, `(t, J)`.
     pub previous: Option<(f64, f64)>,
+    /// J̃ of the last update.
     pub j_tilde: f64,
+    /// The last command returned (STOP before the first update).
     pub command: Command,
     /// Error feedback's part of earlier commands not yet sent (zero when truncating).
     #[serde(default)]
@@ -35,12 +48,16 @@ pub struct ControllerState {
     pub bounded: BoundedState,
 }
 
+/// The sampled-data controller: measured J at time t → command (v, Ω).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Controller {
+    /// The velocity law that gives v (replaced by the bounded law for `law.order = "bounded"`).
     pub law: VelocityLaw,
     /// The constant turn rate Ω the law pairs with, rad/s.
     pub turn_rate: f64,
+    /// The robot's speed limits and command quanta.
     pub limits: Limits,
+    /// How commands are put on the robot's quantisation grid.
     pub quantisation: Quantisation,
     filter: Option<HighPass>,
     initial_filter_state: f64,
@@ -54,6 +71,7 @@ pub struct Controller {
 }
 
 impl Controller {
+    /// A controller of `law`, turn rate Ω (rad/s), an optional filter and `limits`, truncating commands.
     pub fn new(law: VelocityLaw, turn_rate: f64, filter: Option<HighPass>, limits: Limits) -> Self {
         Self {
             law,
@@ -71,6 +89,7 @@ impl Controller {
         }
     }
 
+    /// The controller a scenario describes: its law, filter, limits and quantisation.
     pub fn from_scenario(s: &Scenario) -> Self {
         let filter = s.filter.enabled.then(|| HighPass::new(s.filter.e, s.filter.h0));
         Self {
@@ -139,6 +158,7 @@ impl Controller {
         self.bounded_state = BoundedState::default();
     }
 
+    /// The state to save (restore it with [`Controller::set_state`]).
     pub fn state(&self) -> ControllerState {
         ControllerState {
             filter_state: self.filter_state(),
@@ -150,6 +170,7 @@ impl Controller {
         }
     }
 
+    /// Restores a state from [`Controller::state`].
     pub fn set_state(&mut self, state: ControllerState) {
         if let Some(f) = &mut self.filter {
             f.h = state.filter_state;

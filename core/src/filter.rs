@@ -6,11 +6,14 @@
 /// Filter constant and state; `e` is the paper's e (rad/s), `h` its filter state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HighPass {
+    /// Filter constant e, rad/s.
     pub e: f64,
+    /// Filter state h.
     pub h: f64,
 }
 
 impl HighPass {
+    /// A filter of constant `e` (rad/s) starting at state `h0`.
     pub fn new(e: f64, h0: f64) -> Self {
         Self { e, h: h0 }
     }

@@ -6,12 +6,16 @@ use nalgebra::SVector;
 /// Where in a step a stage is evaluated: RK4 needs t, t + h/2 (twice) and t + h.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StagePoint {
+    /// At t (k1).
     Start,
+    /// At t + h/2 (k2 and k3).
     Middle,
+    /// At t + h (k4).
     End,
 }
 
 impl StagePoint {
+    /// The point's time after the step start for a step `h`: 0, h/2 or h.
     pub fn offset(self, h: f64) -> f64 {
         match self {
             StagePoint::Start => 0.0,
@@ -59,10 +63,15 @@ where
 /// Step times are `t0 + k·h`, never accumulated, so no rounding drift builds up.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepPlan {
+    /// Start time t0.
     pub t0: f64,
+    /// End time t1.
     pub t1: f64,
+    /// Length h of a whole step.
     pub h: f64,
+    /// Number of whole steps of h.
     pub whole: u64,
+    /// Length of the shorter last step (0: none).
     pub remainder: f64,
 }
 
@@ -70,6 +79,7 @@ impl StepPlan {
     /// A remainder shorter than this fraction of a step is absorbed into the last whole step.
     const SNAP: f64 = 1e-9;
 
+    /// The plan for `[t0, t1]` in steps of `h` (no steps for an empty span).
     pub fn new(t0: f64, t1: f64, h: f64) -> Self {
         let span = (t1 - t0).max(0.0);
         let ratio = span / h;
@@ -92,6 +102,7 @@ impl StepPlan {
         }
     }
 
+    /// Number of steps, the shorter last one included.
     pub fn steps(&self) -> u64 {
         self.whole + u64::from(self.remainder > 0.0)
     }
@@ -111,15 +122,20 @@ impl StepPlan {
 /// Re-anchor with [`Phasor::anchor`] every few hundred steps to keep rounding at 1e-15.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Phasor {
+    /// Angular frequency w of the phase, rad/s.
     pub frequency: f64,
+    /// Phase φ0 at t = 0, rad.
     pub phase0: f64,
+    /// cos φ at the current point.
     pub cos: f64,
+    /// sin φ at the current point.
     pub sin: f64,
     half_cos: f64,
     half_sin: f64,
 }
 
 impl Phasor {
+    /// The phasor of `φ0 + w t` anchored at t = 0, rotating by `half_step` (s) at a time.
     pub fn new(frequency: f64, phase0: f64, half_step: f64) -> Self {
         let (half_sin, half_cos) = (frequency * half_step).sin_cos();
         let mut p = Self {

@@ -52,9 +52,13 @@ impl Order {
 /// Cosine and sine of the dither phase `ωt` and of its third harmonic.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DitherPhase {
+    /// cos ωt.
     pub cos1: f64,
+    /// sin ωt.
     pub sin1: f64,
+    /// cos 3ωt.
     pub cos3: f64,
+    /// sin 3ωt.
     pub sin3: f64,
 }
 
@@ -84,6 +88,7 @@ impl DitherPhase {
 /// [`BoundedState`], which the [`crate::Controller`] advances).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VelocityLaw {
+    /// The law's order: condition C1, C3, or the bounded law.
     pub order: Order,
     /// `ω = 2πκ/ε`, rad/s.
     pub dither_frequency: f64,

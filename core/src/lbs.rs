@@ -22,11 +22,17 @@ use nalgebra::{Matrix2, Vector2};
 /// The averaged model of a law on a field.
 #[derive(Debug, Clone, Copy)]
 pub struct AveragedModel<F: Field> {
+    /// The law whose bracket is averaged.
     pub order: Order,
+    /// Dither gain a (`g2 = a e`); A for the bounded law.
     pub a: f64,
+    /// Feedback gain c (`g1 = c J e`); κ/ω for the bounded law.
     pub c: f64,
+    /// Turn rate Ω, rad/s.
     pub turn_rate: f64,
+    /// Initial heading θ0, rad.
     pub theta0: f64,
+    /// The objective J.
     pub field: F,
     /// `bounded`: G_min (0: none).
     pub gradient_floor: f64,
@@ -84,12 +90,15 @@ pub enum Theorem1Case {
 /// Theorem 1 evaluated for gains c1, c2 and turn rate Ω.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Theorem1 {
+    /// LBS gain c1.
     pub c1: f64,
+    /// LBS gain c2.
     pub c2: f64,
     /// The case whose gain ratio holds, if any.
     pub case: Option<Theorem1Case>,
     /// Ω must exceed this (when a case holds).
     pub omega_bound: Option<f64>,
+    /// The turn rate Ω judged, rad/s.
     pub omega: f64,
     /// The theorem's conditions hold: the LBS is exponentially stable.
     pub holds: bool,

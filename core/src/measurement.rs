@@ -13,6 +13,7 @@ pub struct NoiseSource {
 }
 
 impl NoiseSource {
+    /// A generator seeded with `seed` (expanded by SplitMix64).
     pub fn new(seed: u64) -> Self {
         let mut s = seed;
         let mut split_mix = || {
@@ -70,6 +71,7 @@ pub struct HeldNoise {
 }
 
 impl HeldNoise {
+    /// Noise of `variance`, each draw held `sample_time` s, drawn from `seed`.
     pub fn new(variance: f64, sample_time: f64, seed: u64) -> Self {
         Self {
             std_dev: variance.sqrt(),
@@ -164,6 +166,7 @@ pub struct JitteredSampler {
 }
 
 impl JitteredSampler {
+    /// Samples at `rate_hz`, each `delay + U(0, jitter)` s old, the ages drawn from `seed`.
     pub fn new(rate_hz: f64, delay: f64, jitter: f64, seed: u64) -> Self {
         Self {
             period: 1.0 / rate_hz,
@@ -207,8 +210,11 @@ pub fn quantise(value: f64, quantum: f64) -> f64 {
 /// The measurement path from the true J to the controller's input.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MeasurementChain {
+    /// The transport delay line (also the sampler's history).
     pub delay: Option<TransportDelay>,
+    /// Additive held Gaussian noise.
     pub noise: Option<HeldNoise>,
+    /// J is rounded to a multiple of this (0: off).
     pub quantum: f64,
     /// A sensor sampled at its own rate with a random age (the delay line is its history).
     #[serde(default)]
@@ -237,6 +243,7 @@ impl MeasurementChain {
         }
     }
 
+    /// Whether J passes unchanged: no delay, noise, quantisation or sampler.
     pub fn is_ideal(&self) -> bool {
         self.delay.is_none() && self.noise.is_none() && self.quantum == 0.0 && self.sampler.is_none()
     }

@@ -22,6 +22,7 @@ pub trait Field {
     /// The constant added to J.
     fn offset(&self) -> f64;
 
+    /// J at (x, y): the shape at the displacement from the minimiser plus the offset.
     #[inline(always)]
     fn value(&self, x: f64, y: f64) -> f64 {
         let (xd, yd) = self.target();
@@ -48,15 +49,21 @@ pub trait Field {
 /// `c1 (x−xd)^m + c2 (y−yd)^m + offset` with m even (quadratic, quartic and higher powers).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EvenPower<const M: i32> {
+    /// Coefficient C1 of the x term.
     pub c1: f64,
+    /// Coefficient C2 of the y term.
     pub c2: f64,
+    /// Minimiser x, m.
     pub xd: f64,
+    /// Minimiser y, m.
     pub yd: f64,
+    /// Constant added to J.
     pub offset: f64,
 }
 
 /// The paper's objective.
 pub type Quartic = EvenPower<4>;
+/// `C1 (x−xd)² + C2 (y−yd)²`.
 pub type Quadratic = EvenPower<2>;
 
 impl<const M: i32> Field for EvenPower<M> {
@@ -110,12 +117,19 @@ pub enum LightProfile {
 /// A light sensor's reading around a lamp at (xd, yd).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Light {
+    /// Lamp x, m.
     pub xd: f64,
+    /// Lamp y, m.
     pub yd: f64,
+    /// The reading far from the lamp.
     pub ambient: f64,
+    /// How far the reading falls at the lamp.
     pub peak: f64,
+    /// Radius scale σ of the lit spot, m.
     pub width: f64,
+    /// Local shape of the peak.
     pub profile: LightProfile,
+    /// Constant added to J.
     pub offset: f64,
 }
 
@@ -142,10 +156,15 @@ impl Field for Light {
 /// Any of the objectives, built from a scenario's `[objective]` section.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Objective {
+    /// `C1 (x−xd)² + C2 (y−yd)²`.
     Quadratic(Quadratic),
+    /// The paper's `C1 (x−xd)⁴ + C2 (y−yd)⁴`.
     Quartic(Quartic),
+    /// `C1 (x−xd)⁶ + C2 (y−yd)⁶`.
     Sextic(EvenPower<6>),
+    /// `C1 (x−xd)⁸ + C2 (y−yd)⁸`.
     Octic(EvenPower<8>),
+    /// A light sensor's reading around a lamp.
     Light(Light),
 }
 

@@ -5,12 +5,16 @@ const MAGIC: &[u8; 4] = b"ESCS";
 const VERSION: u8 = 1;
 const HEADER: usize = 4 + 1 + 8;
 
+/// Why bytes cannot be restored as a run's state.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SnapshotError {
+    /// The bytes are not a sealed state: bad header, checksum or payload.
     #[error("not a saved state: {0}")]
     Corrupt(&'static str),
+    /// The state was saved in another format version.
     #[error("saved state of version {0}; this build reads version {VERSION}")]
     Version(u8),
+    /// The state does not fit this simulation.
     #[error("saved state does not fit this simulation: {0}")]
     Mismatch(String),
 }
@@ -21,6 +25,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
+/// Seals a JSON value as a checked byte string.
 pub fn seal(value: &serde_json::Value) -> Vec<u8> {
     let payload = serde_json::to_vec(value).expect("a JSON value always serialises");
     let mut out = Vec::with_capacity(HEADER + payload.len());
@@ -31,6 +36,7 @@ pub fn seal(value: &serde_json::Value) -> Vec<u8> {
     out
 }
 
+/// The JSON value of a sealed byte string, once header, version and checksum check out.
 pub fn open(bytes: &[u8]) -> Result<serde_json::Value, SnapshotError> {
     if bytes.len() < HEADER || &bytes[..4] != MAGIC {
         return Err(SnapshotError::Corrupt("missing the ESCS header"));

@@ -9,19 +9,25 @@ use serde::{Deserialize, Serialize};
 /// Position (m) and heading (rad).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Pose {
+    /// Position x, m.
     pub x: f64,
+    /// Position y, m.
     pub y: f64,
+    /// Heading θ, rad.
     pub theta: f64,
 }
 
 /// A velocity command: forward speed v (m/s) and turn rate Ω (rad/s).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Command {
+    /// Forward speed v, m/s.
     pub v: f64,
+    /// Turn rate Ω, rad/s.
     pub omega: f64,
 }
 
 impl Command {
+    /// Zero speed and turn rate.
     pub const STOP: Command = Command { v: 0.0, omega: 0.0 };
 }
 
@@ -47,6 +53,7 @@ impl Pose {
         }
     }
 
+    /// Distance from the pose's position to (x, y), m.
     pub fn distance_to(&self, x: f64, y: f64) -> f64 {
         (self.x - x).hypot(self.y - y)
     }
@@ -70,14 +77,18 @@ pub enum Quantisation {
 /// Speed limits and command quantisation of a robot. A limit of +∞ and a quantum of 0 disable.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
+    /// Speed limit, m/s.
     pub v_max: f64,
+    /// Turn-rate limit, rad/s.
     pub omega_max: f64,
     /// Commands are truncated toward zero to a multiple of this (TurtleBot3: 0.01 m/s).
     pub v_quantum: f64,
+    /// Turn-rate commands are truncated toward zero to a multiple of this, rad/s.
     pub omega_quantum: f64,
 }
 
 impl Limits {
+    /// No limits and no quantisation.
     pub const NONE: Limits = Limits {
         v_max: f64::INFINITY,
         omega_max: f64::INFINITY,
@@ -94,6 +105,7 @@ impl Limits {
         }
     }
 
+    /// `value` saturated to ±`max`, then truncated toward zero to a multiple of `quantum` (0: none).
     #[inline(always)]
     pub fn limit(value: f64, max: f64, quantum: f64) -> f64 {
         let saturated = value.clamp(-max, max);

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Regenerates the studies of the bounded law (README "Beyond the paper"): the targets of shape,
+# Regenerates the studies of the bounded law (docs/simulation.md, "Beyond the paper"): the targets of shape,
 # basin, delay uncertainty, robot and noise, each a sweep with its plots (about 8 minutes on 2
 # cores). Usage: docs/studies/bounded.sh [path/to/esc]   (default: target/release/esc)
 set -eu

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Regenerates the four design studies of README.md ("Design tools") (about 3 minutes on 2 cores).
+# Regenerates the four design studies of docs/design.md ("Studies") (about 3 minutes on 2 cores).
 # Usage: docs/studies/run.sh [path/to/esc]   (default: target/release/esc; build it with
 # `cargo build --release -p esc-cli`)
 set -eu

@@ -4,6 +4,7 @@
 use esc_core::scenario::ScenarioError;
 use esc_core::snapshot::SnapshotError;
 
+/// Why a model cannot be built, stepped, tuned or restored.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModelError {
     /// The parameters do not make a valid scenario (the key and the value are named).
@@ -18,11 +19,19 @@ pub enum ModelError {
     /// A parameter outside its range.
     #[error("`{key}` = {value}: {reason}")]
     Parameter {
+        /// The parameter's name.
         key: String,
+        /// Its value, as text.
         value: String,
+        /// What is wrong with the value.
         reason: String,
     },
     /// A state of another FMU.
     #[error("a state of the FMU with GUID {found}, not of this one ({expected})")]
-    OtherFmu { found: String, expected: String },
+    OtherFmu {
+        /// The GUID the state was saved by.
+        found: String,
+        /// This FMU's GUID.
+        expected: String,
+    },
 }

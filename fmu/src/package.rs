@@ -15,7 +15,9 @@ use zip::CompressionMethod;
 /// Where one platform's library goes inside an FMU: `binaries/<folder>/<id>.<extension>`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Platform {
+    /// The platform folder under `binaries/`: `linux64` (FMI 2.0), `x86_64-linux` (FMI 3.0), ...
     pub folder: &'static str,
+    /// The shared library's file extension: `so`, `dylib` or `dll`.
     pub extension: &'static str,
 }
 
@@ -103,8 +105,10 @@ pub fn library_file_name(os: &str) -> Option<&'static str> {
 /// The file name of the cdylib cargo builds for this crate on this host.
 #[cfg(target_os = "windows")]
 pub const LIBRARY_FILE: &str = "esc_fmu.dll";
+/// The file name of the cdylib cargo builds for this crate on this host.
 #[cfg(target_os = "macos")]
 pub const LIBRARY_FILE: &str = "libesc_fmu.dylib";
+/// The file name of the cdylib cargo builds for this crate on this host.
 #[cfg(not(any(target_os = "windows", target_os = "macos")))]
 pub const LIBRARY_FILE: &str = "libesc_fmu.so";
 

@@ -99,13 +99,13 @@ fn the_closed_loop_has_every_scenario_key_but_the_run_length() {
 
 #[test]
 fn the_readme_tables_are_the_variable_tables() {
-    let path = checked_in_dir().join("../README.md");
+    let path = checked_in_dir().join("../docs/fmu.md");
     let readme = std::fs::read_to_string(&path).unwrap();
     assert_eq!(readme.matches("<!-- fmu-table:").count(), models::all().len());
     assert!(
         esc_fmu::description::readme_tables(&readme).unwrap() == readme,
-        "README.md's FMU tables differ from the variable tables; regenerate with \
-         `cargo run --release -p esc-fmu --bin esc-fmu-build -- --readme README.md`"
+        "docs/fmu.md's FMU tables differ from the variable tables; regenerate with \
+         `cargo run --release -p esc-fmu --bin esc-fmu-build -- --readme docs/fmu.md`"
     );
 }
 

@@ -16,10 +16,18 @@ fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|p| p.into_inner())
 }
 
+/// Why a recording could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
+    /// The file could not be created as an MCAP file.
     #[error("cannot record to {path}: {reason}")]
-    Open { path: String, reason: String },
+    Open {
+        /// The file.
+        path: String,
+        /// The I/O or MCAP error.
+        reason: String,
+    },
+    /// Writing failed, the recording is finished, or a ROS type has no message definition.
     #[error("recording: {0}")]
     Write(String),
 }
@@ -33,6 +41,7 @@ struct Open {
     sequence: u32,
 }
 
+/// An MCAP file being written, until [`Recorder::finish`].
 pub struct Recorder {
     open: Mutex<Option<Open>>,
 }
@@ -40,6 +49,7 @@ pub struct Recorder {
 const TELEMETRY_SCHEMA: &str = r#"{"type":"object","properties":{"t":{"type":"number"},"x":{"type":"number"},"y":{"type":"number"},"J":{"type":"number"},"J_tilde":{"type":"number"},"h":{"type":"number"},"v":{"type":"number"},"omega":{"type":"number"},"state":{"type":"string"},"enabled":{"type":"boolean"}}}"#;
 
 impl Recorder {
+    /// Creates (or truncates) the uncompressed MCAP file `path`, with the `ros2` profile.
     pub fn create(path: &Path) -> Result<Recorder, RecordError> {
         let open = |reason: String| RecordError::Open {
             path: path.display().to_string(),

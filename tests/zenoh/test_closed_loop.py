@@ -18,7 +18,7 @@ from rosbags.typesys import Stores, get_typestore
 from zenoh_helpers import binary, free_port, net_flags, zenoh_peer_config
 
 TS = get_typestore(Stores.ROS2_JAZZY)
-# The tuned design (README.md, "The zenoh node"): error-feedback quantisation (the node's
+# The tuned design (docs/node.md, "Tuning for the robot"): error-feedback quantisation (the node's
 # default on a TurtleBot3) passes the J-term below the 0.01 m/s quantum, and 200 Hz with
 # c = 55 converges fastest without losing the saturated far field: 0.044 m at 900 s in the
 # core's sampled model, where Table 2's c = 10 ends 0.12 m out and c >= 72 stays ~0.8 m out.

@@ -10,12 +10,14 @@ use std::time::Instant;
 /// Where time comes from.
 #[derive(Debug, Clone)]
 pub enum NodeClock {
+    /// The wall clock, counted from the node's start.
     Wall(Instant),
     /// The latest clock sample, s (`NaN` before the first).
     Sim(Arc<AtomicU64>),
 }
 
 impl NodeClock {
+    /// Node time, s: since the start on the wall clock, the latest clock sample on sim time.
     pub fn now(&self) -> f64 {
         match self {
             NodeClock::Wall(start) => start.elapsed().as_secs_f64(),
@@ -40,7 +42,9 @@ impl NodeClock {
 /// A clock sample and when it arrived.
 #[derive(Debug, Clone, Copy)]
 pub struct ClockSample {
+    /// The sample's time, s.
     pub t: f64,
+    /// When it arrived, on the monotonic clock.
     pub arrived: Instant,
     /// Its publisher's GID, where the sample names one (rmw_zenoh's attachment).
     pub source: Option<[u8; 16]>,
@@ -60,6 +64,7 @@ pub struct SimClock {
 }
 
 impl SimClock {
+    /// Subscribes to the clock topic `topic`; fails unless `clock` is a [`NodeClock::Sim`].
     pub async fn subscribe(
         session: &zenoh::Session,
         flavour: Flavour,

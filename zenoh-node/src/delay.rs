@@ -17,8 +17,10 @@ pub struct Ages {
 impl Ages {
     /// How many ages the statistics cover.
     pub const WINDOW: usize = 500;
+    /// How many new ages between recomputations of [`Ages::summary`].
     pub const REFRESH: usize = 25;
 
+    /// Records a pose age, s, dropping the oldest beyond [`Ages::WINDOW`].
     pub fn push(&mut self, age: f64) {
         if self.recent.len() == Self::WINDOW {
             self.recent.pop_front();

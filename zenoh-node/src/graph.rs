@@ -36,7 +36,9 @@ fn qualified(name: &str) -> String {
 /// Whether an entity sends or takes samples.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Role {
+    /// Sends samples (token kind `MP`).
     Publisher,
+    /// Takes samples (token kind `MS`).
     Subscription,
 }
 

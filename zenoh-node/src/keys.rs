@@ -14,7 +14,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Distro {
+    /// ROS 2 Humble: keys carry [`HUMBLE_HASH`].
     Humble,
+    /// ROS 2 Jazzy: keys carry RIHS01 type hashes.
     Jazzy,
 }
 
@@ -25,7 +27,12 @@ pub enum Flavour {
     /// zenoh-bridge-ros2dds.
     Ros2dds,
     /// ROS 2's zenoh middleware.
-    RmwZenoh { domain_id: u32, distro: Distro },
+    RmwZenoh {
+        /// The ROS domain id, the first segment of every key.
+        domain_id: u32,
+        /// The robot's ROS 2 distribution.
+        distro: Distro,
+    },
 }
 
 /// RIHS01 type hashes (ROS 2 Iron and later), by ROS type name.
@@ -113,11 +120,14 @@ pub const HUMBLE_HASH: &str = "TypeHashNotSupported";
 /// recorded channels): the one dispatch from a configured type to its names and hash.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct MessageType {
+    /// The ROS name, `geometry_msgs/msg/Twist`.
     pub ros_type: &'static str,
+    /// The DDS name, `geometry_msgs::msg::dds_::Twist_`.
     pub dds_type: &'static str,
 }
 
 impl MessageType {
+    /// The names of `M`.
     pub const fn of<M: Message>() -> Self {
         Self {
             ros_type: M::ROS_TYPE,
@@ -177,23 +187,30 @@ pub fn esc_key(namespace: &str, leaf: &str) -> String {
 /// in ns since the UNIX epoch, the GID length byte 0x10 and the 16 GID bytes, little-endian.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Attachment {
+    /// The publisher's sample number, from 1.
     pub sequence_number: i64,
+    /// When the sample was sent, ns since the UNIX epoch.
     pub source_timestamp_ns: i64,
+    /// The publisher's GID.
     pub gid: [u8; 16],
 }
 
+/// The length of an encoded [`Attachment`], bytes.
 pub const ATTACHMENT_LEN: usize = 33;
 
 /// Why bytes are not an rmw_zenoh attachment.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum AttachmentError {
+    /// Not [`ATTACHMENT_LEN`] bytes long (the length is given).
     #[error("attachment has {0} bytes, expected 33")]
     Length(usize),
+    /// The GID length byte (given) is not 16.
     #[error("attachment GID length byte is {0:#04x}, expected 0x10")]
     GidLength(u8),
 }
 
 impl Attachment {
+    /// The attachment's 33 bytes.
     pub fn to_bytes(&self) -> [u8; ATTACHMENT_LEN] {
         let mut b = [0u8; ATTACHMENT_LEN];
         b[..8].copy_from_slice(&self.sequence_number.to_le_bytes());
@@ -203,6 +220,7 @@ impl Attachment {
         b
     }
 
+    /// Decodes the 33 bytes of an attachment.
     pub fn from_bytes(b: &[u8]) -> Result<Self, AttachmentError> {
         if b.len() != ATTACHMENT_LEN {
             return Err(AttachmentError::Length(b.len()));
@@ -245,6 +263,7 @@ pub struct AttachmentSequence {
 }
 
 impl AttachmentSequence {
+    /// The sequence of the publisher `gid`, starting at 1.
     pub fn new(gid: [u8; 16]) -> Self {
         Self { next: 1, gid }
     }

@@ -25,9 +25,13 @@ pub const SAFE_FACTOR: f64 = 10.0;
 /// A parameter's value, as both interfaces give it (json, ROS 2 ParameterValue).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Value {
+    /// A boolean (`filter.enabled`).
     Bool(bool),
+    /// An integer.
     Integer(i64),
+    /// A number (NaN where the scenario has no value).
     Double(f64),
+    /// The item of a choice (`law.order`).
     Text(&'static str),
 }
 
@@ -46,6 +50,7 @@ const EXPOSED: &[&str] = &[
 
 /// One parameter the node exposes: a scenario key of the core's table.
 pub struct Entry {
+    /// The scenario key, `law.a`.
     pub name: &'static str,
     key: &'static Key,
 }
@@ -83,6 +88,7 @@ pub static ENTRIES: LazyLock<Vec<Entry>> = LazyLock::new(|| {
         .collect()
 });
 
+/// The exposed parameter `name`, if the node exposes it.
 pub fn entry(name: &str) -> Option<&'static Entry> {
     ENTRIES.iter().find(|e| e.name == name)
 }
@@ -191,12 +197,14 @@ pub fn describe(s: &Scenario, enabled: bool) -> String {
 /// loop they reach. Both parameter interfaces (this queryable and the ROS 2 services) change
 /// them through [`Tuning::apply`], so one safe range holds for both.
 pub struct Tuning {
+    /// The scenario as configured: the centre of the safe ranges.
     pub configured: Scenario,
     current: Mutex<Scenario>,
     control: Arc<Mutex<RobotControl>>,
 }
 
 impl Tuning {
+    /// The tuning of `control`, configured with `scenario`.
     pub fn new(scenario: Scenario, control: Arc<Mutex<RobotControl>>) -> Arc<Self> {
         Arc::new(Self {
             configured: scenario.clone(),
@@ -205,10 +213,12 @@ impl Tuning {
         })
     }
 
+    /// The scenario with the gains in use.
     pub fn current(&self) -> Scenario {
         lock(&self.current).clone()
     }
 
+    /// Whether the robot's controller is switched on.
     pub fn enabled(&self) -> bool {
         lock(&self.control).enabled
     }
@@ -225,6 +235,8 @@ impl Tuning {
     }
 }
 
+/// The queryable on `key` (`<ns>/esc/params`): a query without parameters gets the current
+/// parameters, one with assignments applies them and gets the result or the refusal.
 pub async fn declare(
     session: &zenoh::Session,
     key: String,

@@ -24,7 +24,9 @@ pub enum Delivery {
     Lossless,
 }
 
+/// A publisher of CDR samples on one ROS topic.
 pub struct RosPublisher {
+    /// The zenoh key expression it publishes on.
     pub key: String,
     publisher: Publisher<'static>,
     attachments: Option<Mutex<AttachmentSequence>>,

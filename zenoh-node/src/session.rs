@@ -3,20 +3,38 @@
 
 use std::path::Path;
 
+/// Why the zenoh session, or a publisher or subscriber on it, could not be set up.
 #[derive(Debug, thiserror::Error)]
 pub enum SessionError {
+    /// The zenoh configuration file could not be read.
     #[error("zenoh configuration {path}: {reason}")]
-    ConfigFile { path: String, reason: String },
-    #[error("zenoh configuration `{key}` = {value}: {reason}")]
-    ConfigKey {
-        key: &'static str,
-        value: String,
+    ConfigFile {
+        /// The file.
+        path: String,
+        /// zenoh's error.
         reason: String,
     },
+    /// A flag's value could not be set in the configuration.
+    #[error("zenoh configuration `{key}` = {value}: {reason}")]
+    ConfigKey {
+        /// The configuration key, e.g. `listen/endpoints`.
+        key: &'static str,
+        /// The JSON5 value.
+        value: String,
+        /// zenoh's error.
+        reason: String,
+    },
+    /// The session did not open.
     #[error("cannot open the zenoh session: {0}")]
     Open(String),
+    /// A key expression could not be declared.
     #[error("cannot declare `{key}`: {reason}")]
-    Declare { key: String, reason: String },
+    Declare {
+        /// The key expression.
+        key: String,
+        /// Why not.
+        reason: String,
+    },
 }
 
 /// Flags over the configuration file.
@@ -90,6 +108,7 @@ fn cap_message_size(config: &mut zenoh::Config) -> Result<(), SessionError> {
     Ok(())
 }
 
+/// Opens the zenoh session of `config`.
 pub async fn open(config: zenoh::Config) -> Result<zenoh::Session, SessionError> {
     zenoh::open(config)
         .await

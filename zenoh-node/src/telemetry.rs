@@ -7,26 +7,41 @@ use serde::{Deserialize, Serialize};
 /// A telemetry record as published (field names are the CBOR map keys).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Telemetry {
+    /// Node time of the step, s.
     pub t: f64,
+    /// Pose x, m (NaN without a pose).
     pub x: f64,
+    /// Pose y, m (NaN without a pose).
     pub y: f64,
+    /// J of the step (NaN when stale).
     #[serde(rename = "J")]
     pub j: f64,
+    /// J̃ of the controller's last update (J after the high-pass filter).
     #[serde(rename = "J_tilde")]
     pub j_tilde: f64,
+    /// The controller's filter state h (0 without the filter).
     pub h: f64,
+    /// Commanded forward speed, m/s.
     pub v: f64,
+    /// Commanded turn rate, rad/s.
     pub omega: f64,
+    /// What the step did: `waiting`, `running`, `disabled`, `stale` or `fault`.
     pub state: String,
+    /// Whether the controller is switched on (`<ns>/esc/enable`).
     pub enabled: bool,
+    /// Samples decoded and taken so far.
     pub received: u64,
+    /// Samples rejected so far (undecodable, non-finite or a wrong attachment).
     pub rejected: u64,
+    /// Steps so far that found their input stale.
     pub stale: u64,
+    /// Of `rejected`, the poses whose header stamp was outside the window.
     #[serde(default)]
     pub stamp_rejected: u64,
     /// Node clock − header stamp of the recent poses, s (None before a stamped pose).
     #[serde(default)]
     pub pose_age_median: Option<f64>,
+    /// The 99th percentile of the same ages, s (None before a stamped pose).
     #[serde(default)]
     pub pose_age_p99: Option<f64>,
     /// The law's delay compensation τc, s (measured with `delay_compensation = "measured"`).
@@ -38,6 +53,7 @@ pub struct Telemetry {
 }
 
 impl Telemetry {
+    /// The record of `step` with the robot's counters and pose ages; `delay_compensation` is 0.
     pub fn new(
         step: &Step,
         counters: &Counters,
@@ -67,10 +83,12 @@ impl Telemetry {
         }
     }
 
+    /// The record as a CBOR map.
     pub fn to_cbor(&self) -> Vec<u8> {
         cbor4ii::serde::to_vec(Vec::with_capacity(160), self).expect("a telemetry record always encodes")
     }
 
+    /// Decodes a CBOR record.
     pub fn from_cbor(bytes: &[u8]) -> Result<Self, cbor4ii::serde::DecodeError<std::convert::Infallible>> {
         cbor4ii::serde::from_slice(bytes)
     }

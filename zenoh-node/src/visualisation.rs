@@ -26,6 +26,7 @@ struct Averaging {
     steps: u64,
 }
 
+/// The visualisation publishers of one robot, with its averaged path.
 pub struct Visualisation {
     j: RosPublisher,
     j_tilde: RosPublisher,

@@ -3,7 +3,9 @@
 /// The latest value of an input and when it arrived (node time, s).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Latest<T> {
+    /// The value.
     pub value: T,
+    /// When it arrived, node time, s.
     pub arrived: f64,
 }
 
@@ -11,10 +13,12 @@ pub struct Latest<T> {
 /// restarted) is stale too.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Watchdog {
+    /// The age beyond which an input is stale, s.
     pub timeout: f64,
 }
 
 impl Watchdog {
+    /// Whether `input` arrived at most `timeout` before `now` and not after it (None: never fresh).
     pub fn is_fresh<T>(&self, input: &Option<Latest<T>>, now: f64) -> bool {
         input.as_ref().is_some_and(|l| {
             let age = now - l.arrived;

@@ -48,6 +48,7 @@ pub struct BoundedState {
     pub rate: f64,
     /// The first sample's time and the last sample (t, J).
     pub start: Option<f64>,
+    /// The last sample (t, J).
     pub previous: Option<(f64, f64)>,
     /// Σ|ΔJ| over the warm-up.
     pub warmup_total: f64,

@@ -7,6 +7,7 @@ use crate::unicycle::Quantisation;
 
 /// TurtleBot3 Burger: 0.22 m/s, 2.84 rad/s.
 pub const BURGER_V_MAX: f64 = 0.22;
+/// TurtleBot3 Burger's turn-rate limit, rad/s.
 pub const BURGER_OMEGA_MAX: f64 = 2.84;
 
 /// Name and one-line description of every preset, in the paper's order.

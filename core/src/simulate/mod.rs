@@ -30,9 +30,13 @@ pub use summary::{Summary, SummaryBuilder, CONVERGENCE_TOLERANCE};
 /// The loop's state at one instant (a CSV row).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Sample {
+    /// Time t, s.
     pub time: f64,
+    /// Position x, m.
     pub x: f64,
+    /// Position y, m.
     pub y: f64,
+    /// Heading θ, rad.
     pub theta: f64,
     /// The true objective at (x, y).
     #[serde(rename = "J")]
@@ -46,16 +50,20 @@ pub struct Sample {
     pub h: f64,
     /// The centre of the dither orbit: the position averaged over the last dither period.
     pub x_avg: f64,
+    /// The orbit centre's y (`x_avg` is its x), m.
     pub y_avg: f64,
 }
 
 /// Why and when a run was stopped.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Divergence {
+    /// Time the run was stopped, s.
     pub time: f64,
+    /// Why it was stopped.
     pub reason: DivergenceReason,
 }
 
+/// Why a run was stopped as diverged.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DivergenceReason {
@@ -208,6 +216,7 @@ impl Clone for Simulation {
 }
 
 impl Simulation {
+    /// Validates the scenario and starts its run at t = 0.
     pub fn new(s: &Scenario) -> Result<Self, ScenarioError> {
         s.validate()?;
         let objective = s.objective();
@@ -233,6 +242,7 @@ impl Simulation {
         self.engine.sample()
     }
 
+    /// The current time, s.
     pub fn time(&self) -> f64 {
         self.engine.progress().t
     }
@@ -247,10 +257,12 @@ impl Simulation {
         self.engine.progress().max_abs_v
     }
 
+    /// When and why the run was stopped, if it diverged.
     pub fn divergence(&self) -> Option<Divergence> {
         self.engine.progress().divergence
     }
 
+    /// The objective's minimiser (xd, yd), m.
     pub fn target(&self) -> (f64, f64) {
         self.target
     }

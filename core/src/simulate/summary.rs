@@ -9,21 +9,33 @@ use super::*;
 /// with the dither. `final_x`, `final_y` are the robot's final position.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Summary {
+    /// The run was stopped as diverged.
     pub diverged: bool,
+    /// When and why it was stopped, if it was.
     pub divergence: Option<Divergence>,
+    /// Time of the last output row, s.
     pub final_time: f64,
+    /// The robot's final x, m.
     pub final_x: f64,
+    /// The robot's final y, m.
     pub final_y: f64,
+    /// The orbit centre's final x, m.
     pub final_x_avg: f64,
+    /// The orbit centre's final y, m.
     pub final_y_avg: f64,
+    /// The orbit centre's final distance to the target, m.
     pub final_distance: f64,
     /// First output time after which the orbit centre stays within [`CONVERGENCE_TOLERANCE`].
     #[serde(rename = "time_to_0.01")]
     pub time_to_tolerance: Option<f64>,
+    /// The robot's final distance to the target, m.
     pub final_distance_instantaneous: f64,
+    /// First output time after which the robot stays within [`CONVERGENCE_TOLERANCE`], s.
     #[serde(rename = "time_to_0.01_instantaneous")]
     pub time_to_tolerance_instantaneous: Option<f64>,
+    /// The largest |v| commanded at any step start, m/s.
     pub max_abs_v: f64,
+    /// Integrator steps taken.
     pub steps: u64,
 }
 
@@ -54,6 +66,7 @@ pub struct SummaryBuilder {
 }
 
 impl SummaryBuilder {
+    /// A builder measuring distances to `target` (xd, yd).
     pub fn new(target: (f64, f64)) -> Self {
         Self {
             target,
@@ -67,12 +80,14 @@ impl SummaryBuilder {
         (x - self.target.0).hypot(y - self.target.1)
     }
 
+    /// Adds an output row.
     pub fn add(&mut self, s: &Sample) {
         self.centre_inside.add(s.time, self.distance(s.x_avg, s.y_avg));
         self.robot_inside.add(s.time, self.distance(s.x, s.y));
         self.last = Some(*s);
     }
 
+    /// The summary of the rows added and of the run `sim`.
     pub fn finish(&self, sim: &Simulation) -> Summary {
         let last = self.last.unwrap_or(Sample {
             time: 0.0,

@@ -35,14 +35,21 @@ pub const INCREMENT_CLIP: f64 = 4.0;
 /// The bounded law's part of a [`Proposal`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BoundedDesign {
+    /// Speed amplitude A, m/s.
     pub speed_amplitude: f64,
+    /// Phase gain κ, rad per normalised change of J.
     pub phase_gain: f64,
+    /// T_g, the time constant of the running mean G of |dJ/dt|, s.
     pub gradient_time: f64,
+    /// c_clip: each ΔJ is clipped to `±c_clip · max(G, G_min) · Δt`.
     pub increment_clip: f64,
+    /// Control rate, Hz.
     pub control_rate_hz: f64,
     /// `κ A π²/(16 ω) · cos ωτ_eff`, m/s, and `ω τ_eff (1 + u)`, rad.
     pub drift_speed: f64,
+    /// `ω τ_eff (1 + u)`, rad: the phase lag at the longest admitted delay.
     pub worst_phase_lag: f64,
+    /// u: the true delay may be anywhere in [(1 − u) τ, (1 + u) τ].
     pub delay_uncertainty: f64,
 }
 

@@ -16,13 +16,13 @@
 //!   of the dither.
 
 use crate::law::Order;
-use crate::lbs::{floquet_rate, quartic_gains, theorem1, Theorem1Case};
-use crate::objective::{EvenPower, Field, LightProfile};
+use crate::lbs::{floquet_rate, theorem1};
+use crate::objective::{EvenPower, Field};
 use crate::scenario::{ControlMode, ObjectiveKind, Scenario};
 use crate::simulate::CONVERGENCE_TOLERANCE;
-use crate::unicycle::{Limits, Quantisation};
+use crate::unicycle::Limits;
 use serde::Serialize;
-use serde_json::{json, Value};
+use serde_json::Value;
 use std::f64::consts::PI;
 
 mod bounded;
@@ -36,29 +36,38 @@ pub use tune::{tune, Proposal, TuneError, TuneRequest};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Status {
+    /// The condition holds.
     Pass,
+    /// Marginal; the message says what to change.
     Warn,
+    /// Violated; the message says what to change.
     Fail,
 }
 
 /// One condition of the paper (or implied by it), with the numbers it was judged on.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Condition {
+    /// Short identifier, e.g. `delay` or `filter`.
     pub name: &'static str,
+    /// The verdict.
     pub status: Status,
     /// One sentence with the numbers; for a warning or failure, what to change.
     pub message: String,
+    /// The numbers judged, as JSON.
     pub values: Value,
 }
 
 /// Every condition of a scenario.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CheckReport {
+    /// The worst status of the conditions.
     pub status: Status,
+    /// Every condition, in check order.
     pub conditions: Vec<Condition>,
 }
 
 impl CheckReport {
+    /// The condition named `name`, if it was checked.
     pub fn condition(&self, name: &str) -> Option<&Condition> {
         self.conditions.iter().find(|c| c.name == name)
     }
@@ -77,7 +86,9 @@ fn condition(name: &'static str, status: Status, message: String, values: Value)
 /// (Table 2 at 100 Hz has 9.97 and converges, at 50 Hz 4.99 and wanders), and that `esc tune`
 /// designs for.
 pub const MIN_SAMPLES: f64 = 4.0;
+/// Samples per period of the fastest harmonic below which the loop warns.
 pub const GOOD_SAMPLES: f64 = 8.0;
+/// Samples per period of the fastest harmonic that `esc tune` designs for.
 pub const DESIGN_SAMPLES: f64 = 10.0;
 
 /// The mean delay the law sees: the measurement delay plus, in sampled mode, half a control
@@ -192,6 +203,7 @@ pub struct DelayPhase {
     pub phase_error_degrees: f64,
 }
 
+/// Where the scenario's own effective delay ([`effective_delay`]) falls.
 pub fn delay_phase(s: &Scenario) -> DelayPhase {
     delay_phase_at(s, effective_delay(s))
 }

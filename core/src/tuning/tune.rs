@@ -35,32 +35,44 @@ pub struct Proposal {
     /// The base scenario with the proposed law, filter, delay and output interval.
     #[serde(skip)]
     pub scenario: Scenario,
+    /// Dither gain a (A for the bounded law).
     pub a: f64,
+    /// Feedback gain c (0 for the bounded law).
     pub c: f64,
+    /// Dither period ε, s.
     pub epsilon: f64,
+    /// Turn rate Ω, rad/s.
     pub omega: f64,
+    /// Delay compensation τc, s.
     pub delay_compensation: f64,
+    /// High-pass filter constant e, rad/s (`None`: no filter).
     pub filter_e: Option<f64>,
     /// The averaged model's rate and the time it predicts.
     pub rate: f64,
+    /// Predicted time to within [`CONVERGENCE_TOLERANCE`] of the target, s.
     pub predicted_time: Option<f64>,
     /// The rate the wanted time needs.
     pub wanted_rate: f64,
     /// Why the proposal is slower than wanted, if it is.
     pub limited_by: Option<String>,
+    /// Mean delay the law sees, τ_eff, s.
     pub effective_delay: f64,
+    /// Smallest dither period admitted, s: the request's, raised for a sampled loop.
     pub epsilon_min: f64,
     /// The law designed, and for the bounded law its gains.
     pub order: Order,
+    /// The bounded law's gains (`None` for the third-order law).
     pub bounded: Option<BoundedDesign>,
 }
 
 /// Why a request has no proposal.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TuneError {
+    /// The third-order design needs a quartic objective.
     #[error("`esc tune --law third` designs the third-order law on a quartic objective (objective.kind = quartic; \
              --law bounded designs for any field); {0}")]
     Objective(String),
+    /// A request value is out of range, or no design fits.
     #[error("{0}")]
     Request(String),
 }

@@ -8,7 +8,7 @@
 //! they hold until the next tick, whatever the communication steps.
 
 use super::scenario_parameters::{
-    gains, item_aliases, parameters, scenario, BOUNDED_LAW_KEYS, LATER_LAW_KEYS,
+    item_aliases, parameters, scenario, Gains, BOUNDED_LAW_KEYS, LATER_LAW_KEYS,
 };
 use crate::model::{
     restore_state, save_state, ClockInfo, DefaultExperiment, ModelError, ModelInfo, RealVar, Running,
@@ -43,6 +43,7 @@ fn table2() -> Scenario {
     preset("table2").expect("table2 is a preset")
 }
 
+/// The `EscController` FMU: its identity, variable table, default experiment and builder.
 pub fn info() -> ModelInfo {
     let defaults = table2();
     let mut variables = vec![Variable::independent_time()];
@@ -116,6 +117,7 @@ fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {
     let s = scenario(&table2(), values)?;
     Ok(Box::new(EscController {
         controller: Controller::from_scenario(&s),
+        gains: Gains::resolve(values),
         clocked: None,
         io: [
             values.real_var("J"),
@@ -131,6 +133,7 @@ fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {
 #[derive(Clone)]
 struct EscController {
     controller: Controller,
+    gains: Gains,
     /// In clocked operation: the outputs of the last tick (v, omega, h).
     clocked: Option<[f64; 3]>,
     /// J (input), v, omega, h (outputs).
@@ -180,7 +183,7 @@ impl Running for EscController {
     }
 
     fn tune(&mut self, values: &Values) -> Result<(), ModelError> {
-        let (a, c) = gains(values)?;
+        let (a, c) = self.gains.read(values)?;
         self.controller.law.a = a;
         self.controller.law.c = c;
         Ok(())

@@ -6,7 +6,7 @@
 
 use super::esc_controller::SavedController;
 use super::scenario_parameters::{
-    gains, item_aliases, parameters, scenario, BOUNDED_LAW_KEYS, LATER_LAW_KEYS,
+    item_aliases, parameters, scenario, Gains, BOUNDED_LAW_KEYS, LATER_LAW_KEYS,
 };
 use crate::model::{
     restore_state, save_state, ArrayVariable, DefaultExperiment, Kind, ModelError, ModelInfo, RealVar,
@@ -62,6 +62,7 @@ const SCENARIO_KEYS: &[&str] = &[
 /// The sensor's rate and jitter, after the bounded law's keys.
 const SENSOR_KEYS: &[&str] = &["measurement.sample_rate_hz", "measurement.delay_jitter"];
 
+/// The `EscUnicycle` FMU: its identity, variable table, default experiment and builder.
 pub fn info() -> ModelInfo {
     let table1 = Scenario::default();
     let mut variables = vec![Variable::independent_time()];
@@ -154,12 +155,13 @@ fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {
     let omega = Limits::limit(s.law.omega, s.robot.omega_max, s.robot.omega_quantum);
     let target = s.objective().target();
     let outputs = Outputs::resolve(values);
+    let gains = Gains::resolve(values);
     let arrival = arrival_distance(values)?;
     if values.boolean("use_external_objective") {
         let j_external = values.real_var("J_external");
         let j0 = values.get(j_external);
         Ok(Box::new(ExternalLoop::new(
-            &s, j0, target, outputs, j_external, arrival,
+            &s, j0, target, outputs, j_external, arrival, gains,
         )))
     } else {
         let simulation = Simulation::new(&s)?;
@@ -168,6 +170,7 @@ fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {
             omega,
             target,
             outputs,
+            gains,
             arrival: arrival.map(|distance| Arrival {
                 distance,
                 grid_step: s.step(),
@@ -236,6 +239,7 @@ fn distance(x: f64, y: f64, target: (f64, f64)) -> f64 {
 #[derive(Clone)]
 struct Internal {
     simulation: Simulation,
+    gains: Gains,
     omega: f64,
     target: (f64, f64),
     outputs: Outputs,
@@ -300,7 +304,7 @@ impl Running for Internal {
     }
 
     fn tune(&mut self, values: &Values) -> Result<(), ModelError> {
-        let (a, c) = gains(values)?;
+        let (a, c) = self.gains.read(values)?;
         self.simulation.set_gains(a, c);
         Ok(())
     }
@@ -325,6 +329,7 @@ struct ExternalLoop {
     dynamic: ExternalState,
     outputs: Outputs,
     j_external: RealVar,
+    gains: Gains,
 }
 
 #[derive(Clone, serde::Serialize, serde::Deserialize)]
@@ -344,9 +349,11 @@ impl ExternalLoop {
         outputs: Outputs,
         j_external: RealVar,
         arrival: Option<f64>,
+        gains: Gains,
     ) -> Self {
         let controller = Controller::from_scenario(s);
         Self {
+            gains,
             dynamic: ExternalState {
                 pose: Pose {
                     x: s.robot.x0,
@@ -439,7 +446,7 @@ impl Running for ExternalLoop {
     }
 
     fn tune(&mut self, values: &Values) -> Result<(), ModelError> {
-        let (a, c) = gains(values)?;
+        let (a, c) = self.gains.read(values)?;
         self.controller.law.a = a;
         self.controller.law.c = c;
         Ok(())

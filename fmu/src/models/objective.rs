@@ -23,6 +23,7 @@ const SCENARIO_KEYS: &[&str] = &[
     "objective.profile",
 ];
 
+/// The `Objective` FMU: its identity, variable table, default experiment and builder.
 pub fn info() -> ModelInfo {
     let defaults = Scenario::default();
     let mut variables = vec![Variable::independent_time()];

@@ -4,7 +4,7 @@
 //! FMI forbids INF in modelDescription.xml, so a limit of 0 stands for "no limit" (the scenario's
 //! `inf`), and `sim.step = 0` for the scenario's automatic step.
 
-use crate::model::{EnumType, Kind, ModelError, Value, Values, Variable};
+use crate::model::{EnumType, Kind, ModelError, RealVar, Value, Values, Variable};
 use esc_core::scenario::keys::{self, Key, KeyType};
 use esc_core::Scenario;
 
@@ -199,19 +199,37 @@ pub fn scenario(base: &Scenario, values: &Values) -> Result<Scenario, ModelError
     }
 }
 
-/// The tunable gains `law.a`, `law.c` of `values`, checked as the scenario checks them.
-pub fn gains(values: &Values) -> Result<(f64, f64), ModelError> {
-    let (a, c) = (values.real("law.a"), values.real("law.c"));
-    for (key, x) in [("law.a", a), ("law.c", c)] {
-        if !(x.is_finite() && x > 0.0) {
-            return Err(ModelError::Parameter {
-                key: key.to_string(),
-                value: x.to_string(),
-                reason: "must be a finite number > 0".to_string(),
-            });
+/// The tunable gains `law.a` and `law.c`, resolved to table indices once when a model is built
+/// (a name missing from the table fails the model's build test, never a step).
+#[derive(Debug, Clone, Copy)]
+pub struct Gains {
+    a: RealVar,
+    c: RealVar,
+}
+
+impl Gains {
+    /// The gains of `values`' table.
+    pub fn resolve(values: &Values) -> Self {
+        Self {
+            a: values.real_var("law.a"),
+            c: values.real_var("law.c"),
         }
     }
-    Ok((a, c))
+
+    /// `(a, c)` of `values`, checked as the scenario checks them.
+    pub fn read(&self, values: &Values) -> Result<(f64, f64), ModelError> {
+        let (a, c) = (values.get(self.a), values.get(self.c));
+        for (key, x) in [("law.a", a), ("law.c", c)] {
+            if !(x.is_finite() && x > 0.0) {
+                return Err(ModelError::Parameter {
+                    key: key.to_string(),
+                    value: x.to_string(),
+                    reason: "must be a finite number > 0".to_string(),
+                });
+            }
+        }
+        Ok((a, c))
+    }
 }
 
 #[cfg(test)]

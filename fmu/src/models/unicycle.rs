@@ -20,6 +20,7 @@ const SCENARIO_KEYS: &[&str] = &[
     "robot.omega_quantum",
 ];
 
+/// The `Unicycle` FMU: its identity, variable table, default experiment and builder.
 pub fn info() -> ModelInfo {
     let defaults = Scenario::default();
     let mut variables = vec![Variable::independent_time()];

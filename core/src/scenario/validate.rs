@@ -1,0 +1,163 @@
+//! Range checks of every scenario value.
+
+use super::error::{invalid, ScenarioError};
+use super::sections::{ControlMode, ObjectiveKind, Scenario};
+use crate::law::Order;
+use crate::unicycle::Quantisation;
+
+fn require(key: &str, value: f64, ok: bool, reason: &str) -> Result<(), ScenarioError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(invalid(key, value, reason))
+    }
+}
+
+fn positive(key: &str, value: f64) -> Result<(), ScenarioError> {
+    require(
+        key,
+        value,
+        value.is_finite() && value > 0.0,
+        "must be a finite number > 0",
+    )
+}
+
+fn non_negative(key: &str, value: f64) -> Result<(), ScenarioError> {
+    require(
+        key,
+        value,
+        value.is_finite() && value >= 0.0,
+        "must be a finite number ≥ 0",
+    )
+}
+
+fn finite(key: &str, value: f64) -> Result<(), ScenarioError> {
+    require(key, value, value.is_finite(), "must be a finite number")
+}
+
+fn limit(key: &str, value: f64) -> Result<(), ScenarioError> {
+    require(
+        key,
+        value,
+        value > 0.0 && !value.is_nan(),
+        "must be > 0 (inf for no limit)",
+    )
+}
+impl Scenario {
+    /// Checks every value's range; the error names the key and the value.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        let l = &self.law;
+        positive("law.a", l.a)?;
+        positive("law.c", l.c)?;
+        positive("law.epsilon", l.epsilon)?;
+        finite("law.omega", l.omega)?;
+        non_negative("law.delay_compensation", l.delay_compensation)?;
+        if l.kappa == 0 {
+            return Err(invalid("law.kappa", 0, "must be an integer ≥ 1"));
+        }
+        positive("law.speed_amplitude", l.speed_amplitude)?;
+        non_negative("law.phase_gain", l.phase_gain)?;
+        positive("law.gradient_time", l.gradient_time)?;
+        non_negative("law.gradient_floor", l.gradient_floor)?;
+        non_negative("law.increment_clip", l.increment_clip)?;
+        if l.order == Order::Bounded && self.control.mode != ControlMode::Sampled {
+            return Err(invalid(
+                "law.order",
+                "\"bounded\"",
+                "the bounded law integrates the measured changes of J sample by sample: set \
+                 control.mode = \"sampled\" (control.rate_hz = 100/law.epsilon is as fine as \
+                 the continuous mode's step)",
+            ));
+        }
+        let f = &self.filter;
+        if f.enabled {
+            positive("filter.e", f.e)?;
+        }
+        finite("filter.h0", f.h0)?;
+        let o = &self.objective;
+        finite("objective.xd", o.xd)?;
+        finite("objective.yd", o.yd)?;
+        finite("objective.offset", o.offset)?;
+        match o.kind {
+            ObjectiveKind::Light => {
+                finite("objective.ambient", o.ambient)?;
+                positive("objective.peak", o.peak)?;
+                positive("objective.width", o.width)?;
+            }
+            _ => {
+                positive("objective.c1", o.c1)?;
+                positive("objective.c2", o.c2)?;
+            }
+        }
+        if o.kind == ObjectiveKind::Power && ![2, 4, 6, 8].contains(&o.power) {
+            return Err(invalid(
+                "objective.power",
+                o.power,
+                "must be an even power: 2, 4, 6 or 8",
+            ));
+        }
+        let m = &self.measurement;
+        non_negative("measurement.noise_variance", m.noise_variance)?;
+        positive("measurement.noise_sample_time", m.noise_sample_time)?;
+        non_negative("measurement.delay", m.delay)?;
+        non_negative("measurement.quantum", m.quantum)?;
+        non_negative("measurement.sample_rate_hz", m.sample_rate_hz)?;
+        non_negative("measurement.delay_jitter", m.delay_jitter)?;
+        require(
+            "measurement.delay_jitter",
+            m.delay_jitter,
+            m.delay_jitter == 0.0 || m.sample_rate_hz > 0.0,
+            "needs measurement.sample_rate_hz > 0 (each sample gets its own age)",
+        )?;
+        let r = &self.robot;
+        finite("robot.x0", r.x0)?;
+        finite("robot.y0", r.y0)?;
+        finite("robot.theta0", r.theta0)?;
+        limit("robot.v_max", r.v_max)?;
+        limit("robot.omega_max", r.omega_max)?;
+        non_negative("robot.v_quantum", r.v_quantum)?;
+        non_negative("robot.omega_quantum", r.omega_quantum)?;
+        require(
+            "robot.v_quantum",
+            r.v_quantum,
+            r.v_quantum < r.v_max,
+            "must be below robot.v_max",
+        )?;
+        positive("control.rate_hz", self.control.rate_hz)?;
+        if self.control.quantisation == Quantisation::ErrorFeedback
+            && self.control.mode != ControlMode::Sampled
+        {
+            return Err(invalid(
+                "control.quantisation",
+                "\"error-feedback\"",
+                "needs control.mode = \"sampled\" (it carries a remainder from sample to sample)",
+            ));
+        }
+        let s = &self.sim;
+        positive("sim.t_end", s.t_end)?;
+        if let Some(h) = s.step {
+            positive("sim.step", h)?;
+            require(
+                "sim.step",
+                h,
+                s.t_end / h <= 1e11,
+                "more than 1e11 steps: raise sim.step",
+            )?;
+        }
+        positive("sim.output_interval", s.output_interval)?;
+        require(
+            "sim.output_interval",
+            s.output_interval,
+            s.t_end / s.output_interval <= 1e8,
+            "more than 1e8 rows: raise sim.output_interval",
+        )?;
+        positive("sim.divergence_distance", s.divergence_distance)?;
+        require(
+            "sim.divergence_factor",
+            s.divergence_factor,
+            s.divergence_factor > 1.0,
+            "must be > 1",
+        )?;
+        Ok(())
+    }
+}

@@ -1,0 +1,172 @@
+//! What the FMI 2.0 and FMI 3.0 descriptions and the tables share: the log categories, units,
+//! escaping, numbers, attribute names and the common XML sections.
+
+use crate::model::{Causality, EnumType, Initial, Kind, ModelInfo, Value, Variability, Variable};
+use std::fmt::Write;
+
+/// The log categories every model offers, with what they carry: the one table the model
+/// description and the logger (which indexes it by [`crate::cosimulation`]'s `Category`) read.
+pub const LOG_CATEGORIES: [(&std::ffi::CStr, &str); 4] = [
+    (c"logEvents", "Calls that change the instance's state"),
+    (
+        c"logStatusWarning",
+        "Calls that returned fmi2Warning or fmi2Discard",
+    ),
+    (
+        c"logStatusError",
+        "Calls that returned fmi2Error, with the reason",
+    ),
+    (c"logAll", "Every message"),
+];
+
+/// `(name, base units as (SI exponent name, exponent))`.
+const UNITS: &[(&str, &[(&str, i32)])] = &[
+    ("m", &[("m", 1)]),
+    ("s", &[("s", 1)]),
+    ("rad", &[("rad", 1)]),
+    ("m/s", &[("m", 1), ("s", -1)]),
+    ("rad/s", &[("s", -1), ("rad", 1)]),
+    ("Hz", &[("s", -1)]),
+];
+
+/// `text` for an XML attribute or element.
+pub(crate) fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Shortest text that reads back as the same f64 (never INF or NaN: tables hold finite numbers).
+pub(crate) fn number(x: f64) -> String {
+    assert!(x.is_finite(), "an FMI or SSP file cannot hold {x}");
+    format!("{x:?}")
+}
+
+pub(super) fn start_text(value: Value) -> String {
+    match value {
+        Value::Real(x) => number(x),
+        Value::Integer(i) => i.to_string(),
+        Value::Boolean(b) => b.to_string(),
+    }
+}
+
+pub(super) fn causality(v: &Variable) -> &'static str {
+    match v.causality {
+        Causality::Parameter => "parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Independent => "independent",
+    }
+}
+
+pub(super) fn variability(v: &Variable) -> &'static str {
+    match v.variability {
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+pub(super) fn type_name(kind: Kind) -> &'static str {
+    match kind {
+        Kind::Real { .. } => "Real",
+        Kind::Integer => "Integer",
+        Kind::Boolean => "Boolean",
+        Kind::Enumeration(_) => "Enumeration",
+    }
+}
+
+fn used_units(info: &ModelInfo) -> Vec<&'static (&'static str, &'static [(&'static str, i32)])> {
+    UNITS
+        .iter()
+        .filter(|(name, _)| info.variables.iter().any(|v| v.unit() == Some(name)))
+        .collect()
+}
+
+pub(super) fn index_of(info: &ModelInfo, name: &str) -> usize {
+    1 + info
+        .variables
+        .iter()
+        .position(|v| v.name == name)
+        .unwrap_or_else(|| panic!("{}: no variable `{name}`", info.identifier))
+}
+
+pub(super) fn write_units(w: &mut String, info: &ModelInfo) {
+    let units = used_units(info);
+    if units.is_empty() {
+        return;
+    }
+    writeln!(w, "  <UnitDefinitions>").unwrap();
+    for (name, base) in units {
+        let exponents: String = base.iter().map(|(si, e)| format!(r#" {si}="{e}""#)).collect();
+        writeln!(
+            w,
+            r#"    <Unit name="{}"><BaseUnit{exponents}/></Unit>"#,
+            escape(name)
+        )
+        .unwrap();
+    }
+    writeln!(w, "  </UnitDefinitions>").unwrap();
+}
+
+/// The enumeration types the variables use, each once, in order of first use.
+pub(super) fn enumerations(info: &ModelInfo) -> Vec<&'static EnumType> {
+    let mut enums: Vec<&'static EnumType> = Vec::new();
+    for v in &info.variables {
+        if let Kind::Enumeration(e) = v.kind {
+            if !enums.iter().any(|known| known.name == e.name) {
+                enums.push(e);
+            }
+        }
+    }
+    enums
+}
+
+pub(super) fn write_items(w: &mut String, e: &EnumType, indent: &str) {
+    for (i, (item, description)) in e.items.iter().enumerate() {
+        writeln!(
+            w,
+            r#"{indent}<Item name="{}" value="{}" description="{}"/>"#,
+            escape(item),
+            i + 1,
+            escape(description)
+        )
+        .unwrap();
+    }
+}
+
+pub(super) fn write_log_categories(w: &mut String) {
+    writeln!(w, "  <LogCategories>").unwrap();
+    for (name, description) in LOG_CATEGORIES {
+        let name = name.to_str().expect("ASCII category names");
+        writeln!(
+            w,
+            r#"    <Category name="{name}" description="{}"/>"#,
+            escape(description)
+        )
+        .unwrap();
+    }
+    writeln!(w, "  </LogCategories>").unwrap();
+}
+
+pub(super) fn write_experiment(w: &mut String, info: &ModelInfo) {
+    let e = info.experiment;
+    writeln!(
+        w,
+        r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
+        number(e.start),
+        number(e.stop),
+        number(e.step)
+    )
+    .unwrap();
+}
+
+pub(super) fn initial_attribute(v: &Variable) -> &'static str {
+    match v.initial {
+        Some(Initial::Exact) => r#" initial="exact""#,
+        Some(Initial::Calculated) => r#" initial="calculated""#,
+        None => "",
+    }
+}

@@ -1,0 +1,139 @@
+//! One FMU's model info: its identity, default experiment, clock and arrays, with the GUID
+//! and instantiation token hashed from its description.
+
+use super::running::Build;
+use super::table::{BaseType, Variable};
+
+/// A model's FMI `DefaultExperiment`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DefaultExperiment {
+    /// `startTime` (s).
+    pub start: f64,
+    /// `stopTime` (s).
+    pub stop: f64,
+    /// `stepSize`: the communication step (s).
+    pub step: f64,
+}
+
+/// An FMI 3.0 periodic input clock that ticks a sampled model (FMI 2.0 has none: there every
+/// communication point is a sample).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClockInfo {
+    /// The clock variable's name.
+    pub name: &'static str,
+    /// Its value reference (unique over all types).
+    pub value_reference: u32,
+    /// Its `description` attribute.
+    pub description: &'static str,
+    /// The parameter (Hz) whose inverse is the clock's interval.
+    pub rate: &'static str,
+    /// The outputs that change only at a tick.
+    pub clocked: &'static [&'static str],
+}
+
+/// An FMI 3.0 array variable over scalar variables of the table, which stay as its aliases
+/// (FMI 2.0 has no arrays: there only the scalars exist). Reading it reads its elements in order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArrayVariable {
+    /// The array variable's name.
+    pub name: &'static str,
+    /// Its value reference (unique over all types).
+    pub value_reference: u32,
+    /// Its `description` attribute.
+    pub description: &'static str,
+    /// The scalar variables it is made of, by name.
+    pub elements: &'static [&'static str],
+}
+
+impl ArrayVariable {
+    /// The pose `[x, y, theta]` over the scalar outputs of the same names, at the first value
+    /// reference after `variables`'.
+    pub fn pose(variables: &[Variable]) -> ArrayVariable {
+        let last = variables.iter().map(|v| v.value_reference).max().unwrap_or(0);
+        ArrayVariable {
+            name: "pose",
+            value_reference: last + 1,
+            description: "Robot pose [x, y, theta] (m, m, rad): the scalar outputs x, y, theta as one array",
+            elements: &["x", "y", "theta"],
+        }
+    }
+}
+
+/// One FMU: its identity, its variable table and how to build it.
+pub struct ModelInfo {
+    /// The model identifier: `modelName`, `modelIdentifier` and the library's file name.
+    pub identifier: &'static str,
+    /// The model's `description` attribute.
+    pub description: &'static str,
+    /// HTML paragraphs for documentation/index.html.
+    pub documentation: &'static str,
+    /// The variable table.
+    pub variables: Vec<Variable>,
+    /// The default experiment.
+    pub experiment: DefaultExperiment,
+    /// Builds a running model from the table's current values.
+    pub build: Build,
+    /// The input clock of its FMI 3.0 version, if it has one.
+    pub clock: Option<ClockInfo>,
+    /// Its FMI 3.0 version's array variables.
+    pub arrays: Vec<ArrayVariable>,
+}
+
+impl ModelInfo {
+    /// Stable across builds and compilers: a hash of the model's modelDescription.xml without
+    /// its GUID (every variable, type, unit, start, description and the default experiment, in
+    /// the standard's own serialisation), so any change of the interface changes it.
+    pub fn guid(&self) -> String {
+        identity(&crate::description::render(self, ""))
+    }
+
+    /// The FMI 3.0 instantiation token: as [`ModelInfo::guid`], of the FMI 3.0 description.
+    pub fn instantiation_token(&self) -> String {
+        identity(&crate::description::render3(self, ""))
+    }
+
+    /// The table index of the variable of base type `base` with value reference `vr` (FMI 2.0
+    /// numbers each base type on its own).
+    pub fn variable(&self, base: BaseType, vr: u32) -> Option<usize> {
+        self.variables
+            .iter()
+            .position(|v| v.kind.base() == base && v.value_reference == vr)
+    }
+
+    /// The table indices of the elements of the array variable with value reference `vr`.
+    pub fn array_elements(&self, vr: u32) -> Option<Vec<usize>> {
+        let array = self.arrays.iter().find(|a| a.value_reference == vr)?;
+        let index = |name: &&str| {
+            self.variables
+                .iter()
+                .position(|v| v.name == *name)
+                .unwrap_or_else(|| panic!("array `{}` names no variable `{name}`", array.name))
+        };
+        Some(array.elements.iter().map(index).collect())
+    }
+
+    /// The variable with value reference `vr` of any type (FMI 3.0: they are unique).
+    pub fn variable_of(&self, vr: u32) -> Option<usize> {
+        self.variables.iter().position(|v| v.value_reference == vr)
+    }
+}
+
+/// A GUID-shaped hash of `text`.
+fn identity(text: &str) -> String {
+    let a = fnv1a(0xcbf2_9ce4_8422_2325, text.as_bytes());
+    let b = fnv1a(0x6c62_272e_07bb_0142, text.as_bytes());
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        a >> 32,
+        (a >> 16) & 0xffff,
+        a & 0xffff,
+        b >> 48,
+        b & 0xffff_ffff_ffff
+    )
+}
+
+fn fnv1a(seed: u64, bytes: &[u8]) -> u64 {
+    bytes
+        .iter()
+        .fold(seed, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3))
+}

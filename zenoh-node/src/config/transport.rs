@@ -1,0 +1,71 @@
+//! How the process reaches zenoh and which ROS 2 flavour it speaks.
+
+use super::document::{invalid, ConfigError};
+use crate::keys::{Distro, Flavour};
+use serde::Deserialize;
+use std::path::PathBuf;
+
+/// How the process reaches zenoh and which ROS 2 flavour it speaks (shared by all robots).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TransportConfig {
+    /// A zenoh configuration file (json5), passed to zenoh untouched; relative to this file.
+    pub zenoh_config: Option<PathBuf>,
+    /// `ros2dds` (zenoh-bridge-ros2dds) or `rmw_zenoh`.
+    pub flavour: String,
+    /// rmw_zenoh: the ROS domain id.
+    pub domain_id: u32,
+    /// rmw_zenoh: `humble` or `jazzy` (type hashes).
+    pub distro: Distro,
+    /// Follow the clock topic instead of the wall clock.
+    pub use_sim_time: bool,
+    /// The clock topic followed with `use_sim_time`.
+    pub clock_topic: String,
+    /// SCHED_FIFO priority of the wall-clock control loop (1..=99; 0: normal scheduling).
+    pub realtime_priority: u8,
+}
+
+impl Default for TransportConfig {
+    fn default() -> Self {
+        Self {
+            zenoh_config: None,
+            flavour: "ros2dds".into(),
+            domain_id: 0,
+            distro: Distro::Jazzy,
+            use_sim_time: false,
+            clock_topic: "/clock".into(),
+            realtime_priority: 10,
+        }
+    }
+}
+
+impl TransportConfig {
+    /// The ROS 2 flavour named by `flavour`, with `domain_id` (0..=232) and `distro` for rmw_zenoh.
+    pub fn flavour(&self) -> Result<Flavour, ConfigError> {
+        match self.flavour.as_str() {
+            "ros2dds" => Ok(Flavour::Ros2dds),
+            "rmw_zenoh" => {
+                if self.domain_id > 232 {
+                    return Err(invalid("domain_id", self.domain_id, "must be 0..=232"));
+                }
+                Ok(Flavour::RmwZenoh {
+                    domain_id: self.domain_id,
+                    distro: self.distro,
+                })
+            }
+            other => Err(invalid("flavour", other, "must be `ros2dds` or `rmw_zenoh`")),
+        }
+    }
+
+    /// Checks that `realtime_priority` is in 0..=99.
+    pub fn check_priority(&self) -> Result<(), ConfigError> {
+        if self.realtime_priority > 99 {
+            return Err(invalid(
+                "realtime_priority",
+                self.realtime_priority,
+                "must be 0..=99",
+            ));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,352 @@
+//! One robot's control step, free of any transport: the latest pose and measurement, the
+//! watchdog, the enable switch and the core controller → the command to publish.
+//! Every path that is not a healthy update commands zero velocity.
+
+use crate::config::MeasurementSource;
+pub use crate::config::SecondSource;
+pub use crate::delay::Ages;
+use crate::delay::MeasuredDelay;
+use crate::watchdog::{Latest, Watchdog};
+use esc_core::objective::{Field, Objective};
+use esc_core::unicycle::{Command, Pose};
+use esc_core::{Controller, ControllerError, Scenario};
+use serde::Serialize;
+
+/// What the last step did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum State {
+    /// No step yet.
+    Waiting,
+    /// A healthy step: the controller's command.
+    Running,
+    /// Switched off (`<ns>/esc/enable`): zero velocity.
+    Disabled,
+    /// An input J depends on is missing or older than the timeout.
+    Stale,
+    /// A non-finite input or a controller error.
+    Fault,
+}
+
+impl State {
+    /// The snake_case name, as in the telemetry (`running`).
+    pub fn name(self) -> &'static str {
+        match self {
+            State::Waiting => "waiting",
+            State::Running => "running",
+            State::Disabled => "disabled",
+            State::Stale => "stale",
+            State::Fault => "fault",
+        }
+    }
+}
+
+/// The inputs whose publisher the node tracks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Input {
+    /// The pose topic.
+    Pose,
+    /// The measurement topic.
+    Measurement,
+    /// The clock topic of `use_sim_time`, shared by every robot of the node.
+    Clock,
+}
+
+impl Input {
+    /// The input's name in log lines and the telemetry (`pose`, `measurement`, `clock`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Input::Pose => "pose",
+            Input::Measurement => "measurement",
+            Input::Clock => "clock",
+        }
+    }
+}
+
+/// The publisher (rmw_zenoh GID) first seen on each input, and the first conflict.
+#[derive(Debug, Clone, Default)]
+pub struct Sources {
+    pose: Option<[u8; 16]>,
+    measurement: Option<[u8; 16]>,
+    clock: Option<[u8; 16]>,
+    /// The input, its first publisher and the second one.
+    pub conflict: Option<(Input, [u8; 16], [u8; 16])>,
+}
+
+fn hex(gid: &[u8; 16]) -> String {
+    gid.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Message counters of one robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct Counters {
+    /// Samples decoded and taken.
+    pub received: u64,
+    /// Samples that did not decode, carried non-finite values or a wrong attachment.
+    pub rejected: u64,
+    /// Steps that found their input stale.
+    pub stale: u64,
+    /// Of `rejected`, the poses whose header stamp was outside the window.
+    pub stamp_rejected: u64,
+}
+
+/// The result of one step, for the publisher and the telemetry.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Step {
+    /// Node time of the step, s.
+    pub t: f64,
+    /// Pose x, m (NaN without a pose).
+    pub x: f64,
+    /// Pose y, m (NaN without a pose).
+    pub y: f64,
+    /// J of the step (NaN when stale).
+    #[serde(rename = "J")]
+    pub j: f64,
+    /// J̃ of the controller's last update (J after the high-pass filter).
+    #[serde(rename = "J_tilde")]
+    pub j_tilde: f64,
+    /// The controller's filter state h (0 without the filter).
+    pub h: f64,
+    /// Commanded forward speed, m/s.
+    pub v: f64,
+    /// Commanded turn rate, rad/s.
+    pub omega: f64,
+    /// What the step did.
+    pub state: State,
+}
+
+/// One robot's controller with its inputs.
+#[derive(Debug, Clone)]
+pub struct RobotControl {
+    /// The core controller.
+    pub controller: Controller,
+    /// The scenario's objective: J from the pose with a `known` measurement.
+    pub objective: Objective,
+    /// Where J comes from.
+    pub source: MeasurementSource,
+    /// Input staleness check.
+    pub watchdog: Watchdog,
+    /// The enable switch; off commands zero velocity.
+    pub enabled: bool,
+    /// The law is evaluated at `t + lead` (the loop's known delay, s).
+    pub lead: f64,
+    /// The latest pose and its arrival time.
+    pub pose: Option<Latest<Pose>>,
+    /// The latest measured J and its arrival time.
+    pub measurement: Option<Latest<f64>>,
+    /// Message counters.
+    pub counters: Counters,
+    /// What the last step did.
+    pub state: State,
+    /// The ages of the poses that carried a stamp.
+    pub pose_ages: Ages,
+    /// The latest pose's age when it arrived and its arrival time (None: unstamped).
+    pose_age: Option<(f64, f64)>,
+    /// `delay_compensation = "measured"`: τc follows the pose age.
+    pub measured_delay: Option<MeasuredDelay>,
+    /// `(max_age, max_future)`: a pose stamped more than `max_age` before the node's clock or
+    /// more than `max_future` after it is rejected (None: stamps are not checked).
+    pub stamp_window: Option<(f64, f64)>,
+    /// The publishers seen on the inputs (rmw_zenoh, whose samples name their publisher).
+    pub sources: Sources,
+    /// What a second publisher on an input does.
+    pub second_source: SecondSource,
+    last_t: Option<f64>,
+}
+
+impl RobotControl {
+    /// The controller of `scenario`, J from `source`, inputs stale after `timeout` s.
+    pub fn new(scenario: &Scenario, source: MeasurementSource, timeout: f64, enabled: bool) -> Self {
+        Self {
+            controller: Controller::from_scenario(scenario),
+            objective: scenario.objective(),
+            source,
+            watchdog: Watchdog { timeout },
+            enabled,
+            lead: 0.0,
+            pose: None,
+            measurement: None,
+            counters: Counters::default(),
+            state: State::Waiting,
+            pose_ages: Ages::default(),
+            pose_age: None,
+            measured_delay: None,
+            stamp_window: None,
+            sources: Sources::default(),
+            second_source: SecondSource::Fault,
+            last_t: None,
+        }
+    }
+
+    /// A sample on `input` from publisher `gid`: the first publisher is remembered; another one
+    /// is a conflict, and the first conflict returns the log line naming both.
+    pub fn source_seen(&mut self, input: Input, gid: [u8; 16]) -> Option<String> {
+        let first = match input {
+            Input::Pose => &mut self.sources.pose,
+            Input::Measurement => &mut self.sources.measurement,
+            Input::Clock => &mut self.sources.clock,
+        };
+        let known = *first.get_or_insert(gid);
+        if known == gid || self.sources.conflict.is_some() {
+            return None;
+        }
+        self.sources.conflict = Some((input, known, gid));
+        let what = match self.second_source {
+            SecondSource::Fault => "zero velocity until the node restarts",
+            SecondSource::Warn => "second_source = \"warn\": going on",
+        };
+        Some(format!(
+            "a second publisher on the {} input: {} after {} ({what})",
+            input.name(),
+            hex(&gid),
+            hex(&known)
+        ))
+    }
+
+    /// A pose arrived at `now`; a non-finite one is kept (the next step commands zero) and counted.
+    pub fn pose_arrived(&mut self, pose: Pose, now: f64) {
+        if [pose.x, pose.y, pose.theta].iter().all(|v| v.is_finite()) {
+            self.counters.received += 1;
+        } else {
+            self.counters.rejected += 1;
+        }
+        self.pose = Some(Latest {
+            value: pose,
+            arrived: now,
+        });
+        self.pose_age = None;
+    }
+
+    /// A pose stamped `age` seconds before the node's clock arrived at `now`: its age is
+    /// recorded, and outside the stamp window it is rejected and counted.
+    pub fn stamped_pose_arrived(&mut self, pose: Pose, now: f64, age: f64) {
+        if let Some((max_age, max_future)) = self.stamp_window {
+            if !(age.is_finite() && (-max_future..=max_age).contains(&age)) {
+                self.counters.rejected += 1;
+                self.counters.stamp_rejected += 1;
+                return;
+            }
+        }
+        self.pose_arrived(pose, now);
+        if age.is_finite() {
+            self.pose_ages.push(age);
+            self.pose_age = Some((age, now));
+        }
+    }
+
+    /// A measured J arrived at `now`; a non-finite one is kept (the next step commands zero) and counted.
+    pub fn measurement_arrived(&mut self, j: f64, now: f64) {
+        if j.is_finite() {
+            self.counters.received += 1;
+        } else {
+            self.counters.rejected += 1;
+        }
+        self.measurement = Some(Latest {
+            value: j,
+            arrived: now,
+        });
+    }
+
+    /// Inputs that arrived before the clock topic's first sample (stamped NaN) count as
+    /// arriving at `t`, the first clock time the loop sees.
+    pub fn clock_started(&mut self, t: f64) {
+        if let Some(p) = self.pose.as_mut().filter(|p| p.arrived.is_nan()) {
+            p.arrived = t;
+        }
+        if let Some(m) = self.measurement.as_mut().filter(|m| m.arrived.is_nan()) {
+            m.arrived = t;
+        }
+    }
+
+    /// Whether the input J comes from has ever arrived.
+    pub fn has_inputs(&self) -> bool {
+        match self.source {
+            MeasurementSource::Known => self.pose.is_some(),
+            MeasurementSource::Float32 | MeasurementSource::Float64 => self.measurement.is_some(),
+        }
+    }
+
+    /// A sample that did not decode.
+    pub fn rejected(&mut self) {
+        self.counters.rejected += 1;
+    }
+
+    /// The clock went back (a simulator restarted): forget the inputs and the controller's history.
+    pub fn restart(&mut self) {
+        self.controller.reset();
+        self.pose = None;
+        self.measurement = None;
+        self.last_t = None;
+    }
+
+    /// With a measured delay: the used pose's age at `t` updates τc.
+    fn follow_measured_delay(&mut self, t: f64) {
+        let (Some(delay), Some((age, arrived))) = (self.measured_delay.as_mut(), self.pose_age) else {
+            return;
+        };
+        if let Some(tau_c) = delay.used(age + (t - arrived)) {
+            self.controller.law = self.controller.law.with_delay_compensation(tau_c);
+        }
+    }
+
+    /// The step at node time `t`.
+    pub fn step(&mut self, t: f64) -> Step {
+        if self.last_t.is_some_and(|last| t < last) {
+            self.restart();
+        }
+        self.last_t = Some(t);
+        let pose = self.pose.map(|p| p.value);
+        let (x, y) = pose.map_or((f64::NAN, f64::NAN), |p| (p.x, p.y));
+        let fresh_j = match self.source {
+            MeasurementSource::Known => self
+                .watchdog
+                .is_fresh(&self.pose, t)
+                .then(|| self.objective.value(x, y)),
+            MeasurementSource::Float32 | MeasurementSource::Float64 => self
+                .watchdog
+                .is_fresh(&self.measurement, t)
+                .then(|| self.measurement.map_or(f64::NAN, |m| m.value)),
+        };
+        if fresh_j.is_some() {
+            self.follow_measured_delay(t);
+        }
+        let pose_ok = pose.is_none_or(|p| [p.x, p.y, p.theta].iter().all(|v| v.is_finite()));
+        let spoofed = self.sources.conflict.is_some() && self.second_source == SecondSource::Fault;
+        let (state, command, j) = match fresh_j {
+            _ if !self.enabled => (State::Disabled, Command::STOP, fresh_j.unwrap_or(f64::NAN)),
+            _ if spoofed => (State::Fault, Command::STOP, fresh_j.unwrap_or(f64::NAN)),
+            None => {
+                self.counters.stale += 1;
+                (State::Stale, Command::STOP, f64::NAN)
+            }
+            Some(j) if !j.is_finite() || !pose_ok => (State::Fault, Command::STOP, j),
+            Some(j) => match self.controller.update(t + self.lead, j) {
+                Ok(c) => (State::Running, c, j),
+                Err(ControllerError::TimeWentBack { .. }) => {
+                    self.controller.reset();
+                    match self.controller.update(t + self.lead, j) {
+                        Ok(c) => (State::Running, c, j),
+                        Err(_) => (State::Fault, Command::STOP, j),
+                    }
+                }
+                Err(_) => (State::Fault, Command::STOP, j),
+            },
+        };
+        self.state = state;
+        Step {
+            t,
+            x,
+            y,
+            j,
+            j_tilde: self.controller.j_tilde(),
+            h: self.controller.filter_state(),
+            v: command.v,
+            omega: command.omega,
+            state,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

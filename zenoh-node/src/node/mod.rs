@@ -1,0 +1,57 @@
+//! `esc-node`: for each robot, subscribers that keep the latest pose and measurement, a fixed-
+//! rate loop that runs the core controller and publishes cmd_vel, telemetry, the enable switch,
+//! the parameter queryable and the liveliness token.
+
+mod declare;
+mod loops;
+mod robot;
+
+pub use declare::parse_enable;
+pub use loops::{run, ClockDriven, LoopStats};
+pub use robot::RobotNode;
+
+use crate::cdr::Float64;
+use crate::config::MeasurementSource;
+use crate::keys::{esc_key, topic_key, topic_name, Flavour};
+
+/// The keys a robot uses, one per line (`esc-node --check`).
+pub fn describe_keys(flavour: Flavour, cfg: &crate::config::RobotConfig) -> String {
+    let ns = cfg.namespace.trim_matches('/');
+    let cmd = topic_name(ns, &cfg.cmd_vel_topic);
+    let pose = topic_name(ns, cfg.pose_topic());
+    let m = topic_name(ns, &cfg.measurement_topic);
+    let mut lines = vec![
+        format!(
+            "cmd_vel    {}",
+            cfg.cmd_vel_type.message_type().topic_key(flavour, &cmd)
+        ),
+        format!(
+            "pose       {}",
+            cfg.pose_source.message_type().topic_key(flavour, &pose)
+        ),
+    ];
+    lines.push(match cfg.measurement.message_type() {
+        None => "measurement known (J from the pose)".into(),
+        Some(t) => format!("measurement {}", t.topic_key(flavour, &m)),
+    });
+    for leaf in ["telemetry", "enable", "params", "alive"] {
+        lines.push(format!("{leaf:<10} {}", esc_key(ns, leaf)));
+    }
+    if cfg.visualisation {
+        for leaf in ["j", "j_tilde"] {
+            lines.push(format!(
+                "{leaf:<10} {}",
+                topic_key::<Float64>(flavour, &esc_key(ns, leaf))
+            ));
+        }
+        lines.push(format!(
+            "path       {}",
+            topic_key::<crate::cdr::Path>(flavour, &esc_key(ns, "path"))
+        ));
+        if cfg.measurement == MeasurementSource::Known {
+            let target = topic_key::<crate::cdr::PointStamped>(flavour, &esc_key(ns, "target"));
+            lines.push(format!("target     {target}"));
+        }
+    }
+    lines.join("\n")
+}
