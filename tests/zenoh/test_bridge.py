@@ -345,7 +345,8 @@ yd = -2.0
 def test_the_node_compensates_the_pose_age_it_measures(tmp_path, processes, dds_env):
     """Third-order design, `delay_compensation = "measured"`: τc becomes the pose's age when a
     step uses it plus half a control period. The robot ages its odometry by U(5, 25) ms; at
-    use a 50 Hz pose waits U(0, 20) ms more for the 50 Hz step; the hold adds 10 ms."""
+    use a 50 Hz pose has waited 0 to 20 ms more for the 50 Hz step (the phase between the
+    robot's clock and the node's, fixed within a run); the hold adds 10 ms."""
     distro, gid_size, domain = DISTROS[0]
     _, endpoint = start_bridge(processes, tmp_path, distro, domain, namespace="/tb3_0")
     cfg = {"domain_id": domain, "gid_size": gid_size, "x0": 1.6, "y0": -1.4, "theta0": 0.0, "odom_rate_hz": 50, "pose_age": POSE_AGE}
@@ -364,5 +365,5 @@ def test_the_node_compensates_the_pose_age_it_measures(tmp_path, processes, dds_
     tau_c, age = snapshot["delay_compensation"], snapshot["pose_age_median"]
     print(f"pose age median {age * 1e3:.1f} ms, tau_c {tau_c * 1e3:.1f} ms")
     assert 0.014 < age < 0.020, snapshot
-    assert age + 0.010 + 0.004 < tau_c < age + 0.010 + 0.016, snapshot
+    assert age + 0.010 - 0.002 < tau_c < age + 0.010 + 0.020 + 0.002, snapshot
     assert "delay compensation τc = " in err and "median pose age at use" in err, err
