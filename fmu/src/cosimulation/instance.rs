@@ -2,10 +2,10 @@
 //! and setting values, logging categories, the clock and the communication step.
 
 use super::ffi::text;
+use super::logger::LOG_CATEGORIES;
 use super::logger::{Category, Logger};
 use super::machine::{Fmi3Mode, Machine};
 use super::state::{State, Status, Version};
-use crate::description::LOG_CATEGORIES;
 use crate::model::{Causality, Kind, ModelError, ModelInfo, Running, StepEnd, Value, Values, Variability};
 use std::ffi::c_char;
 

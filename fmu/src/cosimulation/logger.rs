@@ -1,8 +1,22 @@
 //! An instance's log: the importer's logger callbacks of both versions, and the categories.
 
 use super::state::Status;
-use crate::description::LOG_CATEGORIES;
 use std::ffi::{c_char, c_void, CString};
+
+/// The log categories every model offers, with what they carry: the one table the model
+/// description and the logger (which indexes it by [`Category`]) read.
+pub const LOG_CATEGORIES: [(&std::ffi::CStr, &str); 4] = [
+    (c"logEvents", "Calls that change the instance's state"),
+    (
+        c"logStatusWarning",
+        "Calls that returned fmi2Warning or fmi2Discard",
+    ),
+    (
+        c"logStatusError",
+        "Calls that returned fmi2Error, with the reason",
+    ),
+    (c"logAll", "Every message"),
+];
 
 /// The log categories, indices into [`LOG_CATEGORIES`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

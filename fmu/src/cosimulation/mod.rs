@@ -20,7 +20,7 @@ mod state;
 pub use ffi::{slice, slice_mut, text};
 pub use handle::{free_instance, into_handle, with_instance};
 pub use instance::Instance;
-pub use logger::{Category, Fmi2Logger, Fmi3Logger, Logger, Sink};
+pub use logger::{Category, Fmi2Logger, Fmi3Logger, Logger, Sink, LOG_CATEGORIES};
 pub use machine::{Fmi3Mode, Machine};
 pub use snapshot::Snapshot;
 pub use state::{State, Status, Version};

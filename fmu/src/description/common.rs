@@ -1,23 +1,9 @@
 //! What the FMI 2.0 and FMI 3.0 descriptions and the tables share: the log categories, units,
 //! escaping, numbers, attribute names and the common XML sections.
 
+use crate::cosimulation::LOG_CATEGORIES;
 use crate::model::{Causality, EnumType, Initial, Kind, ModelInfo, Value, Variability, Variable};
 use std::fmt::Write;
-
-/// The log categories every model offers, with what they carry: the one table the model
-/// description and the logger (which indexes it by [`crate::cosimulation`]'s `Category`) read.
-pub const LOG_CATEGORIES: [(&std::ffi::CStr, &str); 4] = [
-    (c"logEvents", "Calls that change the instance's state"),
-    (
-        c"logStatusWarning",
-        "Calls that returned fmi2Warning or fmi2Discard",
-    ),
-    (
-        c"logStatusError",
-        "Calls that returned fmi2Error, with the reason",
-    ),
-    (c"logAll", "Every message"),
-];
 
 /// `(name, base units as (SI exponent name, exponent))`.
 const UNITS: &[(&str, &[(&str, i32)])] = &[

@@ -3,9 +3,10 @@
 mod common;
 mod fmi2;
 mod fmi3;
+mod identity;
 mod tables;
 
-pub use common::LOG_CATEGORIES;
+pub use crate::cosimulation::LOG_CATEGORIES;
 pub(crate) use common::{escape, number};
 pub use fmi2::model_description;
 pub(crate) use fmi2::render;
