@@ -14,13 +14,14 @@ cargo test --release --workspace
 # The bridge tests' harness (tests/bridge: zenoh-bridge-ros2dds's plugin crate) builds Cyclone
 # DDS through cyclors, which needs cmake and libclang; its own workspace keeps the product's
 # zenoh features, so this is its one extra compile (about ten minutes from scratch).
+BRIDGE_BUILD_DEPS=(cmake clang libclang-dev)
 if ! command -v cmake >/dev/null || ! command -v clang >/dev/null; then
   if [ "$(id -u)" != 0 ]; then
-    echo "tests/run.sh: the bridge harness needs cmake, clang and libclang-dev: install them" >&2
+    echo "tests/run.sh: the bridge harness needs ${BRIDGE_BUILD_DEPS[*]}: install them" >&2
     exit 1
   fi
-  apt-get install -y --no-install-recommends cmake clang libclang-dev >/dev/null \
-    || { apt-get update -qq && apt-get install -y --no-install-recommends cmake clang libclang-dev >/dev/null; }
+  install=(apt-get install -y --no-install-recommends "${BRIDGE_BUILD_DEPS[@]}")
+  "${install[@]}" >/dev/null || { apt-get update -qq && "${install[@]}" >/dev/null; }
 fi
 cargo fmt --manifest-path tests/bridge/Cargo.toml -- --check
 cargo build --release --locked --manifest-path tests/bridge/Cargo.toml --target-dir target

@@ -13,6 +13,7 @@ import subprocess
 import sys
 import threading
 import time
+import tomllib
 
 import cbor2
 import pytest
@@ -20,6 +21,7 @@ import zenoh
 
 from dds_robot import Clock_, Float64_, Odometry_, Pose_, PoseWithCovariance_, Point_, RosNode, Twist_
 from dds_robot import Header_, stamp
+from test_peer import OMEGA, law  # Table 2's law, filter off, no limits
 from zenoh_helpers import BIN_DIR, ROOT, binary, free_port, wait_for, zenoh_peer_config
 
 LOOPBACK_DDS = (
@@ -29,14 +31,6 @@ LOOPBACK_DDS = (
     "</Discovery></Domain></CycloneDDS>"
 )
 DISTROS = [("humble", 24, 41), ("jazzy", 16, 42)]
-LAMP = (0.8035, -2.202)
-A, C, EPS, OMEGA = 0.01121, 10.0, 0.2992, 1.4
-
-
-def law(t, j):
-    """v = 2 w^(3/4) (3 c J sin 3wt + a cos wt), w = 2 pi / eps (Table 2, filter off, no limits)."""
-    w = 2 * math.pi / EPS
-    return 2 * w**0.75 * (3 * C * j * math.sin(3 * w * t) + A * math.cos(w * t))
 
 
 def bridge_binary():
@@ -199,7 +193,6 @@ rate_hz = 50.0
 stale_timeout = 0.5
 preset = "burger-light-flat"
 """
-LIGHT_START = (1.4012210061269879, -1.5976577138454222)
 POSE_AGE = [0.005, 0.025]
 
 
@@ -213,24 +206,32 @@ def humble_example():
     return text
 
 
-CASES = {
-    # The Humble example: motion capture, J known from the pose (the quartic around (1, -2)).
-    "humble": dict(
-        node=humble_example,
-        robot={"x0": 1.6, "y0": -1.4, "mocap_topic": "mocap/pose"},
-        target=(1.0, -2.0),
-        core=["--preset", "burger-light-flat", "--set", "objective.kind=quartic", "--set", "objective.xd=1",
-              "--set", "objective.yd=-2", "--set", "robot.x0=1.6", "--set", "robot.y0=-1.4"],
-    ),
+def preset(name):
+    """The preset's scenario as `esc scenario` prints it: the robot starts where the core's
+    model does, and its light is the preset's field."""
+    out = subprocess.run([binary("esc"), "scenario", name], check=True, capture_output=True, text=True).stdout
+    return tomllib.loads(out)
+
+
+def bridge_case(distro):
+    if distro == "humble":
+        # The Humble example: motion capture, J known from the pose (the quartic around (1, -2)).
+        return dict(
+            node=humble_example,
+            robot={"x0": 1.6, "y0": -1.4, "mocap_topic": "mocap/pose"},
+            target=(1.0, -2.0),
+            core=["--preset", "burger-light-flat", "--set", "objective.kind=quartic", "--set", "objective.xd=1",
+                  "--set", "objective.yd=-2", "--set", "robot.x0=1.6", "--set", "robot.y0=-1.4"],
+        )
     # The light sensor on a Float64 topic (preset burger-light-flat as it is).
-    "jazzy": dict(
+    flat = preset("burger-light-flat")
+    o, r = flat["objective"], flat["robot"]
+    return dict(
         node=lambda: LIGHT_NODE,
-        robot={"x0": LIGHT_START[0], "y0": LIGHT_START[1],
-               "light": {"xd": LAMP[0], "yd": LAMP[1], "ambient": 3000.0, "peak": 2000.0, "width": 0.5}},
-        target=LAMP,
+        robot={"x0": r["x0"], "y0": r["y0"], "light": {k: o[k] for k in ("xd", "yd", "ambient", "peak", "width")}},
+        target=(o["xd"], o["yd"]),
         core=["--preset", "burger-light-flat"],
-    ),
-}
+    )
 
 
 def core_time_to(tmp_path, args, target, radius):
@@ -260,7 +261,7 @@ def test_a_burger_behind_the_bridge_reaches_the_source(tmp_path, processes, dds_
     of pose age: the robot reaches the source about when the core's model says, the node
     reports the pose age, and stale odometry, SIGTERM and a killed robot each leave the robot
     commanded to zero."""
-    case = CASES[distro]
+    case = bridge_case(distro)
     robot_cfg = {"domain_id": domain, "gid_size": gid_size, "theta0": 0.0, "odom_rate_hz": 50, "pose_age": POSE_AGE, **case["robot"]}
     expected = core_time_to(tmp_path, case["core"], case["target"], 0.05)
     _, endpoint = start_bridge(processes, tmp_path, distro, domain, namespace="/tb3_0")

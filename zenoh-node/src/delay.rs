@@ -102,8 +102,8 @@ pub struct MeasuredDelay {
 }
 
 impl MeasuredDelay {
-    /// τc moves only when the estimate is this far from it, s: below it, the feedback
-    /// harmonic's phase error is under 1° at Table 2's dither frequency.
+    /// τc moves only when the estimate is this far from it, s: 1 ms is 3.6° of the feedback
+    /// harmonic at Table 2's dither (3ω · 1 ms), small beside the 10–25 ms it compensates.
     pub const DEADBAND: f64 = 1e-3;
 
     /// For a loop at `rate_hz` whose law starts with `initial` τc.

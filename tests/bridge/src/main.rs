@@ -37,7 +37,7 @@ async fn main() {
         eprintln!("zenoh runtime start: {error}");
         std::process::exit(1);
     }
-    tracing_ready();
+    announce_running();
     wait_for_signal().await;
 }
 
@@ -57,7 +57,7 @@ fn load(path: &str) -> Result<Config, String> {
     Ok(config)
 }
 
-fn tracing_ready() {
+fn announce_running() {
     println!(
         "esc-test-ros2dds-bridge: zenoh-plugin-ros2dds {} running",
         zenoh_plugin_ros2dds::ROS2Plugin::PLUGIN_VERSION
