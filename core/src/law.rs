@@ -18,7 +18,7 @@ pub mod bounded;
 pub use bounded::{BoundedLaw, BoundedState};
 
 /// Which Lie bracket the dithers excite.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Order {
     /// Condition C1, the "traditional" design of Dürr et al. (2013).
@@ -82,6 +82,26 @@ impl DitherPhase {
     }
 }
 
+/// The feedback harmonic at this phase, shifted by τc (`cs`, `sn`: cos and sin of the shift):
+/// `sin 3ω(t − τc)` (C3), `cos ω(t − τc)` (C1), 0 (bounded).
+#[inline(always)]
+pub fn feedback_phase(order: Order, phase: &DitherPhase, cs: f64, sn: f64) -> f64 {
+    match order {
+        Order::Third => phase.sin3 * cs - phase.cos3 * sn,
+        Order::First => phase.cos1 * cs + phase.sin1 * sn,
+        Order::Bounded => 0.0,
+    }
+}
+
+/// The dither's harmonic at this phase: `cos ωt` (C3), `sin ωt` (C1, bounded).
+#[inline(always)]
+pub fn dither_phase(order: Order, phase: &DitherPhase) -> f64 {
+    match order {
+        Order::Third => phase.cos1,
+        Order::First | Order::Bounded => phase.sin1,
+    }
+}
+
 /// A velocity law with its gains folded into two coefficients:
 /// `v = feedback_coefficient(phase) · J̃ + dither_term(phase)`. For [`Order::Bounded`] this is
 /// the law's stateless part, the dither `a sin ωt` with `a = A` (the phase φ lives in
@@ -135,25 +155,41 @@ impl VelocityLaw {
         self
     }
 
-    /// The coefficient of J̃ at this phase.
+    /// The coefficient of J̃ at this phase: [`Self::feedback_gain`] times
+    /// [`feedback_phase`].
     #[inline(always)]
     pub fn feedback_coefficient(&self, phase: &DitherPhase) -> f64 {
         let (cs, sn) = (self.compensation_cos, self.compensation_sin);
+        self.feedback_gain() * feedback_phase(self.order, phase, cs, sn)
+    }
+
+    /// The part of v that does not depend on J̃: [`Self::dither_gain`] times
+    /// [`dither_phase`].
+    #[inline(always)]
+    pub fn dither_term(&self, phase: &DitherPhase) -> f64 {
+        self.dither_gain() * dither_phase(self.order, phase)
+    }
+
+    /// The constant factor of the feedback coefficient: `3 c · 2ω^(3/4)` (C3), `c · sqrt(2ω)`
+    /// (C1), 0 (bounded).
+    #[inline(always)]
+    pub fn feedback_gain(&self) -> f64 {
         match self.order {
-            // sin 3ω(t − τc) and cos ω(t − τc).
-            Order::Third => 3.0 * self.c * self.amplitude * (phase.sin3 * cs - phase.cos3 * sn),
-            Order::First => self.c * self.amplitude * (phase.cos1 * cs + phase.sin1 * sn),
+            Order::Third => 3.0 * self.c * self.amplitude,
+            Order::First => self.c * self.amplitude,
             Order::Bounded => 0.0,
         }
     }
 
-    /// The part of v that does not depend on J̃.
+    /// The constant factor of the dither term, `a` times the amplitude.
     #[inline(always)]
-    pub fn dither_term(&self, phase: &DitherPhase) -> f64 {
-        match self.order {
-            Order::Third => self.a * self.amplitude * phase.cos1,
-            Order::First | Order::Bounded => self.a * self.amplitude * phase.sin1,
-        }
+    pub fn dither_gain(&self) -> f64 {
+        self.a * self.amplitude
+    }
+
+    /// cos and sin of the feedback harmonic's phase shift for τc.
+    pub fn compensation(&self) -> (f64, f64) {
+        (self.compensation_cos, self.compensation_sin)
     }
 
     /// The commanded speed for the (filtered) measurement `j_tilde` at this phase.

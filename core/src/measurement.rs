@@ -61,13 +61,36 @@ impl NoiseSource {
 
 /// Zero-mean Gaussian noise of a given variance, each draw held over `sample_time` seconds
 /// (draw k covers `[k·Ts, (k+1)·Ts)`), so the sequence does not depend on the integrator step.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct HeldNoise {
     std_dev: f64,
     sample_time: f64,
     source: NoiseSource,
     index: i64,
     value: f64,
+    /// The earliest time at which `⌊t/Ts⌋` passes `index` (0 until known): below it the held
+    /// value stands, a comparison where the integrator's four stages a step would divide and
+    /// round. Derived, so not saved.
+    #[serde(skip)]
+    next_draw: f64,
+}
+
+impl PartialEq for HeldNoise {
+    fn eq(&self, other: &Self) -> bool {
+        (
+            self.std_dev,
+            self.sample_time,
+            &self.source,
+            self.index,
+            self.value,
+        ) == (
+            other.std_dev,
+            other.sample_time,
+            &other.source,
+            other.index,
+            other.value,
+        )
+    }
 }
 
 impl HeldNoise {
@@ -79,17 +102,44 @@ impl HeldNoise {
             source: NoiseSource::new(seed),
             index: -1,
             value: 0.0,
+            next_draw: 0.0,
         }
     }
 
-    /// The noise at time `t ≥ 0`; times must not go back past the current sample.
+    /// The noise at time `t ≥ 0`: draw `⌊t/Ts⌋`; times must not go back past the current
+    /// sample.
+    #[inline(always)]
     pub fn at(&mut self, t: f64) -> f64 {
+        if t >= self.next_draw {
+            self.draw_to(t);
+        }
+        self.value
+    }
+
+    /// The earliest time at which the held value may change (0 until the first draw).
+    pub fn next_change(&self) -> f64 {
+        self.next_draw
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn draw_to(&mut self, t: f64) {
         let k = (t / self.sample_time).floor() as i64;
         while self.index < k {
             self.value = self.std_dev * self.source.standard_normal();
             self.index += 1;
         }
-        self.value
+        // The smallest time whose draw is past `index`: ⌊t/Ts⌋ is monotone in t, so the
+        // boundary is found from (index + 1)·Ts within a few ulps, exactly as `at` rounds.
+        let passes = |t: f64| (t / self.sample_time).floor() as i64 > self.index;
+        let mut boundary = (self.index + 1) as f64 * self.sample_time;
+        while !passes(boundary) {
+            boundary = boundary.next_up();
+        }
+        while passes(boundary.next_down()) {
+            boundary = boundary.next_down();
+        }
+        self.next_draw = boundary;
     }
 }
 
@@ -272,6 +322,34 @@ mod tests {
         let a = n.at(0.0);
         assert_eq!(n.at(0.0999), a);
         assert_ne!(n.at(0.1), a);
+    }
+
+    #[test]
+    fn held_noise_changes_exactly_where_the_time_over_its_sample_time_passes_an_integer() {
+        for sample_time in [0.01, 0.1, 1.0 / 3.0, 1e-5] {
+            let mut source = NoiseSource::new(5);
+            let draws: Vec<f64> = (0..=1000).map(|_| 0.3 * source.standard_normal()).collect();
+            let mut times: Vec<f64> = Vec::new();
+            for k in 0..1000 {
+                let mut t = k as f64 * sample_time;
+                for _ in 0..3 {
+                    t = t.next_down();
+                }
+                for _ in 0..7 {
+                    times.push(t.max(0.0));
+                    t = t.next_up();
+                }
+            }
+            let mut noise = HeldNoise::new(0.09, sample_time, 5);
+            for t in times {
+                let k = (t / sample_time).floor() as usize;
+                assert_eq!(
+                    noise.at(t).to_bits(),
+                    draws[k].to_bits(),
+                    "Ts = {sample_time}, t = {t:e}"
+                );
+            }
+        }
     }
 
     #[test]

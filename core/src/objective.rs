@@ -66,18 +66,24 @@ pub type Quartic = EvenPower<4>;
 /// `C1 (x−xd)² + C2 (y−yd)²`.
 pub type Quadratic = EvenPower<2>;
 
+/// `c1 dx^M + c2 dy^M`, the shape of [`EvenPower`] (one place, for one field or lanes of them).
+#[inline(always)]
+fn even_power<const M: i32>(c1: f64, c2: f64, dx: f64, dy: f64) -> f64 {
+    match M {
+        2 => c1 * dx * dx + c2 * dy * dy,
+        4 => {
+            let (dx2, dy2) = (dx * dx, dy * dy);
+            // c·dx² first: it runs beside dx² so the chain is dx, dx², product, sum.
+            (c1 * dx2) * dx2 + (c2 * dy2) * dy2
+        }
+        _ => c1 * dx.powi(M) + c2 * dy.powi(M),
+    }
+}
+
 impl<const M: i32> Field for EvenPower<M> {
     #[inline(always)]
     fn shape(&self, dx: f64, dy: f64) -> f64 {
-        match M {
-            2 => self.c1 * dx * dx + self.c2 * dy * dy,
-            4 => {
-                let (dx2, dy2) = (dx * dx, dy * dy);
-                // c·dx² first: it runs beside dx² so the chain is dx, dx², product, sum.
-                (self.c1 * dx2) * dx2 + (self.c2 * dy2) * dy2
-            }
-            _ => self.c1 * dx.powi(M) + self.c2 * dy.powi(M),
-        }
+        even_power::<M>(self.c1, self.c2, dx, dy)
     }
 
     fn target(&self) -> (f64, f64) {
@@ -181,6 +187,80 @@ macro_rules! with_field {
             $crate::objective::Objective::Light($f) => $body,
         }
     };
+}
+
+/// A concrete field type of [`Objective`], recovered from it, and `N` of them side by side:
+/// lanes of runs in lock step share one field type, each with its own coefficients, laid out
+/// so that the lanes' arithmetic vectorises.
+pub trait Variant: Field + Copy + Send + 'static {
+    /// `N` fields of this type, coefficient by coefficient.
+    type Lanes<const N: usize>: Clone + Send + 'static;
+    /// The field inside `objective`, if it is of this type.
+    fn of(objective: &Objective) -> Option<Self>;
+    /// The fields side by side.
+    fn side_by_side<const N: usize>(fields: &[Self; N]) -> Self::Lanes<N>;
+    /// Each field's [`Field::shape`] at its displacement, as `shape` computes it.
+    fn shapes<const N: usize>(lanes: &Self::Lanes<N>, dx: &[f64; N], dy: &[f64; N]) -> [f64; N];
+}
+
+/// The coefficients of `N` [`EvenPower`] fields side by side.
+#[derive(Debug, Clone, Copy)]
+pub struct EvenPowerLanes<const N: usize> {
+    c1: [f64; N],
+    c2: [f64; N],
+}
+
+macro_rules! even_power_variant {
+    ($m:literal, $name:ident) => {
+        impl Variant for EvenPower<$m> {
+            type Lanes<const N: usize> = EvenPowerLanes<N>;
+            fn of(objective: &Objective) -> Option<Self> {
+                match objective {
+                    Objective::$name(f) => Some(*f),
+                    _ => None,
+                }
+            }
+            fn side_by_side<const N: usize>(fields: &[Self; N]) -> EvenPowerLanes<N> {
+                EvenPowerLanes {
+                    c1: fields.map(|f| f.c1),
+                    c2: fields.map(|f| f.c2),
+                }
+            }
+            #[inline(always)]
+            fn shapes<const N: usize>(lanes: &EvenPowerLanes<N>, dx: &[f64; N], dy: &[f64; N]) -> [f64; N] {
+                let mut shape = [0.0; N];
+                for l in 0..N {
+                    shape[l] = even_power::<$m>(lanes.c1[l], lanes.c2[l], dx[l], dy[l]);
+                }
+                shape
+            }
+        }
+    };
+}
+even_power_variant!(2, Quadratic);
+even_power_variant!(4, Quartic);
+even_power_variant!(6, Sextic);
+even_power_variant!(8, Octic);
+
+impl Variant for Light {
+    type Lanes<const N: usize> = [Light; N];
+    fn of(objective: &Objective) -> Option<Self> {
+        match objective {
+            Objective::Light(f) => Some(*f),
+            _ => None,
+        }
+    }
+    fn side_by_side<const N: usize>(fields: &[Self; N]) -> [Light; N] {
+        *fields
+    }
+    #[inline(always)]
+    fn shapes<const N: usize>(lanes: &[Light; N], dx: &[f64; N], dy: &[f64; N]) -> [f64; N] {
+        let mut shape = [0.0; N];
+        for l in 0..N {
+            shape[l] = lanes[l].shape(dx[l], dy[l]);
+        }
+        shape
+    }
 }
 
 impl Field for Objective {

@@ -58,6 +58,71 @@ impl OrbitCentre {
     }
 }
 
+/// [`OrbitCentre`]s of `N` runs on one grid, position by position: a push is two stores of
+/// `N` values, and each run's centre is summed in the same order as its own window would.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrbitLanes<const N: usize> {
+    xs: Vec<[f64; N]>,
+    ys: Vec<[f64; N]>,
+    next: usize,
+    full: bool,
+}
+
+impl<const N: usize> OrbitLanes<N> {
+    /// A window of one `dither_period` on a grid of `step`, as [`OrbitCentre::new`].
+    pub fn new(dither_period: f64, step: f64) -> Self {
+        let n = OrbitCentre::new(dither_period, step).xs.len();
+        Self {
+            xs: vec![[0.0; N]; n],
+            ys: vec![[0.0; N]; n],
+            next: 0,
+            full: false,
+        }
+    }
+
+    /// Adds every run's position at the next grid point; true when that completes a period.
+    #[inline(always)]
+    pub fn push(&mut self, x: &[f64; N], y: &[f64; N]) -> bool {
+        let i = self.next;
+        self.xs[i] = *x;
+        self.ys[i] = *y;
+        let wrapped = i + 1 == self.xs.len();
+        self.next = if wrapped { 0 } else { i + 1 };
+        self.full |= wrapped;
+        wrapped
+    }
+
+    /// Run `l`'s centre, as [`OrbitCentre::centre`] computes it.
+    pub fn centre(&self, l: usize) -> Option<(f64, f64)> {
+        let n = if self.full { self.xs.len() } else { self.next };
+        (n > 0).then(|| {
+            let mean = |v: &[[f64; N]]| v[..n].iter().map(|p| p[l]).sum::<f64>() / n as f64;
+            (mean(&self.xs), mean(&self.ys))
+        })
+    }
+
+    /// Run `l`'s window alone.
+    pub fn lane(&self, l: usize) -> OrbitCentre {
+        OrbitCentre {
+            xs: self.xs.iter().map(|p| p[l]).collect(),
+            ys: self.ys.iter().map(|p| p[l]).collect(),
+            next: self.next,
+            full: self.full,
+        }
+    }
+}
+
+impl From<&OrbitCentre> for OrbitLanes<1> {
+    fn from(orbit: &OrbitCentre) -> Self {
+        Self {
+            xs: orbit.xs.iter().map(|&x| [x]).collect(),
+            ys: orbit.ys.iter().map(|&y| [y]).collect(),
+            next: orbit.next,
+            full: orbit.full,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

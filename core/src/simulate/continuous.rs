@@ -1,26 +1,62 @@
-//! The continuous engine: the law inside a fixed-step RK4, the paper's simulations.
+//! The continuous engine: the law inside a fixed-step RK4, the paper's simulations, for one
+//! run or for `N` runs in lock step ([`build`] makes them and connects them to the engine
+//! traits).
 
 use super::*;
+use crate::law::{dither_phase, feedback_phase, Order};
+use crate::objective::Variant;
+use crate::orbit::OrbitLanes;
 
-/// The continuous loop: state (x − xd, y − yd, h) under RK4, the heading θ0 + Ω t and the
-/// dither advanced by rotations. Monomorphised per field, measurement path, filter and limits,
-/// so the step has no dispatch and no branch on configuration.
+mod build;
+
+pub(super) use build::{lanes_of, single};
+
+/// The continuous loop of `N` runs that share the time grid, the dither frequency, the
+/// law's order and the heading: each run's state (x − xd, y − yd, h) under RK4, the heading
+/// θ0 + Ω t and the dither advanced by rotations once for all. Each lane does exactly the
+/// operations of the run alone (N = 1) in the same order: lanes only interleave independent
+/// chains, so their results are bit-identical to the single run's. What differs between
+/// lanes is stored lane by lane (`[f64; N]`), so the arithmetic vectorises. Monomorphised per
+/// field, measurement path, filter, limits and lane count, so the step has no dispatch and
+/// no branch on configuration.
 #[derive(Clone)]
-struct Continuous<F: Field, M: Measure, const FILTER: bool, const LIMITED: bool> {
-    field: F,
-    measure: M,
-    law: VelocityLaw,
-    limits: Limits,
-    e: f64,
-    guard: Guard,
-    h: f64,
-    run: Progress,
+struct Continuous<F: Variant, M: Measure, const FILTER: bool, const LIMITED: bool, const N: usize> {
+    fields: F::Lanes<N>,
+    offset: [f64; N],
+    target: [(f64, f64); N],
+    measure: M::Lanes<N>,
+    order: Order,
+    laws: [VelocityLaw; N],
+    /// Each law's [`VelocityLaw::feedback_gain`], [`VelocityLaw::dither_gain`] and cos, sin
+    /// of its delay compensation.
+    feedback_gain: [f64; N],
+    dither_gain: [f64; N],
+    compensation_cos: [f64; N],
+    compensation_sin: [f64; N],
+    v_max: [f64; N],
+    v_quantum: [f64; N],
+    e: [f64; N],
+    guards: [Guard; N],
+    /// Each lane's time and divergence (its steps and largest |v| are kept beside).
+    runs: [Progress; N],
+    steps: [u64; N],
+    max_abs_v: [f64; N],
+    /// Over the centred positions (relative to the target).
+    orbits: OrbitLanes<N>,
+    /// The lanes not stopped by divergence.
+    live: [bool; N],
+    /// A stopped lane's state when it stopped (its measurement path goes on with the others).
+    stopped: [Option<Sample>; N],
+    x: [f64; N],
+    y: [f64; N],
+    filter_state: [f64; N],
+    step: f64,
+    /// The time of every live lane (a lane's own `runs[l].t` is brought up to it after each
+    /// advance, and stays where the lane stopped).
+    clock: f64,
     grid_index: u64,
-    state: Vector3<f64>,
     dither: Phasor,
     heading: Phasor,
-    /// Over the centred position (relative to the target).
-    orbit: OrbitCentre,
 }
 
 /// Cosine and sine of the dither phase and of the heading at one stage point.
@@ -31,197 +67,291 @@ struct StageTrig {
     sin_theta: f64,
 }
 
-impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LIMITED: bool>
-    Continuous<F, M, FILTER, LIMITED>
+/// `[f(0), …, f(N − 1)]`: one value per lane (a loop: `array::from_fn` is not always
+/// inlined, which costs a call a stage).
+#[inline(always)]
+fn lanes<T: Copy + Default, const N: usize>(mut f: impl FnMut(usize) -> T) -> [T; N] {
+    let mut out = [T::default(); N];
+    for (l, value) in out.iter_mut().enumerate() {
+        *value = f(l);
+    }
+    out
+}
+
+impl<F: Variant, M: Measure, const FILTER: bool, const LIMITED: bool, const N: usize>
+    Continuous<F, M, FILTER, LIMITED, N>
 {
-    fn new(s: &Scenario, field: F, measure: M, guard: Guard) -> Self {
-        let guard = Guard {
-            xd: 0.0,
-            yd: 0.0,
-            ..guard
-        };
-        let h = s.step();
-        let law = s.velocity_law();
-        let limits = s.limits();
-        let turn_rate = Limits::limit(s.law.omega, limits.omega_max, limits.omega_quantum);
-        let mut this = Self {
-            field,
-            measure,
-            law,
-            limits,
-            e: s.filter.e,
-            guard,
-            h,
-            run: Progress::default(),
-            grid_index: 0,
-            state: Vector3::new(
-                s.robot.x0 - s.objective.xd,
-                s.robot.y0 - s.objective.yd,
-                if FILTER { s.filter.h0 } else { 0.0 },
-            ),
-            dither: Phasor::new(law.dither_frequency, 0.0, 0.5 * h),
-            heading: Phasor::new(turn_rate, s.robot.theta0, 0.5 * h),
-            orbit: OrbitCentre::new(law.dither_period(), h),
-        };
-        this.orbit.push(this.state[0], this.state[1]);
-        this
+    /// Brings lane `l`'s gains in line with its law (after a change of a or c).
+    fn refresh_gains(&mut self, l: usize) {
+        self.feedback_gain[l] = self.laws[l].feedback_gain();
+        self.dither_gain[l] = self.laws[l].dither_gain();
     }
 
-    /// A grid point reached: the orbit centre takes the position, and is checked.
+    /// A grid point reached: the orbit centres take the positions, and are checked each time
+    /// a period completes (a stopped lane's window is not used again).
     #[inline(always)]
     fn on_grid(&mut self) -> bool {
-        if let Some(reason) = self
-            .guard
-            .track_centre(&mut self.orbit, self.state[0], self.state[1])
-        {
-            self.run.divergence = Some(Divergence {
-                time: self.run.t,
-                reason,
-            });
-            return false;
+        if !self.orbits.push(&self.x, &self.y) {
+            return true;
         }
-        true
+        let mut any = false;
+        for l in 0..N {
+            if !self.live[l] {
+                continue;
+            }
+            let too_far = self
+                .orbits
+                .centre(l)
+                .and_then(|(x, y)| self.guards[l].centre_too_far(x, y));
+            match too_far {
+                Some(reason) => self.stop(l, self.clock, self.clock, reason),
+                None => any = true,
+            }
+        }
+        any
+    }
+
+    /// Lane `l`'s progress.
+    fn progress_of(&self, l: usize) -> Progress {
+        Progress {
+            steps: self.steps[l],
+            max_abs_v: self.max_abs_v[l],
+            ..self.runs[l]
+        }
+    }
+
+    /// Lane `l` stops at `time` (its state that of its last accepted time `at`), for `reason`.
+    #[cold]
+    fn stop(&mut self, l: usize, at: f64, time: f64, reason: DivergenceReason) {
+        self.live[l] = false;
+        self.runs[l].t = at;
+        self.runs[l].divergence = Some(Divergence { time, reason });
+        self.stopped[l] = Some(self.state_of(l));
     }
 
     #[inline(always)]
-    fn speed(limits: &Limits, v: f64) -> f64 {
+    fn speed(&self, l: usize, v: f64) -> f64 {
         if LIMITED {
-            Limits::limit(v, limits.v_max, limits.v_quantum)
+            Limits::limit(v, self.v_max[l], self.v_quantum[l])
         } else {
             v
         }
     }
 
-    /// One stage: speed and ḣ at the centred position (x, y) and filter state h, for
-    /// `v = feedback · J̃ + dither`.
-    #[allow(clippy::too_many_arguments)]
+    /// The feedback coefficient and dither term of each lane at a stage point; with the ideal
+    /// path J's offset enters v as feedback·offset, folded in here.
     #[inline(always)]
-    fn stage(&mut self, t: f64, x: f64, y: f64, h: f64, (feedback, dither): (f64, f64)) -> (f64, f64) {
-        let shape = self.field.shape(x, y);
-        let offset = self.field.offset();
+    fn coefficients(&self, p: &StageTrig) -> ([f64; N], [f64; N]) {
+        let order = self.order;
+        let harmonic = dither_phase(order, &p.dither);
+        let feedback = lanes(|l| {
+            let phase = feedback_phase(
+                order,
+                &p.dither,
+                self.compensation_cos[l],
+                self.compensation_sin[l],
+            );
+            self.feedback_gain[l] * phase
+        });
+        let dither = lanes(|l| {
+            let dither = self.dither_gain[l] * harmonic;
+            if M::IDEAL {
+                dither + feedback[l] * self.offset[l]
+            } else {
+                dither
+            }
+        });
+        (feedback, dither)
+    }
+
+    /// One stage of every lane: speed and ḣ at the centred positions (x, y) and filter states
+    /// h, for `v = feedback · J̃ + dither`.
+    #[inline(always)]
+    fn stage(
+        &mut self,
+        t: f64,
+        (x, y, h): (&[f64; N], &[f64; N], &[f64; N]),
+        (feedback, dither): &([f64; N], [f64; N]),
+    ) -> ([f64; N], [f64; N]) {
+        let shape = F::shapes(&self.fields, x, y);
         let measured = if M::IDEAL {
             shape
         } else {
-            self.measure.measure(t, shape + offset)
+            let j = lanes::<f64, N>(|l| shape[l] + self.offset[l]);
+            M::measure_lanes(&mut self.measure, t, &j)
         };
         let j_tilde = if FILTER {
-            HighPass::output(self.e, h, measured)
+            lanes(|l| HighPass::output(self.e[l], h[l], measured[l]))
         } else {
             measured
         };
-        let v = Self::speed(&self.limits, feedback * j_tilde + dither);
-        (v, if M::IDEAL { j_tilde + offset } else { j_tilde })
+        let v = lanes(|l| self.speed(l, feedback[l] * j_tilde[l] + dither[l]));
+        let k = if M::IDEAL {
+            lanes(|l| j_tilde[l] + self.offset[l])
+        } else {
+            j_tilde
+        };
+        (v, k)
     }
 
-    /// One RK4 step of length `dt` from `self.run.t`, given sin/cos at its start, middle and end.
-    /// Written out for this system so that each stage's chain is position → J → v → position,
-    /// every product of time-only factors computed beside it.
+    /// One RK4 step of length `dt` from the clock, given sin/cos at its start, middle and end;
+    /// false when no lane is left. Written out for this system so that each stage's chain is
+    /// position → J → v → position, every product of time-only factors computed beside it.
     #[inline(always)]
-    fn step(&mut self, dt: f64, trig: [StageTrig; 3]) -> bool {
-        let t = self.run.t;
-        let offset = self.field.offset();
-        let law = self.law;
-        let coefficient = |p: &StageTrig| {
-            let feedback = law.feedback_coefficient(&p.dither);
-            let dither = law.dither_term(&p.dither);
-            // With the ideal path J's offset enters v as feedback·offset: fold it in here.
-            (
-                feedback,
-                if M::IDEAL {
-                    dither + feedback * offset
-                } else {
-                    dither
-                },
-            )
-        };
+    fn rk4_step(&mut self, dt: f64, trig: [StageTrig; 3]) -> bool {
+        let t = self.clock;
         // Written out, not `trig.map`: the map is not always inlined, which costs a call a step.
         let coefficients = [
-            coefficient(&trig[0]),
-            coefficient(&trig[1]),
-            coefficient(&trig[2]),
+            self.coefficients(&trig[0]),
+            self.coefficients(&trig[1]),
+            self.coefficients(&trig[2]),
         ];
         let (half, third, sixth) = (0.5 * dt, dt / 3.0, dt / 6.0);
         let [start, middle, end] = trig;
-        let (x0, y0, h0) = (self.state[0], self.state[1], self.state[2]);
-        let (v1, k1) = self.stage(t, x0, y0, h0, coefficients[0]);
-        let (x1, y1) = (
-            x0 + v1 * (start.cos_theta * half),
-            y0 + v1 * (start.sin_theta * half),
-        );
-        let (v2, k2) = self.stage(t + half, x1, y1, h0 + k1 * half, coefficients[1]);
-        let (x2, y2) = (
-            x0 + v2 * (middle.cos_theta * half),
-            y0 + v2 * (middle.sin_theta * half),
-        );
-        let (v3, k3) = self.stage(t + half, x2, y2, h0 + k2 * half, coefficients[1]);
-        let (x3, y3) = (
-            x0 + v3 * (middle.cos_theta * dt),
-            y0 + v3 * (middle.sin_theta * dt),
-        );
-        let (v4, k4) = self.stage(t + dt, x3, y3, h0 + k3 * dt, coefficients[2]);
-        let x = x0
-            + v1 * (start.cos_theta * sixth)
-            + (v2 + v3) * (middle.cos_theta * third)
-            + v4 * (end.cos_theta * sixth);
-        let y = y0
-            + v1 * (start.sin_theta * sixth)
-            + (v2 + v3) * (middle.sin_theta * third)
-            + v4 * (end.sin_theta * sixth);
+        let (x0, y0, h0) = (self.x, self.y, self.filter_state);
+        let (v1, k1) = self.stage(t, (&x0, &y0, &h0), &coefficients[0]);
+        let x1 = lanes::<f64, N>(|l| x0[l] + v1[l] * (start.cos_theta * half));
+        let y1 = lanes::<f64, N>(|l| y0[l] + v1[l] * (start.sin_theta * half));
+        let h1 = lanes::<f64, N>(|l| h0[l] + k1[l] * half);
+        let (v2, k2) = self.stage(t + half, (&x1, &y1, &h1), &coefficients[1]);
+        let x2 = lanes::<f64, N>(|l| x0[l] + v2[l] * (middle.cos_theta * half));
+        let y2 = lanes::<f64, N>(|l| y0[l] + v2[l] * (middle.sin_theta * half));
+        let h2 = lanes::<f64, N>(|l| h0[l] + k2[l] * half);
+        let (v3, k3) = self.stage(t + half, (&x2, &y2, &h2), &coefficients[1]);
+        let x3 = lanes::<f64, N>(|l| x0[l] + v3[l] * (middle.cos_theta * dt));
+        let y3 = lanes::<f64, N>(|l| y0[l] + v3[l] * (middle.sin_theta * dt));
+        let h3 = lanes::<f64, N>(|l| h0[l] + k3[l] * dt);
+        let (v4, k4) = self.stage(t + dt, (&x3, &y3, &h3), &coefficients[2]);
+        let x = lanes::<f64, N>(|l| {
+            x0[l]
+                + v1[l] * (start.cos_theta * sixth)
+                + (v2[l] + v3[l]) * (middle.cos_theta * third)
+                + v4[l] * (end.cos_theta * sixth)
+        });
+        let y = lanes::<f64, N>(|l| {
+            y0[l]
+                + v1[l] * (start.sin_theta * sixth)
+                + (v2[l] + v3[l]) * (middle.sin_theta * third)
+                + v4[l] * (end.sin_theta * sixth)
+        });
         let h = if FILTER {
-            h0 + (k1 + 2.0 * (k2 + k3) + k4) * sixth
+            lanes::<f64, N>(|l| h0[l] + (k1[l] + 2.0 * (k2[l] + k3[l]) + k4[l]) * sixth)
         } else {
             h0
         };
-        self.run.max_abs_v = self.run.max_abs_v.max(v1.abs());
-        let t_next = t + dt;
-        if let Some(reason) = self.guard.check(x, y, h) {
-            self.run.divergence = Some(Divergence { time: t_next, reason });
-            return false;
-        }
-        self.state = Vector3::new(x, y, h);
-        if !M::IDEAL {
-            self.measure.record(t_next, self.field.shape(x, y) + offset);
-        }
-        self.run.steps += 1;
-        true
+        self.commit(t, t + dt, &v1, (&x, &y, &h))
     }
 
-    /// A step of its own length from `self.run.t` to `stop`, sin/cos evaluated directly.
+    /// Takes each live lane's step to `t_next` (or stops the lane it takes out of bounds);
+    /// false when no lane is left. All lanes live and in bounds, the common case, is one
+    /// branch; a lane stopped or stopping goes lane by lane.
+    #[allow(clippy::needless_range_loop)] // a lane indexes several arrays at once
+    #[inline(always)]
+    fn commit(
+        &mut self,
+        t: f64,
+        t_next: f64,
+        v1: &[f64; N],
+        (x, y, h): (&[f64; N], &[f64; N], &[f64; N]),
+    ) -> bool {
+        let recorded = if M::RECORDS {
+            F::shapes(&self.fields, x, y)
+        } else {
+            [0.0; N]
+        };
+        let mut inside = true;
+        for l in 0..N {
+            inside &= self.live[l] & self.guards[l].check(x[l], y[l], h[l]).is_none();
+        }
+        if inside {
+            for l in 0..N {
+                self.max_abs_v[l] = self.max_abs_v[l].max(v1[l].abs());
+                self.steps[l] += 1;
+            }
+            (self.x, self.y, self.filter_state) = (*x, *y, *h);
+            if M::RECORDS {
+                for l in 0..N {
+                    M::lane_mut(&mut self.measure, l).record(t_next, recorded[l] + self.offset[l]);
+                }
+            }
+            return true;
+        }
+        self.commit_lane_by_lane(t, t_next, v1, (x, y, h), &recorded)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn commit_lane_by_lane(
+        &mut self,
+        t: f64,
+        t_next: f64,
+        v1: &[f64; N],
+        (x, y, h): (&[f64; N], &[f64; N], &[f64; N]),
+        recorded: &[f64; N],
+    ) -> bool {
+        let mut any = false;
+        for l in 0..N {
+            if !self.live[l] {
+                continue;
+            }
+            self.max_abs_v[l] = self.max_abs_v[l].max(v1[l].abs());
+            if let Some(reason) = self.guards[l].check(x[l], y[l], h[l]) {
+                self.stop(l, t, t_next, reason);
+                continue;
+            }
+            (self.x[l], self.y[l], self.filter_state[l]) = (x[l], y[l], h[l]);
+            if M::RECORDS {
+                M::lane_mut(&mut self.measure, l).record(t_next, recorded[l] + self.offset[l]);
+            }
+            self.steps[l] += 1;
+            any = true;
+        }
+        any
+    }
+
+    /// A step of its own length from the clock to `stop`, sin/cos evaluated directly.
     fn partial_step(&mut self, stop: f64) -> bool {
-        let dt = stop - self.run.t;
+        let dt = stop - self.clock;
         let trig = [
-            self.trig_at(self.run.t),
-            self.trig_at(self.run.t + 0.5 * dt),
+            self.trig_at(self.clock),
+            self.trig_at(self.clock + 0.5 * dt),
             self.trig_at(stop),
         ];
-        if !self.step(dt, trig) {
+        if !self.rk4_step(dt, trig) {
             return false;
         }
-        self.run.t = stop;
+        self.clock = stop;
         true
     }
 
     fn trig_at(&self, t: f64) -> StageTrig {
         let (sin_theta, cos_theta) = (self.heading.phase0 + self.heading.frequency * t).sin_cos();
         StageTrig {
-            dither: DitherPhase::at(self.law.dither_frequency, t),
+            dither: DitherPhase::at(self.dither.frequency, t),
             cos_theta,
             sin_theta,
         }
     }
-}
 
-impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LIMITED: bool> Engine
-    for Continuous<F, M, FILTER, LIMITED>
-{
+    /// Integrates every live lane up to `t_target`; a lane stops early, at the step that
+    /// failed, on divergence.
     fn advance_to(&mut self, t_target: f64) {
-        let snap = GRID_SNAP * self.h;
-        if self.run.divergence.is_some() || t_target <= self.run.t + snap {
+        self.advance(t_target);
+        for l in 0..N {
+            if self.live[l] {
+                self.runs[l].t = self.clock;
+            }
+        }
+    }
+
+    fn advance(&mut self, t_target: f64) {
+        let snap = GRID_SNAP * self.step;
+        if !self.live.contains(&true) || t_target <= self.clock + snap {
             return;
         }
         // Off the grid after a split step: first back onto it (or to the target).
-        let next_grid = (self.grid_index + 1) as f64 * self.h;
-        if self.run.t > self.grid_index as f64 * self.h + snap {
+        let next_grid = (self.grid_index + 1) as f64 * self.step;
+        if self.clock > self.grid_index as f64 * self.step + snap {
             let stop = if next_grid <= t_target + snap {
                 next_grid
             } else {
@@ -238,9 +368,9 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
             }
         }
         // Whole steps on the grid t = n·h, the sinusoids advanced by rotations.
-        let last = ((t_target + snap) / self.h).floor() as u64;
+        let last = ((t_target + snap) / self.step).floor() as u64;
         while self.grid_index < last {
-            let grid_time = self.grid_index as f64 * self.h;
+            let grid_time = self.grid_index as f64 * self.step;
             self.dither.anchor(grid_time);
             self.heading.anchor(grid_time);
             let (mut dc, mut ds) = (self.dither.cos, self.dither.sin);
@@ -268,11 +398,11 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
                         sin_theta: hes,
                     },
                 ];
-                if !self.step(self.h, trig) {
+                if !self.rk4_step(self.step, trig) {
                     return;
                 }
                 self.grid_index += 1;
-                self.run.t = self.grid_index as f64 * self.h;
+                self.clock = self.grid_index as f64 * self.step;
                 if !self.on_grid() {
                     return;
                 }
@@ -280,99 +410,46 @@ impl<F: Field + Clone + Send + 'static, M: Measure, const FILTER: bool, const LI
             }
         }
         // A target between grid points: a split step onto it.
-        if t_target > self.run.t + snap {
+        if t_target > self.clock + snap {
             self.partial_step(t_target);
-        } else if self.run.divergence.is_none() {
-            self.run.t = t_target;
+        } else {
+            self.clock = t_target;
         }
     }
 
-    fn sample(&mut self) -> Sample {
-        let s = self.state;
-        let (xd, yd) = self.field.target();
-        let j = self.field.shape(s[0], s[1]) + self.field.offset();
-        let j_measured = self.measure.measure(self.run.t, j);
+    /// Lane `l`'s state now, or when it stopped.
+    fn sample_lane(&mut self, l: usize) -> Sample {
+        match self.stopped[l] {
+            Some(sample) => sample,
+            None => self.state_of(l),
+        }
+    }
+
+    /// Lane `l`'s state at its time `runs[l].t` (what the controller sees is measured now).
+    fn state_of(&mut self, l: usize) -> Sample {
+        let t = self.runs[l].t;
+        let dither = self.trig_at(t).dither;
+        let (x, y, h) = (self.x[l], self.y[l], self.filter_state[l]);
+        let (xd, yd) = self.target[l];
+        let j = F::shapes(&self.fields, &self.x, &self.y)[l] + self.offset[l];
+        let j_measured = M::lane_mut(&mut self.measure, l).measure(t, j);
         let j_tilde = if FILTER {
-            HighPass::output(self.e, s[2], j_measured)
+            HighPass::output(self.e[l], h, j_measured)
         } else {
             j_measured
         };
-        let dither = self.trig_at(self.run.t).dither;
-        let (cx, cy) = self.orbit.centre().unwrap_or((s[0], s[1]));
+        let (cx, cy) = self.orbits.centre(l).unwrap_or((x, y));
         Sample {
-            time: self.run.t,
-            x: s[0] + xd,
-            y: s[1] + yd,
+            time: t,
+            x: x + xd,
+            y: y + yd,
             x_avg: cx + xd,
             y_avg: cy + yd,
-            theta: self.heading.phase0 + self.heading.frequency * self.run.t,
+            theta: self.heading.phase0 + self.heading.frequency * t,
             j,
             j_measured,
-            v: Self::speed(&self.limits, self.law.velocity(j_tilde, &dither)),
-            h: s[2],
+            v: self.speed(l, self.laws[l].velocity(j_tilde, &dither)),
+            h,
         }
-    }
-
-    fn progress(&self) -> &Progress {
-        &self.run
-    }
-    fn boxed_clone(&self) -> Box<dyn Engine> {
-        Box::new(self.clone())
-    }
-    fn set_gains(&mut self, a: f64, c: f64) {
-        self.law.a = a;
-        self.law.c = c;
-    }
-    fn save(&self) -> serde_json::Value {
-        serde_json::json!({
-            "run": self.run, "grid_index": self.grid_index, "state": [self.state[0], self.state[1], self.state[2]],
-            "measure": self.measure, "a": self.law.a, "c": self.law.c, "orbit": self.orbit,
-        })
-    }
-    fn load(&mut self, v: serde_json::Value) -> Result<(), serde_json::Error> {
-        #[derive(serde::Deserialize)]
-        struct Saved<M> {
-            run: Progress,
-            grid_index: u64,
-            state: [f64; 3],
-            measure: M,
-            a: f64,
-            c: f64,
-            orbit: OrbitCentre,
-        }
-        let saved: Saved<M> = serde_json::from_value(v)?;
-        self.run = saved.run;
-        self.grid_index = saved.grid_index;
-        self.state = Vector3::from(saved.state);
-        self.measure = saved.measure;
-        self.orbit = saved.orbit;
-        self.set_gains(saved.a, saved.c);
-        Ok(())
-    }
-}
-pub(super) fn continuous<F: Field + Clone + Send + 'static>(
-    s: &Scenario,
-    field: F,
-    guard: Guard,
-) -> Box<dyn Engine> {
-    let j0 = field.value(s.robot.x0, s.robot.y0);
-    let chain = measurement_chain(s, j0);
-    let limited = s.limits() != Limits::NONE;
-    macro_rules! build {
-        ($m:expr, $filter:literal, $limited:literal) => {
-            Box::new(Continuous::<F, _, $filter, $limited>::new(
-                s, field, $m, guard,
-            ))
-        };
-    }
-    match (chain.is_ideal(), s.filter.enabled, limited) {
-        (true, false, false) => build!(Ideal, false, false),
-        (true, false, true) => build!(Ideal, false, true),
-        (true, true, false) => build!(Ideal, true, false),
-        (true, true, true) => build!(Ideal, true, true),
-        (false, false, false) => build!(chain, false, false),
-        (false, false, true) => build!(chain, false, true),
-        (false, true, false) => build!(chain, true, false),
-        (false, true, true) => build!(chain, true, true),
     }
 }

@@ -4,7 +4,8 @@
 //! unicycle's arcs integrated exactly).
 //!
 //! [`continuous`] holds the fused RK4 engine (its stage chain is written out: the `table1`
-//! benchmark measured the generic loop slower), [`sampled`] the sampled-data engine, and
+//! benchmark measured the generic loop slower), for one run or several in lock step,
+//! [`lanes`] runs such groups ([`run_lanes`]), [`sampled`] is the sampled-data engine, and
 //! [`summary`] what a run reports.
 
 use crate::controller::Controller;
@@ -17,13 +18,15 @@ use crate::orbit::OrbitCentre;
 use crate::scenario::{ControlMode, Scenario, ScenarioError};
 use crate::unicycle::{Command, Limits, Pose};
 use crate::with_field;
-use nalgebra::Vector3;
 
 mod continuous;
+mod lanes;
+mod measure;
 mod sampled;
 mod summary;
 
-use continuous::continuous;
+pub use lanes::{lane_key, run_lanes, LaneError, LaneKey, LANES};
+use measure::{measurement_chain, Ideal, Measure, MeasurePath, Noisy};
 use sampled::Sampled;
 pub use summary::{Summary, SummaryBuilder, CONVERGENCE_TOLERANCE};
 
@@ -87,13 +90,20 @@ struct Progress {
 trait Engine: Send {
     fn advance_to(&mut self, t: f64);
     fn sample(&mut self) -> Sample;
-    fn progress(&self) -> &Progress;
+    fn progress(&self) -> Progress;
     fn boxed_clone(&self) -> Box<dyn Engine>;
     /// Gains a and c, which may change between steps.
     fn set_gains(&mut self, a: f64, c: f64);
     /// The dynamic state (what a fresh engine of the same scenario lacks).
     fn save(&self) -> serde_json::Value;
     fn load(&mut self, state: serde_json::Value) -> Result<(), serde_json::Error>;
+}
+
+/// Several runs advanced in lock step (lanes), each sampled on its own.
+trait LaneEngine: Send {
+    fn advance_to(&mut self, t: f64);
+    fn sample(&mut self, lane: usize) -> Sample;
+    fn progress(&self, lane: usize) -> Progress;
 }
 
 /// Stops a run that left the finite numbers or the allowed disc around the target. The disc
@@ -139,58 +149,20 @@ impl Guard {
             return None;
         }
         let (x, y) = orbit.centre()?;
+        self.centre_too_far(x, y)
+    }
+
+    /// Whether an orbit centre is beyond the divergence bound.
+    #[inline(always)]
+    fn centre_too_far(&self, x: f64, y: f64) -> Option<DivergenceReason> {
         let d2 = (x - self.xd).powi(2) + (y - self.yd).powi(2);
         (d2 > self.max_distance_squared).then_some(DivergenceReason::TooFar)
     }
 }
 
-/// The measurement path inside the integrator: ideal (J itself) or a [`MeasurementChain`].
-trait Measure: Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static {
-    /// J passes unchanged: the integrator may then fold J's constant offset out of the chain.
-    const IDEAL: bool;
-    fn measure(&mut self, t: f64, j: f64) -> f64;
-    fn record(&mut self, t: f64, j: f64);
-}
-
-#[derive(Clone, Copy, serde::Serialize, serde::Deserialize)]
-struct Ideal;
-
-impl Measure for Ideal {
-    const IDEAL: bool = true;
-    #[inline(always)]
-    fn measure(&mut self, _t: f64, j: f64) -> f64 {
-        j
-    }
-    #[inline(always)]
-    fn record(&mut self, _t: f64, _j: f64) {}
-}
-
-impl Measure for MeasurementChain {
-    const IDEAL: bool = false;
-    #[inline(always)]
-    fn measure(&mut self, t: f64, j: f64) -> f64 {
-        MeasurementChain::measure(self, t, j)
-    }
-    #[inline(always)]
-    fn record(&mut self, t: f64, j: f64) {
-        MeasurementChain::record(self, t, j)
-    }
-}
-
-fn measurement_chain(s: &Scenario, j0: f64) -> MeasurementChain {
-    let m = &s.measurement;
-    let sampler = (m.sample_rate_hz > 0.0)
-        .then(|| JitteredSampler::new(m.sample_rate_hz, m.delay, m.delay_jitter, m.seed));
-    let history = sampler.as_ref().map_or(m.delay, JitteredSampler::max_age);
-    let mut chain = MeasurementChain {
-        delay: (m.delay > 0.0 || sampler.is_some()).then(|| TransportDelay::new(history, j0)),
-        noise: (m.noise_variance > 0.0)
-            .then(|| HeldNoise::new(m.noise_variance, m.noise_sample_time, m.seed)),
-        quantum: m.quantum,
-        sampler,
-    };
-    chain.record(0.0, j0);
-    chain
+/// The continuous engine of `s`, whose field is `field`'s type.
+fn single_of<F: crate::objective::Variant>(_field: F, s: &Scenario) -> Option<Box<dyn Engine>> {
+    continuous::single::<F>(s)
 }
 
 /// Sinusoids re-anchored with sin/cos every this many steps (rotations drift by ~1e-16 a step).
@@ -222,9 +194,10 @@ impl Simulation {
         let objective = s.objective();
         let guard = Guard::new(s, &objective);
         let engine = match s.control.mode {
-            ControlMode::Continuous => with_field!(objective, f => continuous(s, f, guard)),
-            ControlMode::Sampled => Box::new(Sampled::new(s, objective, guard)) as Box<dyn Engine>,
-        };
+            ControlMode::Continuous => with_field!(objective, f => single_of(f, s)),
+            ControlMode::Sampled => Some(Box::new(Sampled::new(s, objective, guard)) as Box<dyn Engine>),
+        }
+        .ok_or_else(|| ScenarioError::Syntax("the objective changed while it was built".into()))?;
         Ok(Self {
             engine,
             target: objective.target(),

@@ -133,8 +133,8 @@ impl Engine for Sampled {
         }
     }
 
-    fn progress(&self) -> &Progress {
-        &self.run
+    fn progress(&self) -> Progress {
+        self.run
     }
     fn boxed_clone(&self) -> Box<dyn Engine> {
         Box::new(self.clone())

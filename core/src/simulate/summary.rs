@@ -89,6 +89,11 @@ impl SummaryBuilder {
 
     /// The summary of the rows added and of the run `sim`.
     pub fn finish(&self, sim: &Simulation) -> Summary {
+        self.finish_run(&sim.engine.progress())
+    }
+
+    /// The summary of the rows added and of the run that made `progress`.
+    pub(super) fn finish_run(&self, progress: &Progress) -> Summary {
         let last = self.last.unwrap_or(Sample {
             time: 0.0,
             x: f64::NAN,
@@ -101,7 +106,7 @@ impl SummaryBuilder {
             x_avg: f64::NAN,
             y_avg: f64::NAN,
         });
-        let divergence = sim.divergence();
+        let divergence = progress.divergence;
         let converged = |inside: InsideSince| if divergence.is_some() { None } else { inside.0 };
         Summary {
             diverged: divergence.is_some(),
@@ -115,8 +120,8 @@ impl SummaryBuilder {
             time_to_tolerance: converged(self.centre_inside),
             final_distance_instantaneous: self.distance(last.x, last.y),
             time_to_tolerance_instantaneous: converged(self.robot_inside),
-            max_abs_v: sim.max_abs_v(),
-            steps: sim.steps(),
+            max_abs_v: progress.max_abs_v,
+            steps: progress.steps,
         }
     }
 }
