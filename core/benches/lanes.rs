@@ -16,14 +16,8 @@ fn main() {
     let seeds = 64u64;
     let scenarios: Vec<Scenario> = (1..=seeds)
         .map(|seed| {
-            preset(&std::env::var("LANES_PRESET").unwrap_or("noise-low".into()))
-                .and_then(|s| {
-                    s.with_assignments(&[
-                        "sim.t_end=20",
-                        &format!("measurement.seed={seed}"),
-                        &format!("robot.x0={}", 1.6 + 1e-3 * seed as f64),
-                    ])
-                })
+            preset("noise-low")
+                .and_then(|s| s.with_assignments(&["sim.t_end=20", &format!("measurement.seed={seed}")]))
                 .expect("the preset takes these keys")
         })
         .collect();

@@ -16,7 +16,7 @@ use std::sync::Arc;
 pub const SWEEP_PARQUET: &str = "sweep.parquet";
 
 /// Runs per row group: a reader holds one group at a time.
-const ROW_GROUP: usize = 65_536;
+const ROW_GROUP: usize = 8192;
 
 /// One column's values for a slice of runs.
 enum Values {
@@ -115,37 +115,75 @@ fn write_column(writer: &mut ColumnWriter<'_>, values: &Values) -> Result<()> {
     Ok(())
 }
 
-/// Writes `records` (runs 0, 1, ...) as `path`, with the columns of `sweep.csv`.
-pub fn write_parquet(path: &Path, columns_of_labels: &[String], records: &[Record]) -> Result<()> {
-    let names: Vec<String> = csv_header(columns_of_labels)
-        .trim_end()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let fields = columns(0, columns_of_labels.len(), &records[..0])
-        .iter()
-        .zip(&names)
-        .map(|(values, name)| field(name, values))
-        .collect::<Result<Vec<_>>>()?;
-    let schema = Arc::new(Type::group_type_builder("sweep").with_fields(fields).build()?);
-    let file = std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
-    let properties = Arc::new(
-        WriterProperties::builder()
-            .set_compression(Compression::SNAPPY)
-            .build(),
-    );
-    let mut writer = SerializedFileWriter::new(file, schema, properties)?;
-    for (group, chunk) in records.chunks(ROW_GROUP).enumerate() {
-        let mut row_group = writer.next_row_group()?;
-        let mut values = columns(group * ROW_GROUP, columns_of_labels.len(), chunk).into_iter();
+/// `sweep.parquet` written as the runs come (runs 0, 1, ... in order), a row group at a time.
+pub struct ParquetSink {
+    writer: SerializedFileWriter<std::fs::File>,
+    labels: usize,
+    written: usize,
+    buffer: Vec<Record>,
+    path: std::path::PathBuf,
+}
+
+impl ParquetSink {
+    /// Creates `path` for a sweep with these label columns.
+    pub fn create(path: &Path, columns_of_labels: &[String]) -> Result<Self> {
+        let names: Vec<String> = csv_header(columns_of_labels)
+            .trim_end()
+            .split(',')
+            .map(str::to_string)
+            .collect();
+        let fields = columns(0, columns_of_labels.len(), &[])
+            .iter()
+            .zip(&names)
+            .map(|(values, name)| field(name, values))
+            .collect::<Result<Vec<_>>>()?;
+        let schema = Arc::new(Type::group_type_builder("sweep").with_fields(fields).build()?);
+        let file = std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
+        let properties = Arc::new(
+            WriterProperties::builder()
+                .set_compression(Compression::SNAPPY)
+                .build(),
+        );
+        Ok(Self {
+            writer: SerializedFileWriter::new(file, schema, properties)?,
+            labels: columns_of_labels.len(),
+            written: 0,
+            buffer: Vec::with_capacity(ROW_GROUP),
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// Adds the next run's record.
+    pub fn push(&mut self, record: Record) -> Result<()> {
+        self.buffer.push(record);
+        if self.buffer.len() == ROW_GROUP {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self) -> Result<()> {
+        if self.buffer.is_empty() {
+            return Ok(());
+        }
+        let mut row_group = self.writer.next_row_group()?;
+        let mut values = columns(self.written, self.labels, &self.buffer).into_iter();
         while let Some(mut column) = row_group.next_column()? {
             write_column(column.untyped(), &values.next().expect("one per field"))?;
             column.close()?;
         }
         row_group.close()?;
+        self.written += self.buffer.len();
+        self.buffer.clear();
+        Ok(())
     }
-    writer
-        .close()
-        .with_context(|| format!("writing {}", path.display()))?;
-    Ok(())
+
+    /// Writes the last row group and the footer.
+    pub fn finish(mut self) -> Result<()> {
+        self.flush()?;
+        self.writer
+            .close()
+            .with_context(|| format!("writing {}", self.path.display()))?;
+        Ok(())
+    }
 }

@@ -8,6 +8,7 @@
 //! * [`shard`]: `--shard K/N` parts and `esc sweep merge`.
 
 mod columnar;
+mod execute;
 mod plan;
 mod plot;
 mod record;
@@ -16,18 +17,14 @@ mod shard;
 use crate::progress::Bars;
 use crate::source::ScenarioSource;
 use anyhow::{anyhow, bail, Context, Result};
-use esc_core::law::Order;
-use esc_core::lbs::{floquet_rate, quartic_gains};
-use esc_core::objective::EvenPower;
-use esc_core::scenario::ObjectiveKind;
-use esc_core::tuning::{delay_design, effective_delay, executed_turn_rate, fitted_rate, theorem1_rate};
-use esc_core::Scenario;
-use plan::{plan, Plan, Point};
-use rayon::prelude::*;
-use record::{csv_row, write_csv};
+use esc_core::simulate::LANES;
+use execute::Runner;
+use plan::plan;
+use record::{csv_header, csv_row};
 pub use record::{Record, SWEEP_CSV};
 use shard::{parse_shard, Manifest, MergeArgs, Part, Shard};
 use std::fmt::Write as _;
+use std::hash::{DefaultHasher, Hasher};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -96,6 +93,17 @@ pub struct SweepArgs {
     #[arg(long)]
     pub compare_threads: bool,
 
+    /// Runs advanced together on one core, in lock step (runs that share the step, dither,
+    /// law order, turn rate, θ0, t_end, output interval, field type and measurement path);
+    /// 1 runs each alone. The results are the same bit for bit
+    #[arg(long, value_name = "N", default_value_t = LANES)]
+    pub lanes: usize,
+
+    /// Also run the sweep with each run alone (--lanes 1), check that the results are
+    /// identical, and print the speed-up
+    #[arg(long)]
+    pub compare_lanes: bool,
+
     /// The results table: `csv` (sweep.csv), `parquet` (sweep.parquet: the same columns, typed,
     /// an empty cell a null; for sweeps of 10^5 runs and more) or `both`
     #[arg(long, value_enum, default_value_t = Format::Csv)]
@@ -144,9 +152,24 @@ pub fn run(args: SweepArgs) -> Result<()> {
     if threads == 0 {
         bail!("--threads 0: must be at least 1");
     }
+    if !(1..=LANES).contains(&args.lanes) {
+        bail!("--lanes {}: must be 1 (each run alone) to {LANES}", args.lanes);
+    }
+    let runner = |threads: usize, lanes: usize| -> Result<Runner> {
+        Ok(Runner {
+            plan: &plan,
+            base: &base,
+            delay_aware: args.delay_aware,
+            lanes,
+            pool: rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .context("starting the worker threads")?,
+        })
+    };
     if let Some(shard) = args.shard {
-        if args.compare_threads {
-            bail!("--compare-threads runs the whole sweep twice; it does not combine with --shard");
+        if args.compare_threads || args.compare_lanes {
+            bail!("--compare-threads and --compare-lanes run the whole sweep twice; they do not combine with --shard");
         }
         if args.format != Format::Csv {
             bail!(
@@ -159,32 +182,44 @@ pub fn run(args: SweepArgs) -> Result<()> {
             scenario: base.to_toml(),
             columns: plan.columns.clone(),
             rings: !args.ic_ring.is_empty(),
-            runs: plan.runs.len(),
+            runs: plan.len(),
             shard: shard.index,
             shards: shard.count,
         };
-        return run_shard(&plan, &base, &manifest, &dir, args.delay_aware, threads);
+        return run_shard(&runner(threads, args.lanes)?, &manifest, &dir);
     }
     let bars = Bars::for_stdout();
     let mut text = String::new();
-    let (records, wall) = execute(&plan, &base, args.delay_aware, threads, &bars, &name)?;
-    let steps: u64 = records.iter().map(|r| r.summary.steps).sum();
+    let output = Output {
+        dir: &dir,
+        columns: &plan.columns,
+        format: Some(args.format),
+    };
+    let label = format!("{name} ({threads} thr)");
+    let (tally, wall) = stream(&runner(threads, args.lanes)?, output, &bars, &label)?;
     writeln!(
         text,
-        "{name}: {} runs on {threads} thread{} in {wall:.2} s: {:.2} runs/s, {:.1} M steps/s",
-        records.len(),
+        "{name}: {} runs on {threads} thread{}, {} lane{} in {wall:.2} s: {:.2} runs/s, {:.1} M steps/s",
+        tally.runs,
         if threads == 1 { "" } else { "s" },
-        records.len() as f64 / wall,
-        steps as f64 / wall / 1e6
+        args.lanes,
+        if args.lanes == 1 { "" } else { "s" },
+        tally.runs as f64 / wall,
+        tally.steps as f64 / wall / 1e6
     )?;
+    let quiet = Output {
+        format: None,
+        ..output
+    };
     if args.compare_threads {
-        let (single, single_wall) = execute(&plan, &base, args.delay_aware, 1, &bars, &name)?;
-        let identical = single == records;
+        let (single, single_wall) =
+            stream(&runner(1, args.lanes)?, quiet, &bars, &format!("{name} (1 thr)"))?;
+        let identical = single.digest == tally.digest;
         writeln!(
             text,
             "  1 thread: {single_wall:.2} s ({:.2} runs/s); {threads} threads: {:.2}× the 1-thread throughput; \
              results {}",
-            single.len() as f64 / single_wall,
+            single.runs as f64 / single_wall,
             single_wall / wall,
             if identical { "identical" } else { "DIFFER" }
         )?;
@@ -192,31 +227,41 @@ pub fn run(args: SweepArgs) -> Result<()> {
             bail!("the sweep's results differ between 1 and {threads} threads");
         }
     }
-    let converged = records
-        .iter()
-        .filter(|r| r.summary.time_to_tolerance.is_some())
-        .count();
-    let diverged = records.iter().filter(|r| r.summary.diverged).count();
+    if args.compare_lanes {
+        let (alone, alone_wall) = stream(&runner(threads, 1)?, quiet, &bars, &format!("{name} (alone)"))?;
+        let identical = alone.digest == tally.digest;
+        writeln!(
+            text,
+            "  each run alone: {alone_wall:.2} s ({:.2} runs/s); {} lanes: {:.2}× the throughput; results {}",
+            alone.runs as f64 / alone_wall,
+            args.lanes,
+            alone_wall / wall,
+            if identical { "identical" } else { "DIFFER" }
+        )?;
+        if !identical {
+            bail!("the sweep's results differ between lanes and runs alone");
+        }
+    }
     writeln!(
         text,
-        "  converged (time_to_0.01 not null): {converged}/{n} ({:.1}%); diverged: {diverged}/{n}",
-        100.0 * converged as f64 / records.len() as f64,
-        n = records.len()
+        "  converged (time_to_0.01 not null): {}/{n} ({:.1}%); diverged: {}/{n}",
+        tally.converged,
+        100.0 * tally.converged as f64 / tally.runs as f64,
+        tally.diverged,
+        n = tally.runs
     )?;
     let mut tables = Vec::new();
     if args.format != Format::Parquet {
-        write_csv(&dir.join(SWEEP_CSV), &plan.columns, &records)?;
         tables.push(SWEEP_CSV);
     }
     if args.format != Format::Csv {
-        columnar::write_parquet(&dir.join(columnar::SWEEP_PARQUET), &plan.columns, &records)?;
         tables.push(columnar::SWEEP_PARQUET);
     }
     let plots = plot::write_all(
         &dir,
         &name,
         &plan.columns,
-        &records,
+        &tally.plotted,
         !args.ic_ring.is_empty(),
         &base,
     )?;
@@ -233,43 +278,114 @@ pub fn run(args: SweepArgs) -> Result<()> {
     Ok(())
 }
 
+/// Where a sweep's table goes (`format` `None`: nowhere, a comparison run).
+#[derive(Clone, Copy)]
+struct Output<'a> {
+    dir: &'a Path,
+    columns: &'a [String],
+    format: Option<Format>,
+}
+
+/// What a sweep keeps of its runs as they stream to disk: counts, a digest of every row (to
+/// compare two runs of the sweep), and the runs the plots show.
+struct Tally {
+    runs: usize,
+    steps: u64,
+    converged: usize,
+    diverged: usize,
+    digest: u64,
+    plotted: Vec<Record>,
+}
+
+/// Does every run of the runner's plan, writing each row as it comes; returns the tally and
+/// the wall time.
+fn stream(runner: &Runner, output: Output, bars: &Bars, label: &str) -> Result<(Tally, f64)> {
+    let runs = runner.plan.len();
+    let stride = plot::stride(runs);
+    let format = output.format;
+    let csv_path = output.dir.join(SWEEP_CSV);
+    let mut csv = match format {
+        Some(Format::Csv | Format::Both) => {
+            let file = std::fs::File::create(&csv_path)
+                .with_context(|| format!("creating {}", csv_path.display()))?;
+            let mut csv = std::io::BufWriter::new(file);
+            csv.write_all(csv_header(output.columns).as_bytes())?;
+            Some(csv)
+        }
+        _ => None,
+    };
+    let mut parquet = match format {
+        Some(Format::Parquet | Format::Both) => Some(columnar::ParquetSink::create(
+            &output.dir.join(columnar::SWEEP_PARQUET),
+            output.columns,
+        )?),
+        _ => None,
+    };
+    let mut tally = Tally {
+        runs: 0,
+        steps: 0,
+        converged: 0,
+        diverged: 0,
+        digest: 0,
+        plotted: Vec::new(),
+    };
+    let mut digest = DefaultHasher::new();
+    let progress = bars.count_progress(label, runs as u64);
+    let started = Instant::now();
+    let indices: Vec<usize> = (0..runs).collect();
+    runner.run_in_order(&indices, &progress, |i, record| {
+        let row = csv_row(i, &record);
+        digest.write(row.as_bytes());
+        if let Some(csv) = &mut csv {
+            csv.write_all(row.as_bytes())
+                .with_context(|| format!("writing {}", csv_path.display()))?;
+        }
+        tally.runs += 1;
+        tally.steps += record.summary.steps;
+        tally.converged += usize::from(record.summary.time_to_tolerance.is_some());
+        tally.diverged += usize::from(record.summary.diverged);
+        if i % stride == 0 {
+            tally.plotted.push(record.clone());
+        }
+        if let Some(parquet) = &mut parquet {
+            parquet.push(record)?;
+        }
+        Ok(())
+    })?;
+    let wall = started.elapsed().as_secs_f64();
+    progress.finish_and_clear();
+    if let Some(mut csv) = csv {
+        csv.flush()
+            .with_context(|| format!("writing {}", csv_path.display()))?;
+    }
+    if let Some(parquet) = parquet {
+        parquet.finish()?;
+    }
+    tally.digest = digest.finish();
+    Ok((tally, wall))
+}
+
 /// Runs the shard's runs that its part does not hold yet, appending each row when it is done.
-fn run_shard(
-    plan: &Plan,
-    base: &Scenario,
-    manifest: &Manifest,
-    dir: &Path,
-    delay_aware: bool,
-    threads: usize,
-) -> Result<()> {
+fn run_shard(runner: &Runner, manifest: &Manifest, dir: &Path) -> Result<()> {
     let shard = Shard {
         index: manifest.shard,
         count: manifest.shards,
     };
-    let range = shard.range(plan.runs.len());
+    let range = shard.range(runner.plan.len());
     let part = Part::open(dir, manifest)?;
     let todo: Vec<usize> = range.clone().filter(|i| !part.done.contains(i)).collect();
     let resumed = range.len() - todo.len();
     let part = Mutex::new(part);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("starting the worker threads")?;
     let bars = Bars::for_stdout();
     let progress = bars.count_progress(
         &format!("{} shard {}/{}", manifest.name, shard.index, shard.count),
         todo.len() as u64,
     );
     let started = Instant::now();
-    pool.install(|| {
-        todo.par_iter().try_for_each(|&i| -> Result<()> {
-            let row = csv_row(i, &run_one(base, &plan.runs[i], delay_aware)?);
-            part.lock()
-                .map_err(|_| anyhow!("a worker panicked"))?
-                .append(&row)?;
-            progress.inc(1);
-            Ok(())
-        })
+    runner.run_as_done(&todo, &progress, &|i, record| {
+        part.lock()
+            .map_err(|_| anyhow!("a worker panicked"))?
+            .append(&csv_row(i, &record))
     })?;
     progress.finish_and_clear();
     println!(
@@ -279,7 +395,7 @@ fn run_shard(
         shard.count,
         range.start,
         range.end,
-        plan.runs.len(),
+        runner.plan.len(),
         todo.len(),
         started.elapsed().as_secs_f64(),
         dir.join(format!("sweep.part-{}-of-{}.csv", shard.index, shard.count))
@@ -290,80 +406,4 @@ fn run_shard(
 
 fn num_threads() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
-}
-
-fn execute(
-    plan: &Plan,
-    base: &Scenario,
-    delay_aware: bool,
-    threads: usize,
-    bars: &Bars,
-    name: &str,
-) -> Result<(Vec<Record>, f64)> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .context("starting the worker threads")?;
-    let progress = bars.count_progress(&format!("{name} ({threads} thr)"), plan.runs.len() as u64);
-    let started = Instant::now();
-    let records: Result<Vec<Record>> = pool.install(|| {
-        plan.runs
-            .par_iter()
-            .map(|point| {
-                let record = run_one(base, point, delay_aware);
-                progress.inc(1);
-                record
-            })
-            .collect()
-    });
-    let wall = started.elapsed().as_secs_f64();
-    progress.finish_and_clear();
-    Ok((records?, wall))
-}
-
-fn run_one(base: &Scenario, point: &Point, delay_aware: bool) -> Result<Record> {
-    let mut s = base
-        .with_overrides(point.assignments.clone())
-        .with_context(|| format!("run {}", point.labels.join(", ")))?;
-    if delay_aware {
-        let (epsilon, tau_c) = delay_design(effective_delay(&s), s.law.epsilon);
-        let rows_per_period = (s.sim.output_interval / s.law.epsilon).round().max(1.0);
-        s.law.epsilon = epsilon;
-        s.law.delay_compensation = tau_c;
-        s.sim.output_interval = rows_per_period * epsilon;
-        // Rows, the last at t_end included, at whole dither periods see the average position.
-        s.sim.t_end = s.sim.output_interval * (s.sim.t_end / s.sim.output_interval).round().max(1.0);
-    }
-    let (xd, yd) = (s.objective.xd, s.objective.yd);
-    let mut distances = Vec::new();
-    let summary = esc_core::run(&s, |row| {
-        distances.push((row.time, (row.x_avg - xd).hypot(row.y_avg - yd)))
-    })?;
-    let d0 = distances.first().map_or(0.0, |d| d.1);
-    let measured_rate = fitted_rate(&distances, 0.3f64.min(0.5 * d0), 1e-3);
-    let quartic = s.objective.kind == ObjectiveKind::Quartic
-        || (s.objective.kind == ObjectiveKind::Power && s.objective.power == 4);
-    let (averaged_rate, theorem1) = if quartic && s.law.order == Order::Third {
-        let q = EvenPower::<4> {
-            c1: s.objective.c1,
-            c2: s.objective.c2,
-            xd,
-            yd,
-            offset: 0.0,
-        };
-        let (c1, c2) = quartic_gains(s.law.a, s.law.c, &q);
-        let omega = executed_turn_rate(&s);
-        (Some(floquet_rate(c1, c2, omega)), theorem1_rate(c1, c2, omega))
-    } else {
-        (None, None)
-    };
-    Ok(Record {
-        labels: point.labels.clone(),
-        x0: s.robot.x0,
-        y0: s.robot.y0,
-        summary,
-        measured_rate,
-        averaged_rate,
-        theorem1_rate: theorem1,
-    })
 }

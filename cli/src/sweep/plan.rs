@@ -19,10 +19,40 @@ struct Dimension {
     points: Vec<Point>,
 }
 
-/// A run to do: its index and the assignments of each dimension's point.
+/// The runs to do: the product of the dimensions, the last one varying fastest. A run is
+/// made from its index when it is due, so the plan's size does not grow with the runs'.
 pub(super) struct Plan {
     pub(super) columns: Vec<String>,
-    pub(super) runs: Vec<Point>,
+    dimensions: Vec<Dimension>,
+    runs: usize,
+}
+
+impl Plan {
+    /// The number of runs.
+    pub(super) fn len(&self) -> usize {
+        self.runs
+    }
+
+    /// Run `index`: each dimension's point, the labels and assignments in dimension order.
+    pub(super) fn point(&self, index: usize) -> Point {
+        let mut digits = vec![0; self.dimensions.len()];
+        let mut rest = index;
+        for (d, digit) in self.dimensions.iter().zip(&mut digits).rev() {
+            *digit = rest % d.points.len();
+            rest /= d.points.len();
+        }
+        let mut point = Point {
+            labels: Vec::new(),
+            assignments: Vec::new(),
+        };
+        for (d, &digit) in self.dimensions.iter().zip(&digits) {
+            point.labels.extend(d.points[digit].labels.iter().cloned());
+            point
+                .assignments
+                .extend(d.points[digit].assignments.iter().cloned());
+        }
+        point
+    }
 }
 
 pub(super) fn plan(args: &SweepArgs, base: &Scenario) -> Result<Plan> {
@@ -166,30 +196,22 @@ pub(super) fn plan(args: &SweepArgs, base: &Scenario) -> Result<Plan> {
     if dimensions.is_empty() {
         bail!("nothing to sweep: give --grid, --range, --uniform, --seeds or --ic-ring");
     }
-    let mut runs = vec![Point {
-        labels: Vec::new(),
-        assignments: Vec::new(),
-    }];
-    for d in &dimensions {
-        runs = runs
-            .iter()
-            .flat_map(|run| {
-                d.points.iter().map(move |p| Point {
-                    labels: run.labels.iter().chain(&p.labels).cloned().collect(),
-                    assignments: run.assignments.iter().chain(&p.assignments).cloned().collect(),
-                })
-            })
-            .collect();
-    }
+    let runs = dimensions
+        .iter()
+        .try_fold(1usize, |runs, d| runs.checked_mul(d.points.len()))
+        .ok_or_else(|| anyhow!("the sweep's dimensions multiply to more runs than this machine can count"))?;
+    let plan = Plan {
+        columns: dimensions.iter().flat_map(|d| d.columns.clone()).collect(),
+        dimensions,
+        runs,
+    };
     // Every run's values are checked before any runs, so a bad value is reported at once.
-    for run in &runs {
-        base.with_overrides(run.assignments.clone())
+    for i in 0..plan.len() {
+        let run = plan.point(i);
+        base.with_overrides(run.assignments)
             .with_context(|| format!("in the sweep's values ({})", run.labels.join(", ")))?;
     }
-    Ok(Plan {
-        columns: dimensions.into_iter().flat_map(|d| d.columns).collect(),
-        runs,
-    })
+    Ok(plan)
 }
 
 fn example(option: &str) -> &'static str {

@@ -25,6 +25,15 @@ struct Series {
 /// The points of one group of runs (their indices).
 type GroupPoints<'a> = dyn Fn(&[usize]) -> Vec<(f64, f64)> + 'a;
 
+/// The runs a sweep's plots show: every one of a sweep of up to this many, else every k-th.
+pub const PLOTTED: usize = 5000;
+
+/// k for a sweep of `runs`: the plots show runs 0, k, 2k, … (`⌈runs / PLOTTED⌉`), so that a
+/// sweep of any size is plotted from a bounded number of records.
+pub fn stride(runs: usize) -> usize {
+    runs.div_ceil(PLOTTED).max(1)
+}
+
 /// Writes every plot that has data and returns their file names.
 pub fn write_all(
     dir: &Path,

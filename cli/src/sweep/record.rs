@@ -1,9 +1,8 @@
 //! A finished run and its line of `sweep.csv`.
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, Result};
 use esc_core::simulate::{Divergence, DivergenceReason};
 use esc_core::Summary;
-use std::path::Path;
 
 /// One finished run.
 #[derive(Clone, PartialEq)]
@@ -62,14 +61,6 @@ pub fn csv_row(i: usize, r: &Record) -> String {
         s.final_distance_instantaneous,
         opt(s.time_to_tolerance_instantaneous)
     )
-}
-
-pub(super) fn write_csv(path: &Path, columns: &[String], records: &[Record]) -> Result<()> {
-    let mut text = csv_header(columns);
-    for (i, r) in records.iter().enumerate() {
-        text.push_str(&csv_row(i, r));
-    }
-    std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))
 }
 
 /// A `sweep.csv` row back as the record the plots read (every number round-trips exactly).

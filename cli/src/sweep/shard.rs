@@ -226,11 +226,14 @@ pub fn merge(args: MergeArgs) -> Result<()> {
     let out = args.out.unwrap_or_else(|| args.dirs[0].clone());
     std::fs::create_dir_all(&out)?;
     let mut text = header;
-    let mut records = Vec::with_capacity(rows.len());
-    for line in rows.values() {
+    let mut records = Vec::new();
+    let stride = sweep_plot::stride(first.runs);
+    for (i, line) in &rows {
         text.push_str(line);
         text.push('\n');
-        records.push(parse_record(line, first.columns.len())?);
+        if i % stride == 0 {
+            records.push(parse_record(line, first.columns.len())?);
+        }
     }
     std::fs::write(out.join(SWEEP_CSV), text)?;
     let base = Scenario::from_toml(&first.scenario).map_err(|e| anyhow!("the manifest's scenario: {e}"))?;

@@ -370,43 +370,9 @@ impl<F: Variant, M: Measure, const FILTER: bool, const LIMITED: bool, const N: u
         // Whole steps on the grid t = n·h, the sinusoids advanced by rotations.
         let last = ((t_target + snap) / self.step).floor() as u64;
         while self.grid_index < last {
-            let grid_time = self.grid_index as f64 * self.step;
-            self.dither.anchor(grid_time);
-            self.heading.anchor(grid_time);
-            let (mut dc, mut ds) = (self.dither.cos, self.dither.sin);
-            let (mut hc, mut hs) = (self.heading.cos, self.heading.sin);
             let block_end = last.min(self.grid_index + ANCHOR_EVERY);
-            while self.grid_index < block_end {
-                let (dmc, dms) = self.dither.rotate_half(dc, ds);
-                let (dec, des) = self.dither.rotate_half(dmc, dms);
-                let (hmc, hms) = self.heading.rotate_half(hc, hs);
-                let (hec, hes) = self.heading.rotate_half(hmc, hms);
-                let trig = [
-                    StageTrig {
-                        dither: DitherPhase::from_unit(dc, ds),
-                        cos_theta: hc,
-                        sin_theta: hs,
-                    },
-                    StageTrig {
-                        dither: DitherPhase::from_unit(dmc, dms),
-                        cos_theta: hmc,
-                        sin_theta: hms,
-                    },
-                    StageTrig {
-                        dither: DitherPhase::from_unit(dec, des),
-                        cos_theta: hec,
-                        sin_theta: hes,
-                    },
-                ];
-                if !self.rk4_step(self.step, trig) {
-                    return;
-                }
-                self.grid_index += 1;
-                self.clock = self.grid_index as f64 * self.step;
-                if !self.on_grid() {
-                    return;
-                }
-                (dc, ds, hc, hs) = (dec, des, hec, hes);
+            if !self.steps_on_grid(block_end) {
+                return;
             }
         }
         // A target between grid points: a split step onto it.
@@ -415,6 +381,52 @@ impl<F: Variant, M: Measure, const FILTER: bool, const LIMITED: bool, const N: u
         } else {
             self.clock = t_target;
         }
+    }
+
+    /// Whole steps from the grid point `grid_index` to `block_end`, the sinusoids anchored at
+    /// the first and advanced by rotations; false when no lane is left. A function of its own
+    /// (called once per [`ANCHOR_EVERY`] steps), so that the hot loop is compiled the same
+    /// wherever the engine is used.
+    #[inline(never)]
+    fn steps_on_grid(&mut self, block_end: u64) -> bool {
+        let grid_time = self.grid_index as f64 * self.step;
+        self.dither.anchor(grid_time);
+        self.heading.anchor(grid_time);
+        let (mut dc, mut ds) = (self.dither.cos, self.dither.sin);
+        let (mut hc, mut hs) = (self.heading.cos, self.heading.sin);
+        while self.grid_index < block_end {
+            let (dmc, dms) = self.dither.rotate_half(dc, ds);
+            let (dec, des) = self.dither.rotate_half(dmc, dms);
+            let (hmc, hms) = self.heading.rotate_half(hc, hs);
+            let (hec, hes) = self.heading.rotate_half(hmc, hms);
+            let trig = [
+                StageTrig {
+                    dither: DitherPhase::from_unit(dc, ds),
+                    cos_theta: hc,
+                    sin_theta: hs,
+                },
+                StageTrig {
+                    dither: DitherPhase::from_unit(dmc, dms),
+                    cos_theta: hmc,
+                    sin_theta: hms,
+                },
+                StageTrig {
+                    dither: DitherPhase::from_unit(dec, des),
+                    cos_theta: hec,
+                    sin_theta: hes,
+                },
+            ];
+            if !self.rk4_step(self.step, trig) {
+                return false;
+            }
+            self.grid_index += 1;
+            self.clock = self.grid_index as f64 * self.step;
+            if !self.on_grid() {
+                return false;
+            }
+            (dc, ds, hc, hs) = (dec, des, hec, hes);
+        }
+        true
     }
 
     /// Lane `l`'s state now, or when it stopped.

@@ -152,11 +152,10 @@ pub fn run_lanes(
     }
     // A short group fills its lanes with copies of its last run, whose rows are not reported.
     let group: [&Scenario; LANES] = std::array::from_fn(|l| &scenarios[l.min(n - 1)]);
-    let mut engine =
-        with_field!(scenarios[0].objective(), f => lanes_of(f, &group)).ok_or(LaneError::Incompatible {
-            run: 0,
-            keys: "objective.kind",
-        })?;
+    let mut engine = lane_engine(&group).ok_or(LaneError::Incompatible {
+        run: 0,
+        keys: "objective.kind",
+    })?;
     let mut summaries: Vec<SummaryBuilder> = scenarios
         .iter()
         .map(|s| SummaryBuilder::new(s.objective().target()))
@@ -183,6 +182,13 @@ pub fn run_lanes(
         .enumerate()
         .map(|(l, summary)| summary.finish_run(&engine.progress(l)))
         .collect())
+}
+
+/// The lane engine of `group`. Not generic, so that the engine is compiled in this crate
+/// (`codegen-units = 1`) rather than in each crate that calls [`run_lanes`], where it ran at
+/// half the speed.
+fn lane_engine(group: &[&Scenario; LANES]) -> Option<Box<dyn LaneEngine>> {
+    with_field!(group[0].objective(), f => lanes_of(f, group))
 }
 
 /// The lane engine of `group`, whose fields are `field`'s type.
