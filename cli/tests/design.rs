@@ -325,6 +325,52 @@ fn sweep_results_are_identical_on_one_and_two_threads() {
     }
 }
 
+/// Runs in lanes (16 in lock step on one core) give the same sweep.csv and plots, byte for
+/// byte, as each run alone; `--compare-lanes` checks it and prints the speed-up.
+#[test]
+fn sweep_in_lanes_equals_each_run_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let common = [
+        "--preset",
+        "noise-high",
+        "--set",
+        "sim.t_end=1.5",
+        "--grid",
+        "law.c=0.5,0.6",
+        "--seeds",
+        "10",
+        "--threads",
+        "2",
+    ];
+    let run = |extra: &[&str], out: &str| {
+        let output = sweep(&[&common[..], extra, &["--out", out]].concat(), dir.path());
+        assert!(output.status.success(), "{}", stderr(&output));
+        stdout(&output)
+    };
+    let laned = run(&["--compare-lanes"], "laned");
+    assert!(
+        laned.contains("16 lanes") && laned.contains("results identical"),
+        "{laned}"
+    );
+    let alone = run(&["--lanes", "1"], "alone");
+    assert!(alone.contains("1 lane in"), "{alone}");
+    for file in [
+        "sweep.csv",
+        "time_to_0.01.svg",
+        "final_distance.svg",
+        "success_rate.svg",
+    ] {
+        let read = |d: &str| std::fs::read(dir.path().join(d).join(file)).unwrap();
+        assert!(read("laned") == read("alone"), "{file} differs");
+    }
+    let bad = sweep(&[&common[..], &["--lanes", "17"]].concat(), dir.path());
+    assert!(
+        !bad.status.success() && stderr(&bad).contains("--lanes 17"),
+        "{}",
+        stderr(&bad)
+    );
+}
+
 #[test]
 fn sweep_compare_threads_prints_the_speed_up() {
     let dir = tempfile::tempdir().unwrap();

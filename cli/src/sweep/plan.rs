@@ -14,9 +14,22 @@ pub(super) struct Point {
     pub(super) assignments: Vec<(String, toml::Value)>,
 }
 
+/// One dimension: its columns and its points, made from their index when due (a dimension of
+/// 10⁵ seeds or range values holds none of them).
 struct Dimension {
     columns: Vec<String>,
-    points: Vec<Point>,
+    len: usize,
+    point: Box<dyn Fn(usize) -> Point + Send + Sync>,
+}
+
+impl Dimension {
+    fn listed(columns: Vec<String>, points: Vec<Point>) -> Self {
+        Self {
+            columns,
+            len: points.len(),
+            point: Box::new(move |i| points[i].clone()),
+        }
+    }
 }
 
 /// The runs to do: the product of the dimensions, the last one varying fastest. A run is
@@ -38,18 +51,17 @@ impl Plan {
         let mut digits = vec![0; self.dimensions.len()];
         let mut rest = index;
         for (d, digit) in self.dimensions.iter().zip(&mut digits).rev() {
-            *digit = rest % d.points.len();
-            rest /= d.points.len();
+            *digit = rest % d.len;
+            rest /= d.len;
         }
         let mut point = Point {
             labels: Vec::new(),
             assignments: Vec::new(),
         };
         for (d, &digit) in self.dimensions.iter().zip(&digits) {
-            point.labels.extend(d.points[digit].labels.iter().cloned());
-            point
-                .assignments
-                .extend(d.points[digit].assignments.iter().cloned());
+            let p = (d.point)(digit);
+            point.labels.extend(p.labels);
+            point.assignments.extend(p.assignments);
         }
         point
     }
@@ -85,10 +97,7 @@ pub(super) fn plan(args: &SweepArgs, base: &Scenario) -> Result<Plan> {
         if points.is_empty() {
             bail!("--grid {text}: no values; list them as {key}=V1,V2,...");
         }
-        dimensions.push(Dimension {
-            columns: vec![key],
-            points,
-        });
+        dimensions.push(Dimension::listed(vec![key], points));
     }
     for text in &args.range {
         let (key, spec) = key_of("--range", text)?;
@@ -103,8 +112,12 @@ pub(super) fn plan(args: &SweepArgs, base: &Scenario) -> Result<Plan> {
         };
         let (start, stop) = (number(start).ok_or_else(bad)?, number(stop).ok_or_else(bad)?);
         let n: usize = n.trim().parse().ok().filter(|n| *n >= 1).ok_or_else(bad)?;
-        let points = (0..n)
-            .map(|i| {
+        let integer = is_integer(base, &key);
+        let name = key.clone();
+        dimensions.push(Dimension {
+            columns: vec![key],
+            len: n,
+            point: Box::new(move |i| {
                 let v = if n == 1 {
                     start
                 } else {
@@ -112,13 +125,9 @@ pub(super) fn plan(args: &SweepArgs, base: &Scenario) -> Result<Plan> {
                 };
                 Point {
                     labels: vec![format!("{v}")],
-                    assignments: vec![(key.clone(), value_for(base, &key, v))],
+                    assignments: vec![(name.clone(), number_value(integer, v))],
                 }
-            })
-            .collect();
-        dimensions.push(Dimension {
-            columns: vec![key],
-            points,
+            }),
         });
     }
     if !args.uniform.is_empty() {
@@ -136,39 +145,53 @@ pub(super) fn plan(args: &SweepArgs, base: &Scenario) -> Result<Plan> {
         if args.draws == 0 {
             bail!("--draws 0: must be at least 1");
         }
+        // The draws are kept as numbers (8 bytes a key a draw), their points made when due.
         let mut rng = NoiseSource::new(args.draw_seed);
-        let points = (0..args.draws)
-            .map(|_| {
-                let values: Vec<(String, f64)> = bounds
+        let draws: Vec<f64> = (0..args.draws)
+            .flat_map(|_| {
+                bounds
                     .iter()
-                    .map(|(key, low, high)| (key.clone(), low + (high - low) * rng.uniform()))
-                    .collect();
-                Point {
-                    labels: values.iter().map(|(_, v)| format!("{v}")).collect(),
-                    assignments: values
-                        .iter()
-                        .map(|(k, v)| (k.clone(), value_for(base, k, *v)))
-                        .collect(),
-                }
+                    .map(|(_, low, high)| low + (high - low) * rng.uniform())
+                    .collect::<Vec<_>>()
             })
             .collect();
+        let keys: Vec<(String, bool)> = bounds
+            .iter()
+            .map(|(k, _, _)| (k.clone(), is_integer(base, k)))
+            .collect();
+        let columns = keys.iter().map(|(k, _)| k.clone()).collect();
         dimensions.push(Dimension {
-            columns: bounds.into_iter().map(|b| b.0).collect(),
-            points,
+            columns,
+            len: args.draws,
+            point: Box::new(move |i| {
+                let values = &draws[i * keys.len()..(i + 1) * keys.len()];
+                Point {
+                    labels: values.iter().map(|v| format!("{v}")).collect(),
+                    assignments: keys
+                        .iter()
+                        .zip(values)
+                        .map(|((k, integer), &v)| (k.clone(), number_value(*integer, v)))
+                        .collect(),
+                }
+            }),
         });
     }
     if let Some(n) = args.seeds {
         if n == 0 {
             bail!("--seeds 0: must be at least 1");
         }
+        let len =
+            usize::try_from(n).map_err(|_| anyhow!("--seeds {n}: more runs than this machine can count"))?;
         dimensions.push(Dimension {
             columns: vec!["measurement.seed".to_string()],
-            points: (1..=n)
-                .map(|seed| Point {
+            len,
+            point: Box::new(|i| {
+                let seed = i as i64 + 1;
+                Point {
                     labels: vec![seed.to_string()],
-                    assignments: vec![("measurement.seed".to_string(), toml::Value::Integer(seed as i64))],
-                })
-                .collect(),
+                    assignments: vec![("measurement.seed".to_string(), toml::Value::Integer(seed))],
+                }
+            }),
         });
     }
     if !args.ic_ring.is_empty() {
@@ -188,17 +211,17 @@ pub(super) fn plan(args: &SweepArgs, base: &Scenario) -> Result<Plan> {
                 });
             }
         }
-        dimensions.push(Dimension {
-            columns: vec!["ring_radius".to_string(), "ring_angle_deg".to_string()],
+        dimensions.push(Dimension::listed(
+            vec!["ring_radius".to_string(), "ring_angle_deg".to_string()],
             points,
-        });
+        ));
     }
     if dimensions.is_empty() {
         bail!("nothing to sweep: give --grid, --range, --uniform, --seeds or --ic-ring");
     }
     let runs = dimensions
         .iter()
-        .try_fold(1usize, |runs, d| runs.checked_mul(d.points.len()))
+        .try_fold(1usize, |runs, d| runs.checked_mul(d.len))
         .ok_or_else(|| anyhow!("the sweep's dimensions multiply to more runs than this machine can count"))?;
     let plan = Plan {
         columns: dimensions.iter().flat_map(|d| d.columns.clone()).collect(),
@@ -227,13 +250,16 @@ fn number(text: &str) -> Option<f64> {
 }
 
 /// An integer key (measurement.seed, law.kappa, objective.power) takes a rounded value.
-fn value_for(base: &Scenario, key: &str, v: f64) -> toml::Value {
+/// Whether the scenario's `key` holds an integer (a value for it is then rounded).
+fn is_integer(base: &Scenario, key: &str) -> bool {
     let doc = toml::Table::try_from(base).expect("a scenario always serialises");
-    let is_integer = key
-        .split_once('.')
+    key.split_once('.')
         .and_then(|(s, k)| doc.get(s)?.get(k).map(|x| x.is_integer()))
-        .unwrap_or(false);
-    if is_integer {
+        .unwrap_or(false)
+}
+
+fn number_value(integer: bool, v: f64) -> toml::Value {
+    if integer {
         toml::Value::Integer(v.round() as i64)
     } else {
         toml::Value::Float(v)
