@@ -20,6 +20,7 @@ pub(super) use build::{lanes_of, single};
 /// field, measurement path, filter, limits and lane count, so the step has no dispatch and
 /// no branch on configuration.
 #[derive(Clone)]
+#[repr(align(4096))]
 struct Continuous<F: Variant, M: Measure, const FILTER: bool, const LIMITED: bool, const N: usize> {
     fields: F::Lanes<N>,
     offset: [f64; N],
