@@ -4,13 +4,12 @@ instance call by call through fmpy with its log messages collected."""
 import math
 import subprocess
 import tomllib
-from ctypes import byref
+from ctypes import CFUNCTYPE, c_char_p, c_int, c_void_p, cast
 from pathlib import Path
 
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
-from fmpy.logging import addLoggerProxy
 
 ROOT = Path(__file__).resolve().parents[2]
 MODELS = ("EscUnicycle", "EscController", "Unicycle", "Objective")
@@ -79,13 +78,31 @@ class Unpacked:
         self.variables = {v.name: v for v in self.md.modelVariables}
 
 
-# fmpy's formatting proxy keeps one logger for the whole process, so messages are routed by the
-# instance name the FMU passes along.
+# Log messages of every live instance, by the instance name the FMU passes along.
 MESSAGES = {}
 
 
-def _log(_env, name, status, category, message):
-    MESSAGES.setdefault(name.decode(), []).append((status, category.decode(), message.decode()))
+def _log(_env, name, status, category, message, argument):
+    text = argument if message == b"%s" else message
+    MESSAGES.setdefault(name.decode(), []).append((status, category.decode(), text.decode()))
+
+
+# fmi2CallbackLogger is variadic, which ctypes cannot express; fmpy's formatting proxy
+# (addLoggerProxy) solves that with ONE process-wide target that every call overwrites, so an
+# instance whose helper was collected sends its messages through a freed thunk (a crash with
+# instances in threads). The tests do without it: our FMUs always call
+# logger(env, name, status, category, "%s", text) (fmu/src/cosimulation/logger.rs), and on the
+# x86-64 System V and AArch64 procedure-call standards a variadic call passes those pointer
+# arguments in the same registers as a call with six fixed ones. The one thunk lives as long as
+# the process, so no FMU can outlive the logger it was given.
+_LOGGER = CFUNCTYPE(None, c_void_p, c_char_p, c_int, c_char_p, c_char_p, c_char_p)(_log)
+
+
+def logging_callbacks():
+    """fmi2CallbackFunctions whose logger files each message under MESSAGES[instance name]."""
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = cast(_LOGGER, fmi2CallbackLoggerTYPE)
+    return callbacks
 
 
 class Slave:
@@ -96,9 +113,7 @@ class Slave:
         self.md = unpacked.md
         self.variables = unpacked.variables
         self.messages = MESSAGES[name] = []
-        self.callbacks = fmi2CallbackFunctions()
-        self.callbacks.logger = fmi2CallbackLoggerTYPE(_log)
-        addLoggerProxy(byref(self.callbacks))
+        self.callbacks = logging_callbacks()
         self.fmu = FMU2Slave(
             guid=guid or self.md.guid,
             unzipDirectory=unpacked.dir,

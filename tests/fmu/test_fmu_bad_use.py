@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Terminated, fmi2LastSuccessfulTime
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2Terminated, fmi2LastSuccessfulTime
 
-from fmu_helpers import MESSAGES, MODELS, ROOT, Slave, _log, check_lifecycles_under_valgrind
+from fmu_helpers import MESSAGES, MODELS, ROOT, Slave, check_lifecycles_under_valgrind, logging_callbacks
 
 ILLEGAL = "Illegal call sequence"
 
@@ -206,11 +206,7 @@ def test_arrival_ends_the_step_with_discard_and_terminated(unpacked):
 def test_instantiate_returns_null_on_wrong_arguments(unpacked, model):
     u = unpacked[model]
     fmu = FMU2Slave(guid=u.md.guid, unzipDirectory=u.dir, modelIdentifier=model, instanceName="x")
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(_log)
-    from fmpy.logging import addLoggerProxy
-
-    addLoggerProxy(byref(callbacks))
+    callbacks = logging_callbacks()
     guid = u.md.guid.encode()
     for name, kind, g, reason in [
         (b"wrong-guid", 1, b"{01234567-89ab-cdef-0123-456789abcdef}", "is not that of any model"),

@@ -2,10 +2,12 @@
 a corrupt state is rejected, Reset then rerun repeats the run, and 8 instances in 8 threads give
 the results of one."""
 
+import gc
 import threading
 
 import pytest
 from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import fmi2CallbackLoggerTYPE
 
 from fmu_helpers import Slave
 
@@ -127,6 +129,23 @@ def test_tunable_gains_change_between_steps_and_states_keep_them(unpacked):
     assert run(a, "EscUnicycle", 0.2, 0.4) == tuned
     a.fmu.freeFMUstate(state)
     a.free()
+
+
+def test_an_instance_logs_to_its_own_callback_after_a_later_one_is_collected(unpacked):
+    """The crash of issue 21, made deterministic: a later instance's helper is freed and
+    collected and its memory reused by other callbacks; the first instance's error must still
+    reach its own messages (with fmpy's one process-wide proxy target it went to the freed one)."""
+    first = Slave(unpacked["Objective"], "first")
+    second = Slave(unpacked["Objective"], "second")
+    second.free()
+    del second
+    gc.collect()
+    churn = [fmi2CallbackLoggerTYPE(lambda *_: None) for _ in range(5000)]
+    with pytest.raises(FMICallException):
+        first.fmu.getReal([999])
+    assert any("999" in text for text in first.errors()), first.messages
+    first.free()
+    del churn
 
 
 def test_eight_instances_in_eight_threads_match_one(unpacked):
