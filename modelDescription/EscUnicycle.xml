@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{3e3e8712-6d67-e4c0-87b4-2428ef881f3f}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{d26c0a4e-83ae-94f0-bc51-5a4c26a8302b}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EscUnicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -23,6 +23,7 @@
         <Item name="quadratic" value="2" description="C1 (x-xd)^2 + C2 (y-yd)^2"/>
         <Item name="power" value="3" description="C1 (x-xd)^m + C2 (y-yd)^m, m = objective.power"/>
         <Item name="light" value="4" description="ambient - peak exp(-shape(r^2/(2 width^2)))"/>
+        <Item name="lamp" value="5" description="a lamp at lamp_height read by a photoresistor divider into an adc_bits ADC"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="LightProfile">
@@ -145,7 +146,7 @@
       <Real start="0.0"/>
     </ScalarVariable>
     <!-- 24 -->
-    <ScalarVariable name="measurement.noise_sample_time" valueReference="23" causality="parameter" variability="fixed" initial="exact" description="Each noise draw is held this long">
+    <ScalarVariable name="measurement.noise_sample_time" valueReference="23" causality="parameter" variability="fixed" initial="exact" description="Each noise draw is held this long (0: a new draw every sample, sampled mode)">
       <Real unit="s" start="0.01"/>
     </ScalarVariable>
     <!-- 25 -->
@@ -289,7 +290,7 @@
       <Integer start="0"/>
     </ScalarVariable>
     <!-- 60 -->
-    <ScalarVariable name="objective.kind_item" valueReference="59" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.kind (1 = quartic, 2 = quadratic, 3 = power, 4 = light) for masters that ignore Enumeration variables; 0: objective.kind decides">
+    <ScalarVariable name="objective.kind_item" valueReference="59" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.kind (1 = quartic, 2 = quadratic, 3 = power, 4 = light, 5 = lamp) for masters that ignore Enumeration variables; 0: objective.kind decides">
       <Integer start="0"/>
     </ScalarVariable>
     <!-- 61 -->

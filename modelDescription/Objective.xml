@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Objective" guid="{8872ea90-93ff-ee7c-2ba5-24a3aa1c7b75}" description="Objective field J(x, y) for source seeking: quartic, quadratic, even power or light" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Objective" guid="{9e17ef2b-0561-2d74-d1e1-ea53f7206dfb}" description="Objective field J(x, y) for source seeking: quartic, quadratic, even power or light" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Objective" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -12,6 +12,7 @@
         <Item name="quadratic" value="2" description="C1 (x-xd)^2 + C2 (y-yd)^2"/>
         <Item name="power" value="3" description="C1 (x-xd)^m + C2 (y-yd)^m, m = objective.power"/>
         <Item name="light" value="4" description="ambient - peak exp(-shape(r^2/(2 width^2)))"/>
+        <Item name="lamp" value="5" description="a lamp at lamp_height read by a photoresistor divider into an adc_bits ADC"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="LightProfile">
@@ -90,7 +91,7 @@
       <Real/>
     </ScalarVariable>
     <!-- 16 -->
-    <ScalarVariable name="objective.kind_item" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.kind (1 = quartic, 2 = quadratic, 3 = power, 4 = light) for masters that ignore Enumeration variables; 0: objective.kind decides">
+    <ScalarVariable name="objective.kind_item" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.kind (1 = quartic, 2 = quadratic, 3 = power, 4 = light, 5 = lamp) for masters that ignore Enumeration variables; 0: objective.kind decides">
       <Integer start="0"/>
     </ScalarVariable>
     <!-- 17 -->

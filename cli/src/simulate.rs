@@ -198,7 +198,7 @@ fn simulate(
 ) -> Result<Outcome> {
     let mut sim = Simulation::new(scenario)?;
     let mut csv = TrajectoryCsv::create(&dir.join(TRAJECTORY_CSV))?;
-    let mut summary = SummaryBuilder::new(sim.target());
+    let mut summary = SummaryBuilder::for_scenario(scenario);
     let times = output_times(scenario.sim.t_end, scenario.sim.output_interval);
     let rows = times.size_hint().0;
     let turn_rate = esc_core::tuning::executed_turn_rate(scenario);

@@ -57,7 +57,7 @@ fn a_missing_file_is_named() {
 }
 
 #[test]
-fn presets_lists_all_nineteen() {
+fn presets_lists_all_twenty_one() {
     let dir = tempfile::tempdir().unwrap();
     let output = esc(&["presets"], dir.path());
     assert!(output.status.success());
@@ -65,7 +65,7 @@ fn presets_lists_all_nineteen() {
         .lines()
         .map(|line| line.split_whitespace().next().unwrap().to_string())
         .collect();
-    assert_eq!(names.len(), 19, "{names:?}");
+    assert_eq!(names.len(), 21, "{names:?}");
     for name in [
         "table1",
         "table1-first-order",
@@ -76,6 +76,8 @@ fn presets_lists_all_nineteen() {
         "table4-light",
         "burger-light-flat",
         "burger-light-gaussian",
+        "burger-lamp",
+        "burger-lamp-noisy",
         "ic-a",
         "ic-b",
         "ic-c",

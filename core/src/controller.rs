@@ -3,7 +3,9 @@
 //! the sampled simulation, the FMUs and the zenoh node all drive this type.
 
 use crate::filter::HighPass;
-use crate::law::{BoundedLaw, BoundedState, Order, VelocityLaw};
+use crate::law::{
+    BoundedLaw, BoundedState, Order, RestMode, RestPhase, RestState, RestSupervisor, VelocityLaw,
+};
 use crate::scenario::Scenario;
 use crate::unicycle::{Command, Limits, Quantisation};
 
@@ -46,6 +48,9 @@ pub struct ControllerState {
     /// The bounded law's phase and running gradient size.
     #[serde(default)]
     pub bounded: BoundedState,
+    /// The rest supervisor's state (`law.rest = "auto"`).
+    #[serde(default)]
+    pub rest: RestState,
 }
 
 /// The sampled-data controller: measured J at time t → command (v, Ω).
@@ -68,6 +73,9 @@ pub struct Controller {
     /// `law.order = "bounded"`: the law that replaces `law`'s velocity, and its state.
     bounded: Option<BoundedLaw>,
     bounded_state: BoundedState,
+    /// `law.rest = "auto"`: the supervisor that scales the speed to rest, and its state.
+    rest: Option<RestSupervisor>,
+    rest_state: RestState,
 }
 
 impl Controller {
@@ -86,6 +94,8 @@ impl Controller {
             carried: Command::STOP,
             bounded: None,
             bounded_state: BoundedState::default(),
+            rest: None,
+            rest_state: RestState::default(),
         }
     }
 
@@ -95,6 +105,10 @@ impl Controller {
         Self {
             quantisation: s.control.quantisation,
             bounded: (s.law.order == Order::Bounded).then(|| s.bounded_law()),
+            rest: (s.law.rest == RestMode::Auto).then_some(RestSupervisor {
+                window: s.law.rest_window,
+                decay: s.law.rest_decay,
+            }),
             ..Self::new(s.velocity_law(), s.law.omega, filter, s.limits())
         }
     }
@@ -120,7 +134,27 @@ impl Controller {
             Some(f) => HighPass::output(f.e, f.h, j_measured),
             None => j_measured,
         };
-        let mut bounded_state = self.bounded_state;
+        let (mut bounded_state, mut rest_state) = (self.bounded_state, self.rest_state);
+        let scale = match &self.rest {
+            Some(rest) => {
+                let (scale, restarted) = rest.update(
+                    &mut rest_state,
+                    t,
+                    j_measured,
+                    (self.command.v, self.command.omega),
+                );
+                if restarted {
+                    // The law starts afresh (the bounded law's warm-up measures G again), where
+                    // it stands: the phase is kept.
+                    bounded_state = BoundedState {
+                        phase: bounded_state.phase,
+                        ..BoundedState::default()
+                    };
+                }
+                scale
+            }
+            None => 1.0,
+        };
         let v = match &self.bounded {
             Some(law) => law.update(&mut bounded_state, t, j_tilde),
             None => self.law.velocity_at(t, j_tilde),
@@ -130,9 +164,15 @@ impl Controller {
         }
         self.previous = Some((t, j_measured));
         self.bounded_state = bounded_state;
+        self.rest_state = rest_state;
         self.j_tilde = j_tilde;
+        if rest_state.phase == RestPhase::Resting {
+            self.carried = Command::STOP;
+            self.command = Command::STOP;
+            return Ok(self.command);
+        }
         let wanted = Command {
-            v,
+            v: v * scale,
             omega: self.turn_rate,
         };
         self.command = match self.quantisation {
@@ -156,6 +196,7 @@ impl Controller {
         self.command = Command::STOP;
         self.carried = Command::STOP;
         self.bounded_state = BoundedState::default();
+        self.rest_state = RestState::default();
     }
 
     /// The state to save (restore it with [`Controller::set_state`]).
@@ -167,6 +208,7 @@ impl Controller {
             command: self.command,
             carried: self.carried,
             bounded: self.bounded_state,
+            rest: self.rest_state,
         }
     }
 
@@ -180,6 +222,7 @@ impl Controller {
         self.command = state.command;
         self.carried = state.carried;
         self.bounded_state = state.bounded;
+        self.rest_state = state.rest;
     }
 
     /// The filter state h (0 without the filter).
@@ -190,6 +233,16 @@ impl Controller {
     /// J̃ of the last update.
     pub fn j_tilde(&self) -> f64 {
         self.j_tilde
+    }
+
+    /// The rest supervisor's state (the default, seeking, without `law.rest = "auto"`).
+    pub fn rest_state(&self) -> &RestState {
+        &self.rest_state
+    }
+
+    /// Whether the controller is at rest (sending STOP and watching the readings).
+    pub fn at_rest(&self) -> bool {
+        self.rest_state.phase == RestPhase::Resting
     }
 
     /// The last command returned by [`Controller::update`] (STOP before the first).

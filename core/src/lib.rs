@@ -4,6 +4,8 @@
 //!
 //! * [`law`]: the dithers of conditions C1 and C3 and the velocity laws they make,
 //!   `v = 2 ω^(3/4) (3 c J̃ sin 3ωt + a cos ωt)` (third order) and the first-order baseline.
+//!   Beyond the paper: the bounded law, and the rest supervisor (`law::rest`) that brings
+//!   either to rest at the source and restarts it when the readings change.
 //! * [`filter`]: the optional high-pass filter `J̃ = J − e h`, `ḣ = J − e h`.
 //! * [`unicycle`]: the kinematics `ẋ = v cos θ`, `ẏ = v sin θ`, `θ̇ = Ω`, exact arcs under held
 //!   commands, and the robot's speed limits and command quantisation.
@@ -17,6 +19,8 @@
 //!   simulation, the FMUs and the zenoh node share.
 //! * [`orbit`]: the centre of the dither orbit (the position averaged over one dither
 //!   period), on which divergence, `final_distance` and `time_to_0.01` are judged.
+//! * [`estimate`]: where the source is, a local quadratic fitted to the readings a
+//!   settling robot takes, with the 95 % radius of its uncertainty.
 //! * [`simulate`]: the closed loop in `continuous` or `sampled` mode, divergence detection,
 //!   output rows and the run summary.
 //! * [`snapshot`]: a run's state as a checked byte string, for FMU state save and restore.
@@ -29,6 +33,7 @@
 //!   key and the value, and the paper's scenarios as presets.
 
 pub mod controller;
+pub mod estimate;
 pub mod filter;
 pub mod integrate;
 pub mod law;

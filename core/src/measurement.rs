@@ -110,6 +110,12 @@ impl HeldNoise {
     /// sample.
     #[inline(always)]
     pub fn at(&mut self, t: f64) -> f64 {
+        if self.sample_time == 0.0 {
+            // A new draw at every call: the sampled mode's one measurement per sample.
+            self.value = self.std_dev * self.source.standard_normal();
+            self.index += 1;
+            return self.value;
+        }
         if t >= self.next_draw {
             self.draw_to(t);
         }
@@ -257,6 +263,35 @@ pub fn quantise(value: f64, quantum: f64) -> f64 {
     }
 }
 
+/// A sensor's first-order lag `ẏ = (J − y)/T`, advanced exactly over each interval with J
+/// held at its new value (a photoresistor's rise and fall, 20–30 ms for a GL5528).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SensorLag {
+    time_constant: f64,
+    value: f64,
+    time: f64,
+}
+
+impl SensorLag {
+    /// A lag of time constant `time_constant` (s), settled at `initial`.
+    pub fn new(time_constant: f64, initial: f64) -> Self {
+        Self {
+            time_constant,
+            value: initial,
+            time: 0.0,
+        }
+    }
+
+    /// The lagged value at `t` for the true value `j` at `t` (times must not go back).
+    pub fn advance(&mut self, t: f64, j: f64) -> f64 {
+        if t > self.time {
+            self.value += (j - self.value) * -(-(t - self.time) / self.time_constant).exp_m1();
+            self.time = t;
+        }
+        self.value
+    }
+}
+
 /// The measurement path from the true J to the controller's input.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MeasurementChain {
@@ -269,11 +304,15 @@ pub struct MeasurementChain {
     /// A sensor sampled at its own rate with a random age (the delay line is its history).
     #[serde(default)]
     pub sampler: Option<JitteredSampler>,
+    /// The sensor's first-order lag, before everything else.
+    #[serde(default)]
+    pub lag: Option<SensorLag>,
 }
 
 impl MeasurementChain {
     /// The measured J at `t` for the true value `j` at `t`.
     pub fn measure(&mut self, t: f64, j: f64) -> f64 {
+        let j = self.lagged(t, j);
         let delayed = match (&mut self.delay, &mut self.sampler) {
             (Some(d), Some(sampler)) => sampler.sample(d, t, j),
             (Some(d), None) => d.output(t, j),
@@ -288,14 +327,26 @@ impl MeasurementChain {
 
     /// Records the true J at an accepted time point (feeds the delay line).
     pub fn record(&mut self, t: f64, j: f64) {
+        let j = self.lagged(t, j);
         if let Some(d) = &mut self.delay {
             d.record(t, j);
         }
     }
 
-    /// Whether J passes unchanged: no delay, noise, quantisation or sampler.
+    /// Whether J passes unchanged: no delay, noise, quantisation, sampler or lag.
     pub fn is_ideal(&self) -> bool {
-        self.delay.is_none() && self.noise.is_none() && self.quantum == 0.0 && self.sampler.is_none()
+        self.delay.is_none()
+            && self.noise.is_none()
+            && self.quantum == 0.0
+            && self.sampler.is_none()
+            && self.lag.is_none()
+    }
+
+    fn lagged(&mut self, t: f64, j: f64) -> f64 {
+        match &mut self.lag {
+            Some(lag) => lag.advance(t, j),
+            None => j,
+        }
     }
 }
 

@@ -8,6 +8,11 @@
 //!   `flat-top` profile (quartic near the peak: the third-order law converges) and k = 1 for
 //!   the `gaussian` profile (quadratic near the peak: the third-order law circles at about
 //!   √3·width, the first-order law converges).
+//! * `lamp`: a lamp at height h above the floor read by a photoresistor divider into an
+//!   n-bit ADC ([`Lamp`]): illuminance `E ∝ h^(m+1)/(h²+r²)^((m+3)/2)`, resistance `R ∝ E^(−γ)`,
+//!   reading `(2ⁿ − 1)·R/(R + R_f)` (locally quadratic near the lamp).
+//!
+//! Any field may move ([`Motion`]): its minimiser jumps or drifts during the run.
 
 /// A scalar field over the plane, centred on its minimiser, with the derivatives the averaged
 /// models need. `J(x, y) = shape(x − xd, y − yd) + offset`.
@@ -123,6 +128,8 @@ pub enum LightProfile {
 /// A light sensor's reading around a lamp at (xd, yd).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Light {
+    /// `Some` for `objective.kind = "lamp"`: the reading is the lamp's, not the exponential's.
+    pub lamp: Option<Lamp>,
     /// Lamp x, m.
     pub xd: f64,
     /// Lamp y, m.
@@ -142,6 +149,9 @@ pub struct Light {
 impl Field for Light {
     #[inline(always)]
     fn shape(&self, dx: f64, dy: f64) -> f64 {
+        if let Some(lamp) = &self.lamp {
+            return lamp.reading(dx * dx + dy * dy);
+        }
         let q = (dx * dx + dy * dy) / (2.0 * self.width * self.width);
         let exponent = match self.profile {
             LightProfile::FlatTop => q * q,
@@ -156,6 +166,91 @@ impl Field for Light {
 
     fn offset(&self) -> f64 {
         self.offset
+    }
+}
+
+/// A lamp at height h above the floor (Lambertian order m) over a photoresistor
+/// (`R = R₀ (E/E₀)^(−γ)`, R₀ its resistance right under the lamp) in a divider with `R_f` into
+/// an n-bit ADC: the reading `N·R/(R + R_f)`, `N = 2ⁿ − 1`, with
+/// `E/E₀ = (h²/(h²+r²))^((m+3)/2)`. It falls as the light rises and is locally quadratic,
+/// `≈ c₀ + N ρ γ (m+3)/(2 (1+ρ)²) · r²/h²` with `ρ = R_f/R₀` and `c₀ = N/(1+ρ)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lamp {
+    /// h², m².
+    pub height_squared: f64,
+    /// (m + 3)/2 · γ: the power of `h²/(h²+r²)` in `R₀/R`.
+    pub exponent: f64,
+    /// ρ = R_f/R₀.
+    pub divider_ratio: f64,
+    /// N = 2ⁿ − 1, the ADC's full scale in counts.
+    pub full_scale: f64,
+}
+
+impl Lamp {
+    /// The lamp of height `height` (m), Lambertian order `order`, photoresistor exponent
+    /// `gamma`, divider ratio ρ and an ADC of `bits`.
+    pub fn new(height: f64, order: f64, gamma: f64, divider_ratio: f64, bits: u32) -> Lamp {
+        Lamp {
+            height_squared: height * height,
+            exponent: 0.5 * (order + 3.0) * gamma,
+            divider_ratio,
+            full_scale: 2f64.powi(bits as i32) - 1.0,
+        }
+    }
+
+    /// The reading (counts, not yet rounded) at a squared distance `r2` from below the lamp.
+    #[inline(always)]
+    pub fn reading(&self, r2: f64) -> f64 {
+        // R/R₀ = ((h²+r²)/h²)^exponent; the reading N·(R/R₀)/(R/R₀ + ρ).
+        let resistance = ((self.height_squared + r2) / self.height_squared).powf(self.exponent);
+        self.full_scale * resistance / (resistance + self.divider_ratio)
+    }
+}
+
+/// How the field's minimiser moves (`objective.motion`): not at all, a jump by (dx, dy) at t₀,
+/// or a drift at (vx, vy) from t₀ to t₁.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MotionKind {
+    /// The source stays where it is.
+    #[default]
+    None,
+    /// The source jumps by `(motion_dx, motion_dy)` at `motion_start`.
+    Step,
+    /// The source moves at `(motion_vx, motion_vy)` from `motion_start` to `motion_end`.
+    Ramp,
+}
+
+/// The minimiser's displacement over time.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Motion {
+    /// Which motion.
+    pub kind: MotionKind,
+    /// t₀, s.
+    pub start: f64,
+    /// t₁ (ramp), s.
+    pub end: f64,
+    /// The jump (step) or the velocity (ramp), m or m/s.
+    pub along: (f64, f64),
+}
+
+impl Motion {
+    /// How far the minimiser has moved from where the scenario puts it, at time `t`.
+    pub fn displacement(&self, t: f64) -> (f64, f64) {
+        match self.kind {
+            MotionKind::None => (0.0, 0.0),
+            MotionKind::Step if t >= self.start => self.along,
+            MotionKind::Step => (0.0, 0.0),
+            MotionKind::Ramp => {
+                let moving = (t.min(self.end) - self.start).max(0.0);
+                (self.along.0 * moving, self.along.1 * moving)
+            }
+        }
+    }
+
+    /// Whether the minimiser ever moves.
+    pub fn moves(&self) -> bool {
+        self.kind != MotionKind::None
     }
 }
 
@@ -332,6 +427,7 @@ mod tests {
     #[test]
     fn light_reading_falls_toward_the_lamp() {
         let l = Light {
+            lamp: None,
             xd: 0.8,
             yd: -2.2,
             ambient: 3000.0,
@@ -342,5 +438,42 @@ mod tests {
         };
         assert!((l.value(0.8, -2.2) - 1000.0).abs() < 1e-9);
         assert!(l.value(1.0, -2.2) < l.value(1.5, -2.2));
+    }
+
+    #[test]
+    fn the_lamp_reads_1000_below_and_3000_at_0_85_m_and_its_curvature_is_the_formula() {
+        let lamp = Lamp::new(0.3294, 0.0, 0.7, 3.095, 12);
+        assert!((lamp.reading(0.0) - 1000.0).abs() < 1e-9);
+        assert!((lamp.reading(0.85 * 0.85) - 3000.0).abs() < 1.0);
+        // c ≈ c₀ + N ρ γ (m+3)/(2 (1+ρ)²) · r²/h².
+        let coefficient = 4095.0 * 3.095 * 0.7 * 3.0 / (2.0 * 4.095f64.powi(2));
+        let r2 = 1e-6;
+        let measured = (lamp.reading(r2) - lamp.reading(0.0)) / r2 * 0.3294f64.powi(2);
+        assert!(
+            (measured / coefficient - 1.0).abs() < 1e-4,
+            "{measured} {coefficient}"
+        );
+    }
+
+    #[test]
+    fn motion_jumps_or_drifts_between_its_times() {
+        let step = Motion {
+            kind: MotionKind::Step,
+            start: 5.0,
+            end: 0.0,
+            along: (0.5, -0.1),
+        };
+        assert_eq!(step.displacement(4.99), (0.0, 0.0));
+        assert_eq!(step.displacement(5.0), (0.5, -0.1));
+        let ramp = Motion {
+            kind: MotionKind::Ramp,
+            start: 10.0,
+            end: 70.0,
+            along: (0.03, 0.0),
+        };
+        assert_eq!(ramp.displacement(0.0), (0.0, 0.0));
+        assert!((ramp.displacement(40.0).0 - 0.9).abs() < 1e-12);
+        assert!((ramp.displacement(1000.0).0 - 1.8).abs() < 1e-12);
+        assert!(!Motion::default().moves());
     }
 }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EscUnicycle" instantiationToken="{e3f48ecf-5ab1-a575-7d97-53ed841ef7a6}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="EscUnicycle" instantiationToken="{ab734589-15fa-cdb7-18dd-b77c4b575178}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="EscUnicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -20,6 +20,7 @@
       <Item name="quadratic" value="2" description="C1 (x-xd)^2 + C2 (y-yd)^2"/>
       <Item name="power" value="3" description="C1 (x-xd)^m + C2 (y-yd)^m, m = objective.power"/>
       <Item name="light" value="4" description="ambient - peak exp(-shape(r^2/(2 width^2)))"/>
+      <Item name="lamp" value="5" description="a lamp at lamp_height read by a photoresistor divider into an adc_bits ADC"/>
     </EnumerationType>
     <EnumerationType name="LightProfile">
       <Item name="flat-top" value="1" description="quartic near the lamp: the third-order law converges"/>
@@ -65,7 +66,7 @@
     <Float64 name="objective.width" valueReference="20" causality="parameter" variability="fixed" initial="exact" description="light: radius scale sigma of the lit spot" unit="m" start="0.5"/>
     <Enumeration name="objective.profile" valueReference="21" causality="parameter" variability="fixed" initial="exact" description="light: local shape of the peak" declaredType="LightProfile" start="1"/>
     <Float64 name="measurement.noise_variance" valueReference="22" causality="parameter" variability="fixed" initial="exact" description="Variance of the zero-mean Gaussian noise on J" start="0.0"/>
-    <Float64 name="measurement.noise_sample_time" valueReference="23" causality="parameter" variability="fixed" initial="exact" description="Each noise draw is held this long" unit="s" start="0.01"/>
+    <Float64 name="measurement.noise_sample_time" valueReference="23" causality="parameter" variability="fixed" initial="exact" description="Each noise draw is held this long (0: a new draw every sample, sampled mode)" unit="s" start="0.01"/>
     <Int32 name="measurement.seed" valueReference="24" causality="parameter" variability="fixed" initial="exact" description="Seed of the noise (&gt;= 0)" start="1"/>
     <Float64 name="measurement.delay" valueReference="25" causality="parameter" variability="fixed" initial="exact" description="Transport delay on J (J(0) is seen before it)" unit="s" start="0.0"/>
     <Float64 name="measurement.quantum" valueReference="26" causality="parameter" variability="fixed" initial="exact" description="J is rounded to a multiple of this (0: off)" start="0.0"/>
@@ -101,7 +102,7 @@
     <Float64 name="measurement.delay_jitter" valueReference="56" causality="parameter" variability="fixed" initial="exact" description="With sample_rate_hz: each sample is delay + U(0, delay_jitter) old" unit="s" start="0.0"/>
     <Float64 name="law.increment_clip" valueReference="57" causality="parameter" variability="fixed" initial="exact" description="bounded: each change of J clipped to +-(this G dt) before it enters G and phi (0: none)" start="0.0"/>
     <Int32 name="law.order_item" valueReference="58" causality="parameter" variability="fixed" initial="exact" description="Item number of law.order (1 = first, 2 = third, 3 = bounded) for masters that ignore Enumeration variables; 0: law.order decides" start="0"/>
-    <Int32 name="objective.kind_item" valueReference="59" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.kind (1 = quartic, 2 = quadratic, 3 = power, 4 = light) for masters that ignore Enumeration variables; 0: objective.kind decides" start="0"/>
+    <Int32 name="objective.kind_item" valueReference="59" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.kind (1 = quartic, 2 = quadratic, 3 = power, 4 = light, 5 = lamp) for masters that ignore Enumeration variables; 0: objective.kind decides" start="0"/>
     <Int32 name="objective.profile_item" valueReference="60" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.profile (1 = flat-top, 2 = gaussian) for masters that ignore Enumeration variables; 0: objective.profile decides" start="0"/>
     <Int32 name="control.mode_item" valueReference="61" causality="parameter" variability="fixed" initial="exact" description="Item number of control.mode (1 = continuous, 2 = sampled) for masters that ignore Enumeration variables; 0: control.mode decides" start="0"/>
     <Int32 name="control.quantisation_item" valueReference="62" causality="parameter" variability="fixed" initial="exact" description="Item number of control.quantisation (1 = truncate, 2 = error-feedback) for masters that ignore Enumeration variables; 0: control.quantisation decides" start="0"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Objective" instantiationToken="{594c61ed-5682-7624-8592-3402286488c1}" description="Objective field J(x, y) for source seeking: quartic, quadratic, even power or light" generationTool="esc-fmu" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="Objective" instantiationToken="{ea0c5ed5-f1c0-ea94-3ef2-eb2c40e36d0f}" description="Objective field J(x, y) for source seeking: quartic, quadratic, even power or light" generationTool="esc-fmu" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Objective" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -11,6 +11,7 @@
       <Item name="quadratic" value="2" description="C1 (x-xd)^2 + C2 (y-yd)^2"/>
       <Item name="power" value="3" description="C1 (x-xd)^m + C2 (y-yd)^m, m = objective.power"/>
       <Item name="light" value="4" description="ambient - peak exp(-shape(r^2/(2 width^2)))"/>
+      <Item name="lamp" value="5" description="a lamp at lamp_height read by a photoresistor divider into an adc_bits ADC"/>
     </EnumerationType>
     <EnumerationType name="LightProfile">
       <Item name="flat-top" value="1" description="quartic near the lamp: the third-order law converges"/>
@@ -40,7 +41,7 @@
     <Float64 name="x" valueReference="12" causality="input" variability="continuous" description="Position x" unit="m" start="1.6"/>
     <Float64 name="y" valueReference="13" causality="input" variability="continuous" description="Position y" unit="m" start="-1.4"/>
     <Float64 name="J" valueReference="14" causality="output" variability="continuous" initial="calculated" description="Objective J(x, y)"/>
-    <Int32 name="objective.kind_item" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.kind (1 = quartic, 2 = quadratic, 3 = power, 4 = light) for masters that ignore Enumeration variables; 0: objective.kind decides" start="0"/>
+    <Int32 name="objective.kind_item" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.kind (1 = quartic, 2 = quadratic, 3 = power, 4 = light, 5 = lamp) for masters that ignore Enumeration variables; 0: objective.kind decides" start="0"/>
     <Int32 name="objective.profile_item" valueReference="16" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.profile (1 = flat-top, 2 = gaussian) for masters that ignore Enumeration variables; 0: objective.profile decides" start="0"/>
   </ModelVariables>
   <ModelStructure>

@@ -1,7 +1,7 @@
 //! `sweep.parquet`: the columns of `sweep.csv` in Apache Parquet, typed (integers, doubles,
 //! booleans, UTF-8 labels; an empty CSV cell is a null), in row groups of [`ROW_GROUP`] runs.
 
-use super::record::{csv_header, Record};
+use super::record::{csv_header, Record, REST_COLUMNS};
 use anyhow::{Context, Result};
 use esc_core::simulate::DivergenceReason;
 use parquet::basic::{Compression, LogicalType, Repetition, Type as Physical};
@@ -66,6 +66,7 @@ fn columns(first: usize, labels: usize, records: &[Record]) -> Vec<Values> {
         doubles(&|r| Some(r.summary.final_distance_instantaneous)),
         doubles(&|r| r.summary.time_to_tolerance_instantaneous),
     ]);
+    out.extend(REST_COLUMNS.map(|(_, value)| doubles(&|r| value(&r.summary))));
     out
 }
 

@@ -1,6 +1,7 @@
 //! A finished run and its line of `sweep.csv`.
 
 use anyhow::{anyhow, Result};
+use esc_core::simulate::SourceEstimate;
 use esc_core::simulate::{Divergence, DivergenceReason};
 use esc_core::Summary;
 
@@ -18,6 +19,21 @@ pub struct Record {
 
 pub const SWEEP_CSV: &str = "sweep.csv";
 
+/// The columns after `time_to_0.01_instantaneous`: coming to rest and the source estimate.
+pub const REST_COLUMNS: [(&str, fn(&Summary) -> Option<f64>); 8] = [
+    ("time_to_rest", |s| s.time_to_rest),
+    ("rest_distance", |s| s.rest_distance),
+    ("rest_speed", |s| Some(s.rest_speed)),
+    ("path_at_rest", |s| Some(s.path_at_rest)),
+    ("reacquire_time", |s| s.reacquire_time),
+    ("source_x", |s| s.source_estimate.map(|e| e.x)),
+    ("source_y", |s| s.source_estimate.map(|e| e.y)),
+    ("source_radius", |s| s.source_estimate.map(|e| e.radius)),
+];
+
+/// The columns before the rest columns.
+const FIRST_COLUMNS: usize = 17;
+
 /// The first line of `sweep.csv`.
 pub fn csv_header(columns: &[String]) -> String {
     let mut text = String::from("run,");
@@ -28,8 +44,13 @@ pub fn csv_header(columns: &[String]) -> String {
     text.push_str(
         "robot.x0,robot.y0,diverged,divergence_reason,divergence_time,final_time,final_x,final_y,final_distance,\
          time_to_0.01,max_abs_v,steps,measured_rate,averaged_rate,theorem1_rate,final_distance_instantaneous,\
-         time_to_0.01_instantaneous\n",
+         time_to_0.01_instantaneous",
     );
+    for (name, _) in REST_COLUMNS {
+        text.push(',');
+        text.push_str(name);
+    }
+    text.push('\n');
     text
 }
 
@@ -42,7 +63,7 @@ pub fn csv_row(i: usize, r: &Record) -> String {
         DivergenceReason::TooFar => "too_far",
     });
     format!(
-        "{i},{}{},{},{},{reason},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+        "{i},{}{},{},{},{reason},{},{},{},{},{},{},{},{},{},{},{},{},{}{}\n",
         r.labels.iter().map(|l| format!("{l},")).collect::<String>(),
         r.x0,
         r.y0,
@@ -59,7 +80,11 @@ pub fn csv_row(i: usize, r: &Record) -> String {
         opt(r.averaged_rate),
         opt(r.theorem1_rate),
         s.final_distance_instantaneous,
-        opt(s.time_to_tolerance_instantaneous)
+        opt(s.time_to_tolerance_instantaneous),
+        REST_COLUMNS
+            .iter()
+            .map(|(_, value)| format!(",{}", opt(value(s))))
+            .collect::<String>()
     )
 }
 
@@ -67,7 +92,7 @@ pub fn csv_row(i: usize, r: &Record) -> String {
 pub(super) fn parse_record(line: &str, labels: usize) -> Result<Record> {
     let fields: Vec<&str> = line.split(',').collect();
     let bad = || anyhow!("bad sweep row `{line}`");
-    if fields.len() != 1 + labels + 17 {
+    if fields.len() != 1 + labels + FIRST_COLUMNS + REST_COLUMNS.len() {
         return Err(bad());
     }
     let f = &fields[1 + labels..];
@@ -89,6 +114,14 @@ pub(super) fn parse_record(line: &str, labels: usize) -> Result<Record> {
         (Some(reason), Some(time)) => Some(Divergence { time, reason }),
         _ => None,
     };
+    let rest: Vec<Option<f64>> = f[FIRST_COLUMNS..]
+        .iter()
+        .map(|s| optional(s))
+        .collect::<Result<_>>()?;
+    let source_estimate = match (rest[5], rest[6], rest[7]) {
+        (Some(x), Some(y), Some(radius)) => Some(SourceEstimate { x, y, radius }),
+        _ => None,
+    };
     Ok(Record {
         labels: fields[1..1 + labels].iter().map(|s| s.to_string()).collect(),
         x0: number(f[0])?,
@@ -108,6 +141,12 @@ pub(super) fn parse_record(line: &str, labels: usize) -> Result<Record> {
             steps: f[11].parse().map_err(|_| bad())?,
             final_distance_instantaneous: number(f[15])?,
             time_to_tolerance_instantaneous: optional(f[16])?,
+            time_to_rest: rest[0],
+            rest_distance: rest[1],
+            rest_speed: rest[2].ok_or_else(bad)?,
+            path_at_rest: rest[3].ok_or_else(bad)?,
+            reacquire_time: rest[4],
+            source_estimate,
         },
         measured_rate: optional(f[12])?,
         averaged_rate: optional(f[13])?,
@@ -143,6 +182,16 @@ mod tests {
                 time_to_tolerance_instantaneous: Some(7.71),
                 max_abs_v: 705.724,
                 steps: 12345,
+                time_to_rest: Some(31.5),
+                rest_distance: None,
+                rest_speed: 0.125,
+                path_at_rest: 1.0 / 3.0,
+                reacquire_time: None,
+                source_estimate: Some(SourceEstimate {
+                    x: 0.8,
+                    y: -2.2,
+                    radius: 0.01,
+                }),
             },
             measured_rate: Some(0.5),
             averaged_rate: None,

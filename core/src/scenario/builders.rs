@@ -2,7 +2,7 @@
 
 use super::sections::{ControlMode, ObjectiveKind, Scenario};
 use crate::law::{BoundedLaw, Order, VelocityLaw};
-use crate::objective::{EvenPower, Light, Objective};
+use crate::objective::{EvenPower, Lamp, Light, Motion, MotionKind, Objective};
 use crate::unicycle::Limits;
 
 impl Scenario {
@@ -77,7 +77,16 @@ impl Scenario {
                 yd,
                 offset,
             }),
-            (ObjectiveKind::Light, _) => Objective::Light(Light {
+            (ObjectiveKind::Light | ObjectiveKind::Lamp, _) => Objective::Light(Light {
+                lamp: (o.kind == ObjectiveKind::Lamp).then(|| {
+                    Lamp::new(
+                        o.lamp_height,
+                        o.lambertian_order,
+                        o.photo_gamma,
+                        o.divider_ratio,
+                        o.adc_bits,
+                    )
+                }),
                 xd,
                 yd,
                 ambient: o.ambient,
@@ -86,6 +95,20 @@ impl Scenario {
                 profile: o.profile,
                 offset,
             }),
+        }
+    }
+
+    /// How the field's minimiser moves (`objective.motion*`).
+    pub fn motion(&self) -> Motion {
+        let o = &self.objective;
+        Motion {
+            kind: o.motion,
+            start: o.motion_start,
+            end: o.motion_end,
+            along: match o.motion {
+                MotionKind::Ramp => (o.motion_vx, o.motion_vy),
+                _ => (o.motion_dx, o.motion_dy),
+            },
         }
     }
 

@@ -1,7 +1,7 @@
 //! The paper's scenarios (SPEC §2), one preset each.
 
 use super::{ControlMode, ObjectiveKind, Scenario, ScenarioError};
-use crate::law::Order;
+use crate::law::{Order, RestMode};
 use crate::objective::LightProfile;
 use crate::unicycle::Quantisation;
 
@@ -47,6 +47,14 @@ pub const PRESETS: &[(&str, &str)] = &[
     (
         "burger-light-gaussian",
         "Beyond the paper: the same on the Gaussian (locally quadratic) light, where the paper's law circles",
+    ),
+    (
+        "burger-lamp",
+        "Beyond the paper: the bounded law resting at a lamp 0.33 m up, read as integer ADC counts with σ = 10 counts of noise on every 50 Hz sample",
+    ),
+    (
+        "burger-lamp-noisy",
+        "burger-lamp with σ = 30 counts (a noisy ADC)",
     ),
     ("ic-a", "Table 1 from (0.6, −1.251)"),
     ("ic-b", "Table 1 from (1.6, −2.6)"),
@@ -177,6 +185,20 @@ fn burger_light(profile: LightProfile) -> Scenario {
     s
 }
 
+/// The Burger of [`burger_light`] at a lamp above Table 4's peak (≈ 1000 counts below it,
+/// ≈ 3000 at the start 0.85 m away): a GL5528's 25 ms lag, per-sample Gaussian noise of
+/// `sigma` counts, integer counts, and the rest supervisor on.
+fn burger_lamp(sigma: f64) -> Scenario {
+    let mut s = burger_light(LightProfile::Gaussian);
+    s.objective.kind = ObjectiveKind::Lamp;
+    s.measurement.lag = 0.025;
+    s.measurement.noise_variance = sigma * sigma;
+    s.measurement.noise_sample_time = 0.0;
+    s.measurement.quantum = 1.0;
+    s.law.rest = RestMode::Auto;
+    s
+}
+
 fn from(x0: f64, y0: f64) -> Scenario {
     let mut s = Scenario::default();
     s.robot.x0 = x0;
@@ -212,6 +234,8 @@ pub fn preset(name: &str) -> Result<Scenario, ScenarioError> {
         "table4-light" => table4_light(),
         "burger-light-flat" => burger_light(LightProfile::FlatTop),
         "burger-light-gaussian" => burger_light(LightProfile::Gaussian),
+        "burger-lamp" => burger_lamp(10.0),
+        "burger-lamp-noisy" => burger_lamp(30.0),
         "ic-a" => from(0.6, -1.251),
         "ic-b" => from(1.6, -2.6),
         "ic-c" => from(1.7552, -1.6126),

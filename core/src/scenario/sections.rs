@@ -1,8 +1,9 @@
 //! The section structs `[law] [filter] [objective] [measurement] [robot] [control] [sim]`, their
 //! defaults (Table 1) and the scenario they make up.
 
+use crate::law::rest::RestMode;
 use crate::law::Order;
-use crate::objective::LightProfile;
+use crate::objective::{LightProfile, MotionKind};
 use crate::unicycle::Quantisation;
 use serde::{Deserialize, Serialize};
 
@@ -35,6 +36,13 @@ pub struct LawSection {
     /// `bounded`: each ΔJ is clipped to ±(this × G Δt) before it enters G and φ, so that a
     /// jump of held noise kicks the phase by at most this × κΔt (0: no clip).
     pub increment_clip: f64,
+    /// `off`: the law dithers forever; `auto`: it comes to rest at the source and restarts
+    /// when the readings change ([`crate::law::rest`]).
+    pub rest: RestMode,
+    /// The rest supervisor's averaging time τ, s.
+    pub rest_window: f64,
+    /// The time constant with which the speed decays to rest, s.
+    pub rest_decay: f64,
 }
 
 impl Default for LawSection {
@@ -52,6 +60,9 @@ impl Default for LawSection {
             gradient_time: 1.0,
             gradient_floor: 0.0,
             increment_clip: 0.0,
+            rest: RestMode::Off,
+            rest_window: 2.0,
+            rest_decay: 2.0,
         }
     }
 }
@@ -90,6 +101,8 @@ pub enum ObjectiveKind {
     Power,
     /// A light sensor's reading around a lamp.
     Light,
+    /// A lamp above the floor read by a photoresistor into an ADC ([`crate::objective::Lamp`]).
+    Lamp,
 }
 
 /// `[objective]`: J(x, y); `xd, yd` is the minimiser (the lamp for `light`).
@@ -118,6 +131,30 @@ pub struct ObjectiveSection {
     pub width: f64,
     /// `light`: `flat-top` (quartic near the lamp) or `gaussian` (quadratic).
     pub profile: LightProfile,
+    /// lamp: its height h above the sensor, m.
+    pub lamp_height: f64,
+    /// lamp: its Lambertian order m (0: isotropic).
+    pub lambertian_order: f64,
+    /// lamp: the photoresistor's exponent γ in R ∝ E^(−γ).
+    pub photo_gamma: f64,
+    /// lamp: the divider's fixed resistor over the photoresistor's resistance below the lamp.
+    pub divider_ratio: f64,
+    /// lamp: the ADC's resolution in bits.
+    pub adc_bits: u32,
+    /// How the minimiser moves during the run.
+    pub motion: MotionKind,
+    /// When the motion starts (the step's time), s.
+    pub motion_start: f64,
+    /// When the ramp stops, s.
+    pub motion_end: f64,
+    /// step: the jump along x, m.
+    pub motion_dx: f64,
+    /// step: the jump along y, m.
+    pub motion_dy: f64,
+    /// ramp: the velocity along x, m/s.
+    pub motion_vx: f64,
+    /// ramp: the velocity along y, m/s.
+    pub motion_vy: f64,
 }
 
 impl Default for ObjectiveSection {
@@ -134,6 +171,18 @@ impl Default for ObjectiveSection {
             peak: 2000.0,
             width: 0.5,
             profile: LightProfile::FlatTop,
+            lamp_height: 0.33,
+            lambertian_order: 0.0,
+            photo_gamma: 0.7,
+            divider_ratio: 3.095,
+            adc_bits: 12,
+            motion: MotionKind::None,
+            motion_start: 0.0,
+            motion_end: 0.0,
+            motion_dx: 0.0,
+            motion_dy: 0.0,
+            motion_vx: 0.0,
+            motion_vy: 0.0,
         }
     }
 }
@@ -157,6 +206,8 @@ pub struct MeasurementSection {
     pub sample_rate_hz: f64,
     /// With `sample_rate_hz`: each sample's age is `delay + U(0, delay_jitter)`, s.
     pub delay_jitter: f64,
+    /// The sensor's first-order lag (time constant), s (0: none).
+    pub lag: f64,
 }
 
 impl Default for MeasurementSection {
@@ -169,6 +220,7 @@ impl Default for MeasurementSection {
             quantum: 0.0,
             sample_rate_hz: 0.0,
             delay_jitter: 0.0,
+            lag: 0.0,
         }
     }
 }

@@ -2,7 +2,8 @@
 
 use super::error::{invalid, ScenarioError};
 use super::sections::{ControlMode, ObjectiveKind, Scenario};
-use crate::law::Order;
+use crate::law::{Order, RestMode};
+use crate::objective::MotionKind;
 use crate::unicycle::Quantisation;
 
 fn require(key: &str, value: f64, ok: bool, reason: &str) -> Result<(), ScenarioError> {
@@ -44,6 +45,24 @@ fn limit(key: &str, value: f64) -> Result<(), ScenarioError> {
     )
 }
 impl Scenario {
+    /// Refuses `key = value` (in force when `used`) outside the sampled mode, whose sample
+    /// sequence it needs.
+    fn sampled_only(
+        &self,
+        key: &str,
+        value: impl std::fmt::Display,
+        used: bool,
+    ) -> Result<(), ScenarioError> {
+        if used && self.control.mode != ControlMode::Sampled {
+            return Err(invalid(
+                key,
+                value,
+                "works sample by sample: set control.mode = \"sampled\"",
+            ));
+        }
+        Ok(())
+    }
+
     /// Checks every value's range; the error names the key and the value.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         let l = &self.law;
@@ -60,6 +79,9 @@ impl Scenario {
         positive("law.gradient_time", l.gradient_time)?;
         non_negative("law.gradient_floor", l.gradient_floor)?;
         non_negative("law.increment_clip", l.increment_clip)?;
+        positive("law.rest_window", l.rest_window)?;
+        positive("law.rest_decay", l.rest_decay)?;
+        self.sampled_only("law.rest", "\"auto\"", l.rest != RestMode::Off)?;
         if l.order == Order::Bounded && self.control.mode != ControlMode::Sampled {
             return Err(invalid(
                 "law.order",
@@ -89,6 +111,36 @@ impl Scenario {
                 positive("objective.c2", o.c2)?;
             }
         }
+        positive("objective.lamp_height", o.lamp_height)?;
+        non_negative("objective.lambertian_order", o.lambertian_order)?;
+        positive("objective.photo_gamma", o.photo_gamma)?;
+        positive("objective.divider_ratio", o.divider_ratio)?;
+        if !(1..=24).contains(&o.adc_bits) {
+            return Err(invalid(
+                "objective.adc_bits",
+                o.adc_bits,
+                "must be an integer from 1 to 24",
+            ));
+        }
+        non_negative("objective.motion_start", o.motion_start)?;
+        non_negative("objective.motion_end", o.motion_end)?;
+        for (key, value) in [
+            ("objective.motion_dx", o.motion_dx),
+            ("objective.motion_dy", o.motion_dy),
+            ("objective.motion_vx", o.motion_vx),
+            ("objective.motion_vy", o.motion_vy),
+        ] {
+            finite(key, value)?;
+        }
+        if o.motion == MotionKind::Ramp {
+            require(
+                "objective.motion_end",
+                o.motion_end,
+                o.motion_end >= o.motion_start,
+                "must not be before objective.motion_start",
+            )?;
+        }
+        self.sampled_only("objective.motion", "a motion", o.motion != MotionKind::None)?;
         if o.kind == ObjectiveKind::Power && ![2, 4, 6, 8].contains(&o.power) {
             return Err(invalid(
                 "objective.power",
@@ -98,7 +150,14 @@ impl Scenario {
         }
         let m = &self.measurement;
         non_negative("measurement.noise_variance", m.noise_variance)?;
-        positive("measurement.noise_sample_time", m.noise_sample_time)?;
+        non_negative("measurement.noise_sample_time", m.noise_sample_time)?;
+        self.sampled_only(
+            "measurement.noise_sample_time",
+            "0",
+            m.noise_sample_time == 0.0 && m.noise_variance > 0.0,
+        )?;
+        non_negative("measurement.lag", m.lag)?;
+        self.sampled_only("measurement.lag", m.lag, m.lag > 0.0)?;
         non_negative("measurement.delay", m.delay)?;
         non_negative("measurement.quantum", m.quantum)?;
         non_negative("measurement.sample_rate_hz", m.sample_rate_hz)?;

@@ -463,6 +463,9 @@ impl<F: Variant, M: Measure, const FILTER: bool, const LIMITED: bool, const N: u
             j_measured,
             v: self.speed(l, self.laws[l].velocity(j_tilde, &dither)),
             h,
+            rest: RestPhase::Seeking,
+            source: (xd, yd),
+            estimate: None,
         }
     }
 }

@@ -156,10 +156,7 @@ pub fn run_lanes(
         run: 0,
         keys: "objective.kind",
     })?;
-    let mut summaries: Vec<SummaryBuilder> = scenarios
-        .iter()
-        .map(|s| SummaryBuilder::new(s.objective().target()))
-        .collect();
+    let mut summaries: Vec<SummaryBuilder> = scenarios.iter().map(SummaryBuilder::for_scenario).collect();
     let mut running = vec![true; n];
     let first = &scenarios[0];
     for t in output_times(first.sim.t_end, first.sim.output_interval) {

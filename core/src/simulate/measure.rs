@@ -98,6 +98,7 @@ impl From<Noisy> for MeasurementChain {
             noise: Some(noisy.0),
             quantum: 0.0,
             sampler: None,
+            lag: None,
         }
     }
 }
@@ -205,6 +206,7 @@ pub(super) fn measurement_chain(s: &Scenario, j0: f64) -> MeasurementChain {
             .then(|| HeldNoise::new(m.noise_variance, m.noise_sample_time, m.seed)),
         quantum: m.quantum,
         sampler,
+        lag: (m.lag > 0.0).then(|| SensorLag::new(m.lag, j0)),
     };
     chain.record(0.0, j0);
     chain

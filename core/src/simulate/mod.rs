@@ -9,10 +9,11 @@
 //! [`summary`] what a run reports.
 
 use crate::controller::Controller;
+use crate::estimate::SourceFit;
 use crate::filter::HighPass;
 use crate::integrate::{Phasor, StepPlan};
-use crate::law::{DitherPhase, VelocityLaw};
-use crate::measurement::{HeldNoise, JitteredSampler, MeasurementChain, TransportDelay};
+use crate::law::{DitherPhase, RestPhase, VelocityLaw};
+use crate::measurement::{HeldNoise, JitteredSampler, MeasurementChain, SensorLag, TransportDelay};
 use crate::objective::{Field, Objective};
 use crate::orbit::OrbitCentre;
 use crate::scenario::{ControlMode, Scenario, ScenarioError};
@@ -25,10 +26,11 @@ mod measure;
 mod sampled;
 mod summary;
 
+pub use crate::estimate::SourceEstimate;
 pub use lanes::{lane_key, run_lanes, LaneError, LaneKey, LANES};
 use measure::{measurement_chain, Ideal, Measure, MeasurePath, Noisy};
 use sampled::Sampled;
-pub use summary::{Summary, SummaryBuilder, CONVERGENCE_TOLERANCE};
+pub use summary::{Summary, SummaryBuilder, CONVERGENCE_TOLERANCE, REST_WINDOW};
 
 /// The loop's state at one instant (a CSV row).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -55,6 +57,16 @@ pub struct Sample {
     pub x_avg: f64,
     /// The orbit centre's y (`x_avg` is its x), m.
     pub y_avg: f64,
+    /// Where the rest supervisor is (seeking without `law.rest = "auto"`); not a CSV column.
+    #[serde(skip)]
+    pub rest: RestPhase,
+    /// Where the source is at this time (it may move); not a CSV column.
+    #[serde(skip)]
+    pub source: (f64, f64),
+    /// The run's estimate of the source while settling or at rest ([`crate::estimate`]); not a
+    /// CSV column.
+    #[serde(skip)]
+    pub estimate: Option<SourceEstimate>,
 }
 
 /// Why and when a run was stopped.
@@ -268,7 +280,7 @@ impl Simulation {
 /// first at t = 0, a last one at `t_end`) to `on_row`.
 pub fn run(s: &Scenario, mut on_row: impl FnMut(&Sample)) -> Result<Summary, ScenarioError> {
     let mut sim = Simulation::new(s)?;
-    let mut summary = SummaryBuilder::new(sim.target());
+    let mut summary = SummaryBuilder::for_scenario(s);
     for t in output_times(s.sim.t_end, s.sim.output_interval) {
         sim.advance_to(t);
         let row = sim.sample();

@@ -2,6 +2,8 @@
 //! the unicycle's arcs integrated exactly.
 
 use super::*;
+use crate::law::RestPhase;
+use crate::objective::Motion;
 
 /// The sampled-data loop: the controller at `k·T`, commands held, the plant advanced along a
 /// grid of `T/n` (where the delay line records J) by exact arcs.
@@ -19,6 +21,8 @@ pub(super) struct Sampled {
     next_grid: u64,
     last_measured: f64,
     orbit: OrbitCentre,
+    motion: Motion,
+    fit: SourceFit,
 }
 
 impl Sampled {
@@ -45,10 +49,36 @@ impl Sampled {
             next_grid: 0,
             last_measured: j0,
             orbit: OrbitCentre::new(s.velocity_law().dither_period(), grid_step),
+            motion: s.motion(),
+            fit: SourceFit::default(),
         };
         this.orbit.push(pose.x, pose.y);
         this.grid_event();
         this
+    }
+
+    /// The readings of a settling robot feed the source's fit; a new approach starts afresh.
+    fn fit_source(&mut self, before: RestPhase) {
+        let now = self.controller.rest_state().phase;
+        if now == RestPhase::Settling {
+            if before != RestPhase::Settling {
+                self.fit = SourceFit::default();
+            }
+            self.fit.add(self.pose.x, self.pose.y, self.last_measured);
+        }
+    }
+
+    /// Where the source is at `t`.
+    fn source_at(&self, t: f64) -> (f64, f64) {
+        let (xd, yd) = self.objective.target();
+        let (dx, dy) = self.motion.displacement(t);
+        (xd + dx, yd + dy)
+    }
+
+    /// J at `pose` at time `t`: the field moved with its source.
+    fn value_at(&self, t: f64, pose: Pose) -> f64 {
+        let (dx, dy) = self.motion.displacement(t);
+        self.objective.value(pose.x - dx, pose.y - dy)
     }
 
     fn grid_time(&self, n: u64) -> f64 {
@@ -58,16 +88,18 @@ impl Sampled {
     /// At a grid point: record J for the delay line and, every `n`-th point, sample.
     fn grid_event(&mut self) {
         let t = self.grid_time(self.next_grid);
-        let j = self.objective.value(self.pose.x, self.pose.y);
+        let j = self.value_at(t, self.pose);
         if self.next_grid > 0 {
             self.measure.record(t, j);
         }
         if self.next_grid.is_multiple_of(self.grid_per_sample) {
             self.last_measured = self.measure.measure(t, j);
+            let before = self.controller.rest_state().phase;
             self.command = self
                 .controller
                 .update(t, self.last_measured)
                 .unwrap_or(Command::STOP);
+            self.fit_source(before);
             self.run.max_abs_v = self.run.max_abs_v.max(self.command.v.abs());
         }
         self.next_grid += 1;
@@ -126,10 +158,13 @@ impl Engine for Sampled {
             x_avg,
             y_avg,
             theta: pose.theta,
-            j: self.objective.value(pose.x, pose.y),
+            j: self.value_at(self.run.t, pose),
             j_measured: self.last_measured,
             v: self.command.v,
             h: self.controller.filter_state(),
+            rest: self.controller.rest_state().phase,
+            source: self.source_at(self.run.t),
+            estimate: self.fit.estimate(),
         }
     }
 
@@ -148,6 +183,7 @@ impl Engine for Sampled {
             "run": self.run, "pose": self.pose, "command": self.command, "next_grid": self.next_grid,
             "controller": self.controller.state(), "measure": self.measure, "last_measured": self.last_measured,
             "a": self.controller.law.a, "c": self.controller.law.c, "orbit": self.orbit,
+            "fit": self.fit,
         })
     }
     fn load(&mut self, v: serde_json::Value) -> Result<(), serde_json::Error> {
@@ -163,9 +199,12 @@ impl Engine for Sampled {
             a: f64,
             c: f64,
             orbit: OrbitCentre,
+            #[serde(default)]
+            fit: SourceFit,
         }
         let saved: Saved = serde_json::from_value(v)?;
         self.orbit = saved.orbit;
+        self.fit = saved.fit;
         self.run = saved.run;
         self.pose = saved.pose;
         self.command = saved.command;

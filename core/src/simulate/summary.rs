@@ -2,6 +2,8 @@
 //! orbit centre and of the robot.
 
 use super::*;
+use crate::estimate::SourceEstimate;
+use crate::objective::MotionKind;
 
 /// A run's outcome, as `summary.json` reports it. Distances and `time_to_0.01` are of the
 /// orbit centre (the position averaged over the last dither period, what the averaged model
@@ -37,7 +39,24 @@ pub struct Summary {
     pub max_abs_v: f64,
     /// Integrator steps taken.
     pub steps: u64,
+    /// The first output time at which the controller was at rest (`law.rest = "auto"`), s.
+    pub time_to_rest: Option<f64>,
+    /// The robot's largest distance to the source over the rows at rest in the last
+    /// [`REST_WINDOW`] s of the run (none at rest there: absent), m.
+    pub rest_distance: Option<f64>,
+    /// The mean |v| over the rows of the last [`REST_WINDOW`] s, m/s.
+    pub rest_speed: f64,
+    /// The robot's path over the last [`REST_WINDOW`] s, per minute, m/min.
+    pub path_at_rest: f64,
+    /// After the source stopped moving (`objective.motion`): how long until the robot was at
+    /// rest again, having left rest after the motion began, s.
+    pub reacquire_time: Option<f64>,
+    /// Where the run says the source is, once it has come to rest.
+    pub source_estimate: Option<SourceEstimate>,
 }
+
+/// The window over which `rest_speed`, `path_at_rest` and `rest_distance` are judged, s.
+pub const REST_WINDOW: f64 = 60.0;
 
 /// The distance (m) `time_to_0.01` refers to.
 pub const CONVERGENCE_TOLERANCE: f64 = 0.01;
@@ -63,6 +82,11 @@ pub struct SummaryBuilder {
     centre_inside: InsideSince,
     robot_inside: InsideSince,
     last: Option<Sample>,
+    rows: std::collections::VecDeque<Sample>,
+    first_rest: Option<f64>,
+    motion: Option<(f64, f64)>,
+    left_rest_after_motion: bool,
+    reacquired: Option<f64>,
 }
 
 impl SummaryBuilder {
@@ -73,6 +97,25 @@ impl SummaryBuilder {
             centre_inside: InsideSince::default(),
             robot_inside: InsideSince::default(),
             last: None,
+            rows: std::collections::VecDeque::new(),
+            first_rest: None,
+            motion: None,
+            left_rest_after_motion: false,
+            reacquired: None,
+        }
+    }
+
+    /// The builder for a run of `s`: distances to its source, and the re-acquisition timed
+    /// after the source's motion ends.
+    pub fn for_scenario(s: &Scenario) -> Self {
+        let motion = s.motion();
+        let end = match motion.kind {
+            MotionKind::Ramp => motion.end,
+            _ => motion.start,
+        };
+        Self {
+            motion: motion.moves().then_some((motion.start, end)),
+            ..Self::new(s.objective().target())
         }
     }
 
@@ -82,9 +125,52 @@ impl SummaryBuilder {
 
     /// Adds an output row.
     pub fn add(&mut self, s: &Sample) {
+        // The source's place at this row: it may move.
+        self.target = s.source;
         self.centre_inside.add(s.time, self.distance(s.x_avg, s.y_avg));
         self.robot_inside.add(s.time, self.distance(s.x, s.y));
+        self.track_rest(s);
         self.last = Some(*s);
+        self.rows.push_back(*s);
+        while self.rows.front().is_some_and(|r| r.time < s.time - REST_WINDOW) {
+            self.rows.pop_front();
+        }
+    }
+
+    fn track_rest(&mut self, s: &Sample) {
+        let resting = s.rest == RestPhase::Resting;
+        if resting {
+            self.first_rest.get_or_insert(s.time);
+        }
+        if let Some((start, end)) = self.motion {
+            if s.time >= start && !resting {
+                self.left_rest_after_motion = true;
+            }
+            if resting && self.left_rest_after_motion && s.time >= end && self.reacquired.is_none() {
+                self.reacquired = Some(s.time - end);
+            }
+        }
+    }
+
+    /// `rest_distance`, `rest_speed` and `path_at_rest` over the last rows.
+    fn rest_figures(&self) -> (Option<f64>, f64, f64) {
+        let rows = &self.rows;
+        let distance = rows
+            .iter()
+            .filter(|r| r.rest == RestPhase::Resting)
+            .map(|r| (r.x - r.source.0).hypot(r.y - r.source.1))
+            .reduce(f64::max);
+        let speed = rows.iter().map(|r| r.v.abs()).sum::<f64>() / rows.len().max(1) as f64;
+        let path: f64 = rows
+            .iter()
+            .zip(rows.iter().skip(1))
+            .map(|(a, b)| (b.x - a.x).hypot(b.y - a.y))
+            .sum();
+        let span = match (rows.front(), rows.back()) {
+            (Some(a), Some(b)) if b.time > a.time => b.time - a.time,
+            _ => f64::INFINITY,
+        };
+        (distance, speed, path / span * 60.0)
     }
 
     /// The summary of the rows added and of the run `sim`.
@@ -105,7 +191,11 @@ impl SummaryBuilder {
             h: 0.0,
             x_avg: f64::NAN,
             y_avg: f64::NAN,
+            rest: RestPhase::Seeking,
+            source: self.target,
+            estimate: None,
         });
+        let (rest_distance, rest_speed, path_at_rest) = self.rest_figures();
         let divergence = progress.divergence;
         let converged = |inside: InsideSince| if divergence.is_some() { None } else { inside.0 };
         Summary {
@@ -122,6 +212,14 @@ impl SummaryBuilder {
             time_to_tolerance_instantaneous: converged(self.robot_inside),
             max_abs_v: progress.max_abs_v,
             steps: progress.steps,
+            time_to_rest: self.first_rest,
+            rest_distance,
+            rest_speed,
+            path_at_rest,
+            reacquire_time: self.reacquired,
+            source_estimate: (last.rest == RestPhase::Resting)
+                .then_some(last.estimate)
+                .flatten(),
         }
     }
 }

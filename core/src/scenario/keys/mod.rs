@@ -125,6 +125,38 @@ pub static OBJECTIVE_KIND: Choices = Choices {
         ("quadratic", "C1 (x-xd)^2 + C2 (y-yd)^2"),
         ("power", "C1 (x-xd)^m + C2 (y-yd)^m, m = objective.power"),
         ("light", "ambient - peak exp(-shape(r^2/(2 width^2)))"),
+        (
+            "lamp",
+            "a lamp at lamp_height read by a photoresistor divider into an adc_bits ADC",
+        ),
+    ],
+};
+
+/// The items of `law.rest`.
+pub static REST_MODE: Choices = Choices {
+    name: "RestMode",
+    items: &[
+        ("off", "the law dithers forever (the paper's behaviour)"),
+        (
+            "auto",
+            "come to rest once the gradient is lost in the noise, restart when the readings change",
+        ),
+    ],
+};
+
+/// The items of `objective.motion`.
+pub static MOTION: Choices = Choices {
+    name: "Motion",
+    items: &[
+        ("none", "the source stays where it is"),
+        (
+            "step",
+            "the source jumps by (motion_dx, motion_dy) at motion_start",
+        ),
+        (
+            "ramp",
+            "the source moves at (motion_vx, motion_vy) from motion_start to motion_end",
+        ),
     ],
 };
 
@@ -265,6 +297,25 @@ pub static KEYS: &[Key] = &[
         "bounded: each change of J clipped to +-(this G dt) before it enters G and phi (0: none)",
     ),
     key(
+        "law.rest",
+        Choice(&REST_MODE),
+        None,
+        Any,
+        "Come to rest at the source and restart when it moves (sampled mode)",
+    ),
+    real(
+        "law.rest_window",
+        "s",
+        Positive,
+        "rest: averaging time of the gradient test and of the rest baseline",
+    ),
+    real(
+        "law.rest_decay",
+        "s",
+        Positive,
+        "rest: time constant of the speed's decay to rest",
+    ),
+    key(
         "filter.enabled",
         Boolean,
         None,
@@ -333,6 +384,55 @@ pub static KEYS: &[Key] = &[
         "light: local shape of the peak",
     ),
     real(
+        "objective.lamp_height",
+        "m",
+        Positive,
+        "lamp: height h of the lamp above the sensor",
+    ),
+    real(
+        "objective.lambertian_order",
+        "",
+        NonNegative,
+        "lamp: Lambertian order m of the lamp (0: isotropic)",
+    ),
+    real(
+        "objective.photo_gamma",
+        "",
+        Positive,
+        "lamp: photoresistor exponent gamma, R ~ E^-gamma",
+    ),
+    real(
+        "objective.divider_ratio",
+        "",
+        Positive,
+        "lamp: divider resistor over the photoresistor's resistance below the lamp",
+    ),
+    key(
+        "objective.adc_bits",
+        Integer,
+        None,
+        AtLeastOne,
+        "lamp: ADC resolution in bits (1 to 24)",
+    ),
+    key(
+        "objective.motion",
+        Choice(&MOTION),
+        None,
+        Any,
+        "How the minimiser moves during the run (sampled mode)",
+    ),
+    real(
+        "objective.motion_start",
+        "s",
+        NonNegative,
+        "motion: when it starts (the step's time)",
+    ),
+    real("objective.motion_end", "s", NonNegative, "ramp: when it stops"),
+    real("objective.motion_dx", "m", Finite, "step: the jump along x"),
+    real("objective.motion_dy", "m", Finite, "step: the jump along y"),
+    real("objective.motion_vx", "m/s", Finite, "ramp: the velocity along x"),
+    real("objective.motion_vy", "m/s", Finite, "ramp: the velocity along y"),
+    real(
         "measurement.noise_variance",
         "",
         NonNegative,
@@ -341,8 +441,8 @@ pub static KEYS: &[Key] = &[
     real(
         "measurement.noise_sample_time",
         "s",
-        Positive,
-        "Each noise draw is held this long",
+        NonNegative,
+        "Each noise draw is held this long (0: a new draw every sample, sampled mode)",
     ),
     key("measurement.seed", Integer, None, Any, "Seed of the noise (>= 0)"),
     real(
@@ -368,6 +468,12 @@ pub static KEYS: &[Key] = &[
         "s",
         NonNegative,
         "With sample_rate_hz: each sample is delay + U(0, delay_jitter) old",
+    ),
+    real(
+        "measurement.lag",
+        "s",
+        NonNegative,
+        "The sensor's first-order lag, time constant (0: none; sampled mode)",
     ),
     real("robot.x0", "m", Finite, "Initial x"),
     real("robot.y0", "m", Finite, "Initial y"),

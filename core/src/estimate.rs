@@ -1,0 +1,171 @@
+//! Where the source is, from the readings taken while the robot settles onto it.
+//!
+//! Near a smooth minimum the field is locally quadratic, `J ≈ β₀ + β₁x + β₂y + β₃(x² + y²)`
+//! (an isotropic curvature 2β₃, a model of the neighbourhood only: no gain, offset or shape
+//! of the whole field is assumed). Least squares over the settling robot's (pose, reading)
+//! pairs, whose shrinking dither excites every term, gives the minimiser
+//! `p* = −(β₁, β₂)/(2β₃)`; its covariance follows from the residual variance and the normal
+//! matrix by the delta method, and the reported radius is that of the 99 % circle of the
+//! largest principal axis, `√(9.21 λ_max)`.
+
+use serde::{Deserialize, Serialize};
+
+/// The source's estimated position and the radius that should hold it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SourceEstimate {
+    /// x, m.
+    pub x: f64,
+    /// y, m.
+    pub y: f64,
+    /// The radius around (x, y) within which the source lies with 95 % confidence, m.
+    pub radius: f64,
+}
+
+/// χ²₂'s 99 % quantile: the delta method underrates the spread when the curvature is poorly
+/// resolved, and the 95 % quantile held the minimum in only 93 % of noisy fits.
+const CHI2_2_99: f64 = 9.21;
+
+/// The running least-squares sums of the fit.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct SourceFit {
+    origin: Option<(f64, f64, f64)>,
+    normal: [[f64; 4]; 4],
+    moment: [f64; 4],
+    squares: f64,
+    count: f64,
+}
+
+impl SourceFit {
+    /// Adds the reading `j` taken at (x, y).
+    pub fn add(&mut self, x: f64, y: f64, j: f64) {
+        // Coordinates and readings relative to the first pair keep the sums well conditioned.
+        let (x0, y0, j0) = *self.origin.get_or_insert((x, y, j));
+        let (dx, dy, dj) = (x - x0, y - y0, j - j0);
+        let features = [1.0, dx, dy, dx * dx + dy * dy];
+        for (row, a) in self.normal.iter_mut().zip(features) {
+            for (cell, b) in row.iter_mut().zip(features) {
+                *cell += a * b;
+            }
+        }
+        for (m, a) in self.moment.iter_mut().zip(features) {
+            *m += a * dj;
+        }
+        self.squares += dj * dj;
+        self.count += 1.0;
+    }
+
+    /// The estimate, once the readings show a minimum (β₃ > 0 and enough of them).
+    pub fn estimate(&self) -> Option<SourceEstimate> {
+        let (x0, y0, _) = self.origin?;
+        if self.count < 20.0 {
+            return None;
+        }
+        let inverse = invert(self.normal)?;
+        let beta: Vec<f64> = inverse
+            .iter()
+            .map(|row| row.iter().zip(self.moment).map(|(a, b)| a * b).sum())
+            .collect();
+        if beta[3] <= 0.0 {
+            return None;
+        }
+        let fitted: f64 = beta.iter().zip(self.moment).map(|(b, m)| b * m).sum();
+        let residual = ((self.squares - fitted) / (self.count - 4.0)).max(0.0);
+        let (xs, ys) = (-beta[1] / (2.0 * beta[3]), -beta[2] / (2.0 * beta[3]));
+        // ∂p*/∂β for β₁, β₂, β₃ (β₀ does not enter).
+        let jx = [0.0, -1.0 / (2.0 * beta[3]), 0.0, -xs / beta[3]];
+        let jy = [0.0, 0.0, -1.0 / (2.0 * beta[3]), -ys / beta[3]];
+        let quad = |a: &[f64; 4], b: &[f64; 4]| -> f64 {
+            (0..4)
+                .map(|i| (0..4).map(|k| a[i] * inverse[i][k] * b[k]).sum::<f64>())
+                .sum::<f64>()
+                * residual
+        };
+        let (sxx, sxy, syy) = (quad(&jx, &jx), quad(&jx, &jy), quad(&jy, &jy));
+        let largest = 0.5 * (sxx + syy) + (0.25 * (sxx - syy).powi(2) + sxy * sxy).sqrt();
+        let radius = (CHI2_2_99 * largest).sqrt();
+        radius.is_finite().then_some(SourceEstimate {
+            x: x0 + xs,
+            y: y0 + ys,
+            radius,
+        })
+    }
+}
+
+/// The inverse of a symmetric 4×4 matrix by Gauss–Jordan elimination with partial pivoting
+/// (`None` when it is singular).
+fn invert(mut a: [[f64; 4]; 4]) -> Option<[[f64; 4]; 4]> {
+    let mut inverse = [[0.0; 4]; 4];
+    for (i, row) in inverse.iter_mut().enumerate() {
+        row[i] = 1.0;
+    }
+    let scale = a.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+    for column in 0..4 {
+        let pivot = (column..4).max_by(|&i, &k| a[i][column].abs().total_cmp(&a[k][column].abs()))?;
+        if a[pivot][column].abs() <= 1e-14 * scale {
+            return None;
+        }
+        a.swap(column, pivot);
+        inverse.swap(column, pivot);
+        let p = a[column][column];
+        for k in 0..4 {
+            a[column][k] /= p;
+            inverse[column][k] /= p;
+        }
+        for row in 0..4 {
+            if row != column {
+                let f = a[row][column];
+                for k in 0..4 {
+                    a[row][k] -= f * a[column][k];
+                    inverse[row][k] -= f * inverse[column][k];
+                }
+            }
+        }
+    }
+    Some(inverse)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::measurement::NoiseSource;
+
+    #[test]
+    fn noisy_readings_of_a_quadratic_around_a_dither_give_its_minimum_within_the_radius() {
+        let (mut inside, mut radii) = (0, Vec::new());
+        for seed in 0..200 {
+            let mut rng = NoiseSource::new(seed);
+            let mut fit = SourceFit::default();
+            let (xs, ys) = (0.8, -2.2);
+            for k in 0..400 {
+                let t = k as f64 * 0.02;
+                let (x, y) = (
+                    0.81 + 0.017 * (12.6 * t).cos() * t.cos(),
+                    -2.19 + 0.017 * (12.6 * t).cos() * t.sin(),
+                );
+                let j =
+                    1000.0 + 7287.0 * ((x - xs).powi(2) + (y - ys).powi(2)) + 10.0 * rng.standard_normal();
+                fit.add(x, y, j);
+            }
+            // A fit that sees no minimum reports none: counted as a miss.
+            let Some(e) = fit.estimate() else { continue };
+            radii.push(e.radius);
+            inside += usize::from((e.x - xs).hypot(e.y - ys) <= e.radius);
+        }
+        // 2 counts of curvature under 10 of noise: a few fits see no minimum; of those that
+        // do, at least 95 % hold it within their radius.
+        radii.sort_by(f64::total_cmp);
+        let fits = radii.len();
+        assert!(fits >= 180 && inside * 100 >= 95 * fits, "{inside}/{fits} of 200");
+        assert!(radii[fits / 2] < 0.05, "median radius {}", radii[fits / 2]);
+    }
+
+    #[test]
+    fn no_estimate_without_a_minimum_in_the_readings() {
+        let mut fit = SourceFit::default();
+        for k in 0..100 {
+            let x = 0.01 * k as f64;
+            fit.add(x, 0.5 * x, 3.0 - x);
+        }
+        assert_eq!(fit.estimate(), None);
+    }
+}

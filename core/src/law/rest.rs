@@ -1,0 +1,341 @@
+//! Coming to rest at the source, model-free (`law.rest = "auto"`), and restarting when the
+//! readings say the source moved.
+//!
+//! The supervisor scales the law's speed by `s ∈ [0, 1]` from what the controller knows: the
+//! readings J and the commands it sent. Over the last interval the robot moved
+//! `u = v Δt (cos ψ, sin ψ)` (ψ the integral of the sent turn rate), so `ΔJ ≈ ∇J · u + noise`.
+//! The lock-in sum `b = EMA_τ(ΔJ u)` estimates `M ∇J` (M the dither's second moment); its
+//! noise covariance is `σ² D`, where `D` collects the weights the differenced noise
+//! `n_k − n_{k−1}` gets, and σ² comes from the readings' own second differences
+//! (`E[(Δ²J)²] = 6σ²` for white noise). `z = bᵀ D⁻¹ b / σ²` is then χ² with two degrees of
+//! freedom (mean 2) where there is no gradient, and grows as `|∇J|² d² f τ / σ²` (d the dither
+//! displacement) away from the source: a signal-to-noise ratio with no unit, no J_min, no
+//! offset and no gain of the field in it.
+//!
+//! * **Seeking** (`s = 1`): the law as it is. Once `z < 6` has held for τ/2, the gradient is lost
+//!   in the noise at the full dither: **settling**.
+//! * **Settling**: `s` decays as `exp(−t/T_d)`. The averaged model of the bounded law is then
+//!   `ż = −s(t) · κAπ²/(16ω) · ∇J/|∇J|` (drift speed ∝ s), so the robot closes the remaining
+//!   noise-limited gap while its own dither shrinks to nothing; `z` scales as s² and falls
+//!   further unless a gradient far above the noise appears (`z > 25`: back to seeking). Below
+//!   `s = 0.02` the robot is **resting**.
+//! * **Resting** (`s = 0`, the command is STOP): the mean reading over the first τ is the
+//!   baseline; afterwards every mean over τ/2 is compared with it. A change beyond
+//!   `6 σ √(1/n_w + 1/n_b)` — six standard errors of the difference of the two means, with
+//!   the σ the readings show at rest — means the field moved under the robot (a source moved,
+//!   the robot was pushed): seeking again, at full amplitude. At rest J is constant but for
+//!   noise, so the false-restart rate is that of a 6σ Gaussian event per half window.
+//!
+//! It rests where the gradient is below the noise floor at full dither: per axis about
+//! `σ / (d H √(f τ))` from the source on a field of curvature H, the lock-in bound.
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::TAU;
+
+/// `law.rest`: whether the law comes to rest at the source.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RestMode {
+    /// The law dithers forever (the paper's behaviour).
+    #[default]
+    Off,
+    /// The supervisor of this module.
+    Auto,
+}
+
+/// Where the supervisor is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum RestPhase {
+    /// The law at full amplitude.
+    #[default]
+    Seeking,
+    /// The speed decaying toward rest.
+    Settling,
+    /// Stopped, watching the readings.
+    Resting,
+}
+
+/// z below which the gradient counts as lost in the noise.
+const SETTLE_BELOW: f64 = 6.0;
+/// z above which a settling robot seeks again.
+const SEEK_ABOVE: f64 = 25.0;
+/// The scale below which the robot stops.
+const STOP_SCALE: f64 = 0.02;
+/// Standard errors of the change of the mean reading that restart a resting robot.
+const RESTART_SIGMAS: f64 = 6.0;
+
+/// The supervisor's settings (`law.rest_window`, `law.rest_decay`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RestSupervisor {
+    /// τ, s: the averaging time of the gradient test and of the rest baseline.
+    pub window: f64,
+    /// T_d, s: the time constant of the decay to rest.
+    pub decay: f64,
+}
+
+/// A running mean.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+struct Mean {
+    sum: f64,
+    count: f64,
+}
+
+impl Mean {
+    fn push(&mut self, x: f64) {
+        self.sum += x;
+        self.count += 1.0;
+    }
+
+    fn value(&self) -> f64 {
+        self.sum / self.count.max(1.0)
+    }
+}
+
+/// What the supervisor remembers between samples.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct RestState {
+    /// Where it is.
+    pub phase: RestPhase,
+    /// The speed scale s of the last sample.
+    pub scale: f64,
+    /// The last z (0 until known).
+    pub z: f64,
+    /// When the phase began, s.
+    pub since: f64,
+    heading: f64,
+    previous: Option<(f64, f64)>,
+    previous_difference: Option<f64>,
+    u_previous: [f64; 2],
+    moment: [f64; 2],
+    noise_weights: [f64; 3],
+    noise_variance: f64,
+    noise_weight: f64,
+    quiet_since: Option<f64>,
+    baseline: Mean,
+    watch: Mean,
+    watch_start: f64,
+}
+
+impl RestSupervisor {
+    /// The speed scale for reading `j` at `t`, after the command `(v, Ω)` was held since the
+    /// previous sample; `true` in the second place when the robot has just left rest (the law
+    /// should then start afresh, e.g. the bounded law's warm-up).
+    pub fn update(&self, state: &mut RestState, t: f64, j: f64, sent: (f64, f64)) -> (f64, bool) {
+        let Some((t_previous, j_previous)) = state.previous else {
+            *state = RestState {
+                scale: 1.0,
+                previous: Some((t, j)),
+                since: t,
+                ..RestState::default()
+            };
+            return (1.0, false);
+        };
+        let dt = t - t_previous;
+        state.previous = Some((t, j));
+        if dt <= 0.0 {
+            return (state.scale, false);
+        }
+        let dj = j - j_previous;
+        self.track_noise(state, dt, dj);
+        let mut restarted = false;
+        match state.phase {
+            RestPhase::Seeking | RestPhase::Settling => {
+                self.track_gradient(state, dt, dj, sent);
+                self.judge_motion(state, t, dt);
+            }
+            RestPhase::Resting => {
+                if self.readings_changed(state, t, j) {
+                    *state = RestState {
+                        phase: RestPhase::Seeking,
+                        scale: 1.0,
+                        since: t,
+                        previous: state.previous,
+                        noise_variance: state.noise_variance,
+                        noise_weight: state.noise_weight,
+                        ..RestState::default()
+                    };
+                    restarted = true;
+                }
+            }
+        }
+        (state.scale, restarted)
+    }
+
+    /// σ² from the readings' second differences, averaged over 5τ.
+    fn track_noise(&self, state: &mut RestState, dt: f64, dj: f64) {
+        if let Some(previous) = state.previous_difference {
+            let second = dj - previous;
+            let alpha = (dt / (5.0 * self.window)).min(1.0);
+            // The mean starts as the plain average of the first samples (weight → 1/n).
+            state.noise_weight = state.noise_weight * (1.0 - alpha) + alpha;
+            let weight = alpha / state.noise_weight;
+            state.noise_variance += (second * second / 6.0 - state.noise_variance) * weight;
+        }
+        state.previous_difference = Some(dj);
+    }
+
+    /// The lock-in sum b and the noise weights D of the last τ.
+    fn track_gradient(&self, state: &mut RestState, dt: f64, dj: f64, (v, omega): (f64, f64)) {
+        let u = [v * dt * state.heading.cos(), v * dt * state.heading.sin()];
+        state.heading = (state.heading + omega * dt).rem_euclid(TAU);
+        let alpha = (dt / self.window).min(1.0);
+        let keep = 1.0 - alpha;
+        let du = [u[0] - state.u_previous[0], u[1] - state.u_previous[1]];
+        for (m, ui) in state.moment.iter_mut().zip(u) {
+            *m = keep * *m + alpha * dj * ui;
+        }
+        let w = &mut state.noise_weights;
+        let a2 = alpha * alpha;
+        w[0] = keep * keep * w[0] + a2 * du[0] * du[0];
+        w[1] = keep * keep * w[1] + a2 * du[0] * du[1];
+        w[2] = keep * keep * w[2] + a2 * du[1] * du[1];
+        state.u_previous = u;
+        // The newest sample's noise is not yet differenced against the next one.
+        let (p, q, r) = (
+            w[0] + a2 * u[0] * u[0],
+            w[1] + a2 * u[0] * u[1],
+            w[2] + a2 * u[1] * u[1],
+        );
+        let det = p * r - q * q;
+        let [b0, b1] = state.moment;
+        state.z = if det > 0.0 && state.noise_variance > 0.0 {
+            (r * b0 * b0 - 2.0 * q * b0 * b1 + p * b1 * b1) / det / state.noise_variance
+        } else if b0 != 0.0 || b1 != 0.0 {
+            // Noise-free readings: any gradient at all is a certain one.
+            f64::INFINITY
+        } else {
+            0.0
+        };
+    }
+
+    /// Seeking → settling → resting, and back to seeking on a clear gradient.
+    fn judge_motion(&self, state: &mut RestState, t: f64, dt: f64) {
+        let warm = t - state.since >= self.window;
+        match state.phase {
+            RestPhase::Seeking => {
+                state.scale = 1.0;
+                if warm && state.z < SETTLE_BELOW {
+                    let since = *state.quiet_since.get_or_insert(t);
+                    if t - since >= 0.5 * self.window {
+                        state.phase = RestPhase::Settling;
+                        state.since = t;
+                    }
+                } else {
+                    state.quiet_since = None;
+                }
+            }
+            RestPhase::Settling => {
+                if state.z > SEEK_ABOVE {
+                    state.phase = RestPhase::Seeking;
+                    state.scale = 1.0;
+                    state.since = t;
+                    state.quiet_since = None;
+                    return;
+                }
+                state.scale *= (-dt / self.decay).exp();
+                if state.scale < STOP_SCALE {
+                    state.phase = RestPhase::Resting;
+                    state.scale = 0.0;
+                    state.since = t;
+                    state.baseline = Mean::default();
+                    state.watch = Mean::default();
+                }
+            }
+            RestPhase::Resting => {}
+        }
+    }
+
+    /// At rest: the baseline over the first τ, then each τ/2 window's mean against it.
+    fn readings_changed(&self, state: &mut RestState, t: f64, j: f64) -> bool {
+        if t - state.since < self.window {
+            state.baseline.push(j);
+            state.watch_start = t;
+            return false;
+        }
+        state.watch.push(j);
+        if t - state.watch_start < 0.5 * self.window {
+            return false;
+        }
+        let (n_w, n_b) = (state.watch.count, state.baseline.count);
+        let change = (state.watch.value() - state.baseline.value()).abs();
+        let bound = RESTART_SIGMAS * state.noise_variance.sqrt() * (1.0 / n_w + 1.0 / n_b).sqrt();
+        state.watch = Mean::default();
+        state.watch_start = t;
+        change > bound
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SUPERVISOR: RestSupervisor = RestSupervisor {
+        window: 2.0,
+        decay: 2.0,
+    };
+
+    /// A dithering robot on J = H |p − p*|²/2 + noise, the supervisor's scale on its speed.
+    fn run(noise: f64, distance: f64, seconds: f64) -> RestState {
+        let mut state = RestState::default();
+        let mut rng = crate::measurement::NoiseSource::new(7);
+        let (omega_d, turn, a, h, f) = (2.0 * std::f64::consts::PI / 0.5, 1.0, 0.21, 14575.0, 50.0);
+        let (mut x, mut y, mut theta, mut sent) = (distance, 0.0, 0.0f64, (0.0, turn));
+        for k in 0..(seconds * f) as usize {
+            let t = k as f64 / f;
+            let j = 1000.0 + 0.5 * h * (x * x + y * y) + noise * rng.standard_normal();
+            let scale = SUPERVISOR.update(&mut state, t, j, sent).0;
+            let omega = if state.phase == RestPhase::Resting {
+                0.0
+            } else {
+                turn
+            };
+            sent = (scale * a * (omega_d * t).sin(), omega);
+            x += sent.0 * theta.cos() / f;
+            y += sent.0 * theta.sin() / f;
+            theta += omega / f;
+        }
+        state
+    }
+
+    #[test]
+    fn a_dither_over_the_source_settles_and_rests() {
+        let state = run(10.0, 0.0, 30.0);
+        assert_eq!(state.phase, RestPhase::Resting, "{state:?}");
+        assert!(
+            (state.noise_variance.sqrt() - 10.0).abs() < 1.5,
+            "{}",
+            state.noise_variance
+        );
+    }
+
+    #[test]
+    fn a_dither_half_a_metre_from_the_source_keeps_seeking() {
+        let state = run(10.0, 0.5, 30.0);
+        assert_eq!(state.phase, RestPhase::Seeking, "{state:?}");
+        assert!(state.z > 1e3, "{}", state.z);
+    }
+
+    #[test]
+    fn a_resting_robot_restarts_when_the_reading_jumps_and_not_before() {
+        let mut state = run(10.0, 0.0, 30.0);
+        let mut rng = crate::measurement::NoiseSource::new(3);
+        let resting_from = state.since;
+        for k in 0..(300.0 * 50.0) as usize {
+            let t = 30.0 + k as f64 / 50.0;
+            let j = 1000.0 + 10.0 * rng.standard_normal();
+            let (scale, restarted) = SUPERVISOR.update(&mut state, t, j, (0.0, 0.0));
+            assert!(
+                !restarted && scale == 0.0,
+                "false restart at {t} ({resting_from})"
+            );
+        }
+        let t = 330.0;
+        let mut restarted = false;
+        for k in 0..100 {
+            restarted |= SUPERVISOR
+                .update(&mut state, t + k as f64 / 50.0, 1030.0, (0.0, 0.0))
+                .1;
+        }
+        assert!(restarted && state.phase == RestPhase::Seeking);
+    }
+}
