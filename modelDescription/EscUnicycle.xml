@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{d26c0a4e-83ae-94f0-bc51-5a4c26a8302b}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{81ca111a-3906-0c33-7e44-23c67b222eaa}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EscUnicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -42,6 +42,19 @@
       <Enumeration>
         <Item name="truncate" value="1" description="send the command truncated toward zero, as the robot executes it"/>
         <Item name="error-feedback" value="2" description="send the nearest multiple of the quantum, carrying the remainder to the next sample"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="RestMode">
+      <Enumeration>
+        <Item name="off" value="1" description="the law dithers forever (the paper's behaviour)"/>
+        <Item name="auto" value="2" description="come to rest once the gradient is lost in the noise, restart when the readings change"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Motion">
+      <Enumeration>
+        <Item name="none" value="1" description="the source stays where it is"/>
+        <Item name="step" value="2" description="the source jumps by (motion_dx, motion_dy) at motion_start"/>
+        <Item name="ramp" value="3" description="the source moves at (motion_vx, motion_vy) from motion_start to motion_end"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -308,6 +321,70 @@
     <!-- 64 -->
     <ScalarVariable name="arrival_distance" valueReference="63" causality="parameter" variability="fixed" initial="exact" description="End the run at the first integration step (external objective: control period) within this distance of the target: FMI 3.0 returns early with terminateSimulation, FMI 2.0 gives fmi2Discard with fmi2Terminated; 0: never">
       <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- 65 -->
+    <ScalarVariable name="law.rest" valueReference="64" causality="parameter" variability="fixed" initial="exact" description="Come to rest at the source and restart when it moves (sampled mode)">
+      <Enumeration declaredType="RestMode" start="1"/>
+    </ScalarVariable>
+    <!-- 66 -->
+    <ScalarVariable name="law.rest_window" valueReference="65" causality="parameter" variability="fixed" initial="exact" description="rest: averaging time of the gradient test and of the rest baseline">
+      <Real unit="s" start="2.0"/>
+    </ScalarVariable>
+    <!-- 67 -->
+    <ScalarVariable name="law.rest_decay" valueReference="66" causality="parameter" variability="fixed" initial="exact" description="rest: time constant of the speed's decay to rest">
+      <Real unit="s" start="2.0"/>
+    </ScalarVariable>
+    <!-- 68 -->
+    <ScalarVariable name="objective.lamp_height" valueReference="67" causality="parameter" variability="fixed" initial="exact" description="lamp: height h of the lamp above the sensor">
+      <Real unit="m" start="0.33"/>
+    </ScalarVariable>
+    <!-- 69 -->
+    <ScalarVariable name="objective.lambertian_order" valueReference="68" causality="parameter" variability="fixed" initial="exact" description="lamp: Lambertian order m of the lamp (0: isotropic)">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <!-- 70 -->
+    <ScalarVariable name="objective.photo_gamma" valueReference="69" causality="parameter" variability="fixed" initial="exact" description="lamp: photoresistor exponent gamma, R ~ E^-gamma">
+      <Real start="0.7"/>
+    </ScalarVariable>
+    <!-- 71 -->
+    <ScalarVariable name="objective.divider_ratio" valueReference="70" causality="parameter" variability="fixed" initial="exact" description="lamp: divider resistor over the photoresistor's resistance below the lamp">
+      <Real start="3.095"/>
+    </ScalarVariable>
+    <!-- 72 -->
+    <ScalarVariable name="objective.adc_bits" valueReference="71" causality="parameter" variability="fixed" initial="exact" description="lamp: ADC resolution in bits (1 to 24)">
+      <Integer start="12"/>
+    </ScalarVariable>
+    <!-- 73 -->
+    <ScalarVariable name="objective.motion" valueReference="72" causality="parameter" variability="fixed" initial="exact" description="How the minimiser moves during the run (sampled mode)">
+      <Enumeration declaredType="Motion" start="1"/>
+    </ScalarVariable>
+    <!-- 74 -->
+    <ScalarVariable name="objective.motion_start" valueReference="73" causality="parameter" variability="fixed" initial="exact" description="motion: when it starts (the step's time)">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 75 -->
+    <ScalarVariable name="objective.motion_end" valueReference="74" causality="parameter" variability="fixed" initial="exact" description="ramp: when it stops">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 76 -->
+    <ScalarVariable name="objective.motion_dx" valueReference="75" causality="parameter" variability="fixed" initial="exact" description="step: the jump along x">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- 77 -->
+    <ScalarVariable name="objective.motion_dy" valueReference="76" causality="parameter" variability="fixed" initial="exact" description="step: the jump along y">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- 78 -->
+    <ScalarVariable name="objective.motion_vx" valueReference="77" causality="parameter" variability="fixed" initial="exact" description="ramp: the velocity along x">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 79 -->
+    <ScalarVariable name="objective.motion_vy" valueReference="78" causality="parameter" variability="fixed" initial="exact" description="ramp: the velocity along y">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- 80 -->
+    <ScalarVariable name="measurement.lag" valueReference="79" causality="parameter" variability="fixed" initial="exact" description="The sensor's first-order lag, time constant (0: none; sampled mode)">
+      <Real unit="s" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EscUnicycle" instantiationToken="{ab734589-15fa-cdb7-18dd-b77c4b575178}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="EscUnicycle" instantiationToken="{9fd14f6b-034a-25ec-b4d6-01ff67a40a33}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="EscUnicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -33,6 +33,15 @@
     <EnumerationType name="Quantisation">
       <Item name="truncate" value="1" description="send the command truncated toward zero, as the robot executes it"/>
       <Item name="error-feedback" value="2" description="send the nearest multiple of the quantum, carrying the remainder to the next sample"/>
+    </EnumerationType>
+    <EnumerationType name="RestMode">
+      <Item name="off" value="1" description="the law dithers forever (the paper's behaviour)"/>
+      <Item name="auto" value="2" description="come to rest once the gradient is lost in the noise, restart when the readings change"/>
+    </EnumerationType>
+    <EnumerationType name="Motion">
+      <Item name="none" value="1" description="the source stays where it is"/>
+      <Item name="step" value="2" description="the source jumps by (motion_dx, motion_dy) at motion_start"/>
+      <Item name="ramp" value="3" description="the source moves at (motion_vx, motion_vy) from motion_start to motion_end"/>
     </EnumerationType>
   </TypeDefinitions>
   <LogCategories>
@@ -107,7 +116,23 @@
     <Int32 name="control.mode_item" valueReference="61" causality="parameter" variability="fixed" initial="exact" description="Item number of control.mode (1 = continuous, 2 = sampled) for masters that ignore Enumeration variables; 0: control.mode decides" start="0"/>
     <Int32 name="control.quantisation_item" valueReference="62" causality="parameter" variability="fixed" initial="exact" description="Item number of control.quantisation (1 = truncate, 2 = error-feedback) for masters that ignore Enumeration variables; 0: control.quantisation decides" start="0"/>
     <Float64 name="arrival_distance" valueReference="63" causality="parameter" variability="fixed" initial="exact" description="End the run at the first integration step (external objective: control period) within this distance of the target: FMI 3.0 returns early with terminateSimulation, FMI 2.0 gives fmi2Discard with fmi2Terminated; 0: never" unit="m" start="0.0"/>
-    <Float64 name="pose" valueReference="64" causality="output" variability="continuous" initial="calculated" description="Robot pose [x, y, theta] (m, m, rad): the scalar outputs x, y, theta as one array">
+    <Enumeration name="law.rest" valueReference="64" causality="parameter" variability="fixed" initial="exact" description="Come to rest at the source and restart when it moves (sampled mode)" declaredType="RestMode" start="1"/>
+    <Float64 name="law.rest_window" valueReference="65" causality="parameter" variability="fixed" initial="exact" description="rest: averaging time of the gradient test and of the rest baseline" unit="s" start="2.0"/>
+    <Float64 name="law.rest_decay" valueReference="66" causality="parameter" variability="fixed" initial="exact" description="rest: time constant of the speed's decay to rest" unit="s" start="2.0"/>
+    <Float64 name="objective.lamp_height" valueReference="67" causality="parameter" variability="fixed" initial="exact" description="lamp: height h of the lamp above the sensor" unit="m" start="0.33"/>
+    <Float64 name="objective.lambertian_order" valueReference="68" causality="parameter" variability="fixed" initial="exact" description="lamp: Lambertian order m of the lamp (0: isotropic)" start="0.0"/>
+    <Float64 name="objective.photo_gamma" valueReference="69" causality="parameter" variability="fixed" initial="exact" description="lamp: photoresistor exponent gamma, R ~ E^-gamma" start="0.7"/>
+    <Float64 name="objective.divider_ratio" valueReference="70" causality="parameter" variability="fixed" initial="exact" description="lamp: divider resistor over the photoresistor's resistance below the lamp" start="3.095"/>
+    <Int32 name="objective.adc_bits" valueReference="71" causality="parameter" variability="fixed" initial="exact" description="lamp: ADC resolution in bits (1 to 24)" start="12"/>
+    <Enumeration name="objective.motion" valueReference="72" causality="parameter" variability="fixed" initial="exact" description="How the minimiser moves during the run (sampled mode)" declaredType="Motion" start="1"/>
+    <Float64 name="objective.motion_start" valueReference="73" causality="parameter" variability="fixed" initial="exact" description="motion: when it starts (the step's time)" unit="s" start="0.0"/>
+    <Float64 name="objective.motion_end" valueReference="74" causality="parameter" variability="fixed" initial="exact" description="ramp: when it stops" unit="s" start="0.0"/>
+    <Float64 name="objective.motion_dx" valueReference="75" causality="parameter" variability="fixed" initial="exact" description="step: the jump along x" unit="m" start="0.0"/>
+    <Float64 name="objective.motion_dy" valueReference="76" causality="parameter" variability="fixed" initial="exact" description="step: the jump along y" unit="m" start="0.0"/>
+    <Float64 name="objective.motion_vx" valueReference="77" causality="parameter" variability="fixed" initial="exact" description="ramp: the velocity along x" unit="m/s" start="0.0"/>
+    <Float64 name="objective.motion_vy" valueReference="78" causality="parameter" variability="fixed" initial="exact" description="ramp: the velocity along y" unit="m/s" start="0.0"/>
+    <Float64 name="measurement.lag" valueReference="79" causality="parameter" variability="fixed" initial="exact" description="The sensor's first-order lag, time constant (0: none; sampled mode)" unit="s" start="0.0"/>
+    <Float64 name="pose" valueReference="80" causality="output" variability="continuous" initial="calculated" description="Robot pose [x, y, theta] (m, m, rad): the scalar outputs x, y, theta as one array">
       <Dimension start="3"/>
     </Float64>
   </ModelVariables>
@@ -121,7 +146,7 @@
     <Output valueReference="48" dependencies=""/>
     <Output valueReference="49" dependencies=""/>
     <Output valueReference="50" dependencies=""/>
-    <Output valueReference="64" dependencies=""/>
+    <Output valueReference="80" dependencies=""/>
     <InitialUnknown valueReference="42"/>
     <InitialUnknown valueReference="43"/>
     <InitialUnknown valueReference="44"/>
@@ -131,6 +156,6 @@
     <InitialUnknown valueReference="48"/>
     <InitialUnknown valueReference="49"/>
     <InitialUnknown valueReference="50"/>
-    <InitialUnknown valueReference="64"/>
+    <InitialUnknown valueReference="80"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -143,7 +143,7 @@ def test_an_instance_logs_to_its_own_callback_after_a_later_one_is_collected(unp
     churn = [fmi2CallbackLoggerTYPE(lambda *_: None) for _ in range(5000)]
     with pytest.raises(FMICallException):
         first.fmu.getReal([999])
-    assert any("999" in text for text in first.errors()), first.messages
+    assert any(text.startswith("fmi2GetReal") for text in first.errors()), first.messages
     first.free()
     del churn
 

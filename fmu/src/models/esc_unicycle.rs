@@ -62,6 +62,27 @@ const SCENARIO_KEYS: &[&str] = &[
 /// The sensor's rate and jitter, after the bounded law's keys.
 const SENSOR_KEYS: &[&str] = &["measurement.sample_rate_hz", "measurement.delay_jitter"];
 
+/// The rest supervisor, the lamp, the moving source and the sensor's lag: after every earlier
+/// variable, so that their value references stay.
+const REST_AND_LAMP_KEYS: &[&str] = &[
+    "law.rest",
+    "law.rest_window",
+    "law.rest_decay",
+    "objective.lamp_height",
+    "objective.lambertian_order",
+    "objective.photo_gamma",
+    "objective.divider_ratio",
+    "objective.adc_bits",
+    "objective.motion",
+    "objective.motion_start",
+    "objective.motion_end",
+    "objective.motion_dx",
+    "objective.motion_dy",
+    "objective.motion_vx",
+    "objective.motion_vy",
+    "measurement.lag",
+];
+
 /// The `EscUnicycle` FMU: its identity, variable table, default experiment and builder.
 pub fn info() -> ModelInfo {
     let table1 = Scenario::default();
@@ -126,6 +147,8 @@ pub fn info() -> ModelInfo {
          distance of the target: FMI 3.0 returns early with terminateSimulation, FMI 2.0 gives \
          fmi2Discard with fmi2Terminated; 0: never",
     ));
+    let next = variables.len() as u32;
+    variables.extend(parameters(&table1, REST_AND_LAMP_KEYS, next));
     let pose = ArrayVariable::pose(&variables);
     ModelInfo {
         identifier: "EscUnicycle",
