@@ -19,8 +19,11 @@ pub struct Record {
 
 pub const SWEEP_CSV: &str = "sweep.csv";
 
+/// A column's value in a run's summary.
+pub type Column = fn(&Summary) -> Option<f64>;
+
 /// The columns after `time_to_0.01_instantaneous`: coming to rest and the source estimate.
-pub const REST_COLUMNS: [(&str, fn(&Summary) -> Option<f64>); 8] = [
+pub const REST_COLUMNS: [(&str, Column); 8] = [
     ("time_to_rest", |s| s.time_to_rest),
     ("rest_distance", |s| s.rest_distance),
     ("rest_speed", |s| Some(s.rest_speed)),
