@@ -8,6 +8,7 @@
 //! matrix by the delta method, and the reported radius is that of the 99 % circle of the
 //! largest principal axis, `√(9.21 λ_max)`.
 
+use crate::law::RestPhase;
 use serde::{Deserialize, Serialize};
 
 /// The source's estimated position and the radius that should hold it.
@@ -17,41 +18,57 @@ pub struct SourceEstimate {
     pub x: f64,
     /// y, m.
     pub y: f64,
-    /// The radius around (x, y) within which the source lies with 95 % confidence, m.
+    /// The radius around (x, y) within which the source lies with 99 % confidence, m.
     pub radius: f64,
 }
 
 /// χ²₂'s 99 % quantile: the delta method underrates the spread when the curvature is poorly
-/// resolved, and the 95 % quantile held the minimum in only 93 % of noisy fits.
+/// resolved, and the 95 % quantile held the minimum in only 93 % of such fits (Fieller's
+/// interval, exact for the ratio, gave no estimate in most of them).
 const CHI2_2_99: f64 = 9.21;
 
-/// The running least-squares sums of the fit.
+/// The locator's memory in rest windows τ: 1.5 τ held the lamp's source within the radius in
+/// 100 of 100 seeds of `burger-lamp`, 1 τ left the curvature unresolved (radii up to 4 m), and
+/// 2 τ reached back into the approach, where the field is not quadratic (78 of 100).
+const MEMORY_WINDOWS: f64 = 1.5;
+
+/// The running least-squares sums of the fit, each pair weighted by how recent it is.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct SourceFit {
     origin: Option<(f64, f64, f64)>,
     normal: [[f64; 4]; 4],
     moment: [f64; 4],
     squares: f64,
+    /// Σw and Σw² of the weights.
     count: f64,
+    #[serde(default)]
+    square_weights: f64,
 }
 
 impl SourceFit {
-    /// Adds the reading `j` taken at (x, y).
+    /// Adds the reading `j` taken at (x, y), with full weight.
     pub fn add(&mut self, x: f64, y: f64, j: f64) {
+        self.add_forgetting(x, y, j, 1.0);
+    }
+
+    /// Adds the reading `j` taken at (x, y) after scaling the earlier pairs' weights by `keep`
+    /// (≤ 1: exponential forgetting).
+    pub fn add_forgetting(&mut self, x: f64, y: f64, j: f64, keep: f64) {
         // Coordinates and readings relative to the first pair keep the sums well conditioned.
         let (x0, y0, j0) = *self.origin.get_or_insert((x, y, j));
         let (dx, dy, dj) = (x - x0, y - y0, j - j0);
         let features = [1.0, dx, dy, dx * dx + dy * dy];
         for (row, a) in self.normal.iter_mut().zip(features) {
             for (cell, b) in row.iter_mut().zip(features) {
-                *cell += a * b;
+                *cell = keep * *cell + a * b;
             }
         }
         for (m, a) in self.moment.iter_mut().zip(features) {
-            *m += a * dj;
+            *m = keep * *m + a * dj;
         }
-        self.squares += dj * dj;
-        self.count += 1.0;
+        self.squares = keep * self.squares + dj * dj;
+        self.count = keep * self.count + 1.0;
+        self.square_weights = keep * keep * self.square_weights + 1.0;
     }
 
     /// The estimate, once the readings show a minimum (β₃ > 0 and enough of them).
@@ -69,7 +86,10 @@ impl SourceFit {
             return None;
         }
         let fitted: f64 = beta.iter().zip(self.moment).map(|(b, m)| b * m).sum();
-        let residual = ((self.squares - fitted) / (self.count - 4.0)).max(0.0);
+        // Weighted least squares: Cov β = σ² (XᵀWX)⁻¹ XᵀW²X (XᵀWX)⁻¹ ≈ σ² (XᵀWX)⁻¹ Σw²/Σw, and
+        // σ² = RSS_w / (Σw − 4 Σw²/Σw) (both exact for equal weights).
+        let ratio = self.square_weights / self.count;
+        let residual = ((self.squares - fitted) / (self.count - 4.0 * ratio)).max(0.0) * ratio;
         let (xs, ys) = (-beta[1] / (2.0 * beta[3]), -beta[2] / (2.0 * beta[3]));
         // ∂p*/∂β for β₁, β₂, β₃ (β₀ does not enter).
         let jx = [0.0, -1.0 / (2.0 * beta[3]), 0.0, -xs / beta[3]];
@@ -88,6 +108,50 @@ impl SourceFit {
             y: y0 + ys,
             radius,
         })
+    }
+}
+
+/// The fit a rest-mode controller keeps. Readings taken while it seeks or settles feed it,
+/// weighted `exp(−age/memory)`, so that the dither's last orbits around the source (whose
+/// excursion resolves the curvature) count and the approach from afar fades; at rest the
+/// robot stands still and the fit is kept as it was.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct SourceLocator {
+    memory: f64,
+    fit: SourceFit,
+    last: Option<f64>,
+    phase: RestPhase,
+}
+
+impl SourceLocator {
+    /// The locator of a supervisor whose window is τ = `window` s.
+    pub fn for_window(window: f64) -> Self {
+        Self {
+            memory: MEMORY_WINDOWS * window,
+            ..Self::default()
+        }
+    }
+
+    /// The reading `j` at (x, y) at time `t`, in the supervisor's `phase`.
+    pub fn observe(&mut self, t: f64, phase: RestPhase, x: f64, y: f64, j: f64) {
+        self.phase = phase;
+        if phase == RestPhase::Resting {
+            return;
+        }
+        let keep = self
+            .last
+            .map_or(1.0, |last| (-(t - last).max(0.0) / self.memory).exp());
+        self.last = Some(t);
+        self.fit.add_forgetting(x, y, j, keep);
+    }
+
+    /// The estimate once the robot settles or rests (while it seeks, the fit describes the
+    /// field around a moving robot, not the source).
+    pub fn estimate(&self) -> Option<SourceEstimate> {
+        if self.phase == RestPhase::Seeking {
+            return None;
+        }
+        self.fit.estimate()
     }
 }
 

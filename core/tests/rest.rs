@@ -1,11 +1,107 @@
 //! Issue 22's targets for coming to rest, against the issue's numbers: the robot itself within
 //! 0.05 m of the lamp, mean |v| ≤ 0.005 m/s and ≤ 0.2 m of path a minute over the last 60 s,
-//! at rest within 120 s; a 0.5 m jump of the source re-acquired and rested on.
+//! at rest within 120 s; a 0.5 m jump of the source re-acquired and rested on; the source
+//! inside the estimate's radius; a source that gets away reported lost.
 
 use esc_core::{preset, run, Scenario};
 
 fn summary(s: &Scenario) -> esc_core::Summary {
     run(s, |_| {}).unwrap()
+}
+
+fn lamp(preset_name: &str, assignments: &[String]) -> esc_core::Summary {
+    summary(
+        &preset(preset_name)
+            .unwrap()
+            .with_assignments(assignments)
+            .unwrap(),
+    )
+}
+
+fn seeded(seed: u64) -> Vec<String> {
+    vec![format!("measurement.seed={seed}")]
+}
+
+/// The lamp of `burger-lamp`, where every preset puts it.
+const LAMP: (f64, f64) = (0.8, -2.2);
+
+#[test]
+fn the_lamp_is_inside_the_estimates_radius_for_every_seed() {
+    let mut radii = Vec::new();
+    for seed in 1..=40 {
+        let r = lamp("burger-lamp", &seeded(seed));
+        let e = r
+            .source_estimate
+            .unwrap_or_else(|| panic!("seed {seed}: no estimate at rest: {r:?}"));
+        let miss = (e.x - LAMP.0).hypot(e.y - LAMP.1);
+        assert!(miss <= e.radius, "seed {seed}: {miss} m off, radius {}", e.radius);
+        radii.push(e.radius);
+    }
+    radii.sort_by(f64::total_cmp);
+    // Measured over 100 seeds: median 0.059 m, largest 0.075 m.
+    assert!(radii[20] < 0.07 && radii[39] < 0.1, "{radii:?}");
+}
+
+#[test]
+fn the_noisy_lamp_robot_rests_within_eight_centimetres() {
+    for seed in 1..=8 {
+        let r = lamp("burger-lamp-noisy", &seeded(seed));
+        assert!(r.time_to_rest.unwrap() <= 300.0, "seed {seed}: {r:?}");
+        assert!(r.rest_distance.unwrap() <= 0.08, "seed {seed}: {r:?}");
+    }
+}
+
+#[test]
+fn a_resting_robot_stays_at_rest_for_the_next_five_minutes() {
+    for seed in 1..=4 {
+        let mut a = seeded(seed);
+        a.push("sim.t_end=420".into());
+        let r = lamp("burger-lamp", &a);
+        let fraction = r.rest_fraction.unwrap();
+        assert!(fraction >= 0.95, "seed {seed}: at rest {fraction} of the time");
+    }
+}
+
+#[test]
+fn a_source_that_stops_after_a_ramp_is_rested_on_within_a_minute_of_its_stop() {
+    let r = lamp(
+        "burger-lamp",
+        &[
+            "objective.motion=\"ramp\"".into(),
+            "objective.motion_start=150".into(),
+            "objective.motion_end=210".into(),
+            "objective.motion_vx=0.03".into(),
+            "sim.t_end=300".into(),
+        ],
+    );
+    assert!(!r.diverged, "{r:?}");
+    assert!(r.reacquire_time.unwrap() <= 60.0, "{r:?}");
+    assert!(r.rest_distance.unwrap() <= 0.05, "{r:?}");
+}
+
+#[test]
+fn a_source_faster_than_the_drift_is_reported_lost() {
+    let ramp = |v: f64| {
+        lamp(
+            "burger-light-gaussian",
+            &[
+                "law.rest=\"auto\"".into(),
+                "objective.motion=\"ramp\"".into(),
+                "objective.motion_start=100".into(),
+                "objective.motion_end=160".into(),
+                format!("objective.motion_vx={v}"),
+                "sim.t_end=250".into(),
+            ],
+        )
+    };
+    // The law's drift speed κAπ²/16ω is 0.078 m/s.
+    let fast = ramp(0.15);
+    assert!(
+        fast.time_lost.is_some_and(|t| (100.0..130.0).contains(&t)),
+        "{fast:?}"
+    );
+    let slow = ramp(0.02);
+    assert_eq!(slow.time_lost, None, "{slow:?}");
 }
 
 #[test]

@@ -23,7 +23,7 @@ pub const SWEEP_CSV: &str = "sweep.csv";
 pub type Column = fn(&Summary) -> Option<f64>;
 
 /// The columns after `time_to_0.01_instantaneous`: coming to rest and the source estimate.
-pub const REST_COLUMNS: [(&str, Column); 8] = [
+pub const REST_COLUMNS: [(&str, Column); 10] = [
     ("time_to_rest", |s| s.time_to_rest),
     ("rest_distance", |s| s.rest_distance),
     ("rest_speed", |s| Some(s.rest_speed)),
@@ -32,6 +32,8 @@ pub const REST_COLUMNS: [(&str, Column); 8] = [
     ("source_x", |s| s.source_estimate.map(|e| e.x)),
     ("source_y", |s| s.source_estimate.map(|e| e.y)),
     ("source_radius", |s| s.source_estimate.map(|e| e.radius)),
+    ("rest_fraction", |s| s.rest_fraction),
+    ("time_lost", |s| s.time_lost),
 ];
 
 /// The columns before the rest columns.
@@ -150,6 +152,8 @@ pub(super) fn parse_record(line: &str, labels: usize) -> Result<Record> {
             path_at_rest: rest[3].ok_or_else(bad)?,
             reacquire_time: rest[4],
             source_estimate,
+            rest_fraction: rest[8],
+            time_lost: rest[9],
         },
         measured_rate: optional(f[12])?,
         averaged_rate: optional(f[13])?,
@@ -195,6 +199,8 @@ mod tests {
                     y: -2.2,
                     radius: 0.01,
                 }),
+                rest_fraction: Some(0.97),
+                time_lost: None,
             },
             measured_rate: Some(0.5),
             averaged_rate: None,

@@ -26,6 +26,11 @@
 //!   the robot was pushed): seeking again, at full amplitude. At rest J is constant but for
 //!   noise, so the false-restart rate is that of a 6σ Gaussian event per half window.
 //!
+//! * **Lost**: while it seeks, the mean reading over each τ is compared with the last one. When
+//!   it has risen by more than three standard errors in three windows in a row, the robot is
+//!   falling behind (a source moving faster than the law's drift speed): the state says so
+//!   until a window's mean falls again or the robot settles. The law keeps seeking.
+//!
 //! It rests where the gradient is below the noise floor at full dither: per axis about
 //! `σ / (d H √(f τ))` from the source on a field of curvature H, the lock-in bound.
 
@@ -63,6 +68,10 @@ const SEEK_ABOVE: f64 = 25.0;
 const STOP_SCALE: f64 = 0.02;
 /// Standard errors of the change of the mean reading that restart a resting robot.
 const RESTART_SIGMAS: f64 = 6.0;
+/// Standard errors of a rise of the mean reading over one window that count as falling behind.
+const RISE_SIGMAS: f64 = 3.0;
+/// Windows of rising readings in a row that make the source lost.
+const RISES_TO_LOSE: u32 = 3;
 
 /// The supervisor's settings (`law.rest_window`, `law.rest_decay`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -114,6 +123,17 @@ pub struct RestState {
     baseline: Mean,
     watch: Mean,
     watch_start: f64,
+    /// The source is getting away from a seeking robot.
+    #[serde(default)]
+    pub lost: bool,
+    #[serde(default)]
+    trend: Mean,
+    #[serde(default)]
+    trend_start: f64,
+    #[serde(default)]
+    trend_previous: Option<Mean>,
+    #[serde(default)]
+    rises: u32,
 }
 
 impl RestSupervisor {
@@ -142,6 +162,7 @@ impl RestSupervisor {
             RestPhase::Seeking | RestPhase::Settling => {
                 self.track_gradient(state, dt, dj, sent);
                 self.judge_motion(state, t, dt);
+                self.track_trend(state, t, j);
             }
             RestPhase::Resting => {
                 if self.readings_changed(state, t, j) {
@@ -243,6 +264,37 @@ impl RestSupervisor {
             }
             RestPhase::Resting => {}
         }
+    }
+
+    /// Whether a seeking robot's readings keep rising, window after window.
+    fn track_trend(&self, state: &mut RestState, t: f64, j: f64) {
+        if state.phase != RestPhase::Seeking {
+            (state.lost, state.rises, state.trend_previous) = (false, 0, None);
+            state.trend = Mean::default();
+            return;
+        }
+        if state.trend.count == 0.0 {
+            state.trend_start = t;
+        }
+        state.trend.push(j);
+        if t - state.trend_start < self.window {
+            return;
+        }
+        let window = std::mem::take(&mut state.trend);
+        if let Some(previous) = state.trend_previous {
+            let error = state.noise_variance.sqrt() * (1.0 / window.count + 1.0 / previous.count).sqrt();
+            let change = window.value() - previous.value();
+            if change > RISE_SIGMAS * error {
+                state.rises += 1;
+            } else {
+                state.rises = 0;
+                if change < -RISE_SIGMAS * error {
+                    state.lost = false;
+                }
+            }
+            state.lost |= state.rises >= RISES_TO_LOSE;
+        }
+        state.trend_previous = Some(window);
     }
 
     /// At rest: the baseline over the first τ, then each τ/2 window's mean against it.

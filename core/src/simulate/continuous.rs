@@ -464,6 +464,7 @@ impl<F: Variant, M: Measure, const FILTER: bool, const LIMITED: bool, const N: u
             v: self.speed(l, self.laws[l].velocity(j_tilde, &dither)),
             h,
             rest: RestPhase::Seeking,
+            lost: false,
             source: (xd, yd),
             estimate: None,
         }

@@ -9,7 +9,7 @@
 //! [`summary`] what a run reports.
 
 use crate::controller::Controller;
-use crate::estimate::SourceFit;
+use crate::estimate::SourceLocator;
 use crate::filter::HighPass;
 use crate::integrate::{Phasor, StepPlan};
 use crate::law::{DitherPhase, RestPhase, VelocityLaw};
@@ -60,6 +60,9 @@ pub struct Sample {
     /// Where the rest supervisor is (seeking without `law.rest = "auto"`); not a CSV column.
     #[serde(skip)]
     pub rest: RestPhase,
+    /// The rest supervisor's verdict that the source is getting away; not a CSV column.
+    #[serde(skip)]
+    pub lost: bool,
     /// Where the source is at this time (it may move); not a CSV column.
     #[serde(skip)]
     pub source: (f64, f64),
@@ -138,6 +141,15 @@ impl Guard {
             yd,
             max_distance_squared: s.divergence_bound().powi(2),
             escape_distance_squared: s.sim.divergence_distance.powi(2),
+        }
+    }
+
+    /// The guard around a source moved by (dx, dy).
+    fn moved_by(&self, (dx, dy): (f64, f64)) -> Self {
+        Self {
+            xd: self.xd + dx,
+            yd: self.yd + dy,
+            ..*self
         }
     }
 

@@ -2,7 +2,6 @@
 //! the unicycle's arcs integrated exactly.
 
 use super::*;
-use crate::law::RestPhase;
 use crate::objective::Motion;
 
 /// The sampled-data loop: the controller at `k·T`, commands held, the plant advanced along a
@@ -22,7 +21,7 @@ pub(super) struct Sampled {
     last_measured: f64,
     orbit: OrbitCentre,
     motion: Motion,
-    fit: SourceFit,
+    locator: SourceLocator,
 }
 
 impl Sampled {
@@ -50,22 +49,11 @@ impl Sampled {
             last_measured: j0,
             orbit: OrbitCentre::new(s.velocity_law().dither_period(), grid_step),
             motion: s.motion(),
-            fit: SourceFit::default(),
+            locator: SourceLocator::for_window(s.law.rest_window),
         };
         this.orbit.push(pose.x, pose.y);
         this.grid_event();
         this
-    }
-
-    /// The readings of a settling robot feed the source's fit; a new approach starts afresh.
-    fn fit_source(&mut self, before: RestPhase) {
-        let now = self.controller.rest_state().phase;
-        if now == RestPhase::Settling {
-            if before != RestPhase::Settling {
-                self.fit = SourceFit::default();
-            }
-            self.fit.add(self.pose.x, self.pose.y, self.last_measured);
-        }
     }
 
     /// Where the source is at `t`.
@@ -94,12 +82,13 @@ impl Sampled {
         }
         if self.next_grid.is_multiple_of(self.grid_per_sample) {
             self.last_measured = self.measure.measure(t, j);
-            let before = self.controller.rest_state().phase;
             self.command = self
                 .controller
                 .update(t, self.last_measured)
                 .unwrap_or(Command::STOP);
-            self.fit_source(before);
+            let phase = self.controller.rest_state().phase;
+            self.locator
+                .observe(t, phase, self.pose.x, self.pose.y, self.last_measured);
             self.run.max_abs_v = self.run.max_abs_v.max(self.command.v.abs());
         }
         self.next_grid += 1;
@@ -130,14 +119,16 @@ impl Engine for Sampled {
             let pose = self
                 .pose
                 .advanced(self.command, next - self.grid_time(self.next_grid - 1));
-            if let Some(reason) = self.guard.check(pose.x, pose.y, self.controller.filter_state()) {
+            // Divergence is judged from where the source is now.
+            let guard = self.guard.moved_by(self.motion.displacement(next));
+            if let Some(reason) = guard.check(pose.x, pose.y, self.controller.filter_state()) {
                 self.run.divergence = Some(Divergence { time: next, reason });
                 return;
             }
             self.pose = pose;
             self.run.t = next;
             self.run.steps += 1;
-            if let Some(reason) = self.guard.track_centre(&mut self.orbit, pose.x, pose.y) {
+            if let Some(reason) = guard.track_centre(&mut self.orbit, pose.x, pose.y) {
                 self.run.divergence = Some(Divergence { time: next, reason });
                 return;
             }
@@ -163,8 +154,9 @@ impl Engine for Sampled {
             v: self.command.v,
             h: self.controller.filter_state(),
             rest: self.controller.rest_state().phase,
+            lost: self.controller.rest_state().lost,
             source: self.source_at(self.run.t),
-            estimate: self.fit.estimate(),
+            estimate: self.locator.estimate(),
         }
     }
 
@@ -183,7 +175,7 @@ impl Engine for Sampled {
             "run": self.run, "pose": self.pose, "command": self.command, "next_grid": self.next_grid,
             "controller": self.controller.state(), "measure": self.measure, "last_measured": self.last_measured,
             "a": self.controller.law.a, "c": self.controller.law.c, "orbit": self.orbit,
-            "fit": self.fit,
+            "locator": self.locator,
         })
     }
     fn load(&mut self, v: serde_json::Value) -> Result<(), serde_json::Error> {
@@ -200,11 +192,11 @@ impl Engine for Sampled {
             c: f64,
             orbit: OrbitCentre,
             #[serde(default)]
-            fit: SourceFit,
+            locator: SourceLocator,
         }
         let saved: Saved = serde_json::from_value(v)?;
         self.orbit = saved.orbit;
-        self.fit = saved.fit;
+        self.locator = saved.locator;
         self.run = saved.run;
         self.pose = saved.pose;
         self.command = saved.command;

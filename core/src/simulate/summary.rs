@@ -53,6 +53,12 @@ pub struct Summary {
     pub reacquire_time: Option<f64>,
     /// Where the run says the source is, once it has come to rest.
     pub source_estimate: Option<SourceEstimate>,
+    /// The share of the time since `time_to_rest` that the controller spent at rest (absent
+    /// before it first rests).
+    pub rest_fraction: Option<f64>,
+    /// The first output time at which the controller reported the source lost: getting away
+    /// faster than the law follows (`law.rest = "auto"`), s.
+    pub time_lost: Option<f64>,
 }
 
 /// The window over which `rest_speed`, `path_at_rest` and `rest_distance` are judged, s.
@@ -87,6 +93,9 @@ pub struct SummaryBuilder {
     motion: Option<(f64, f64)>,
     left_rest_after_motion: bool,
     reacquired: Option<f64>,
+    /// Time at rest since the first rest, s.
+    resting_time: f64,
+    first_lost: Option<f64>,
 }
 
 impl SummaryBuilder {
@@ -102,6 +111,8 @@ impl SummaryBuilder {
             motion: None,
             left_rest_after_motion: false,
             reacquired: None,
+            resting_time: 0.0,
+            first_lost: None,
         }
     }
 
@@ -139,6 +150,12 @@ impl SummaryBuilder {
 
     fn track_rest(&mut self, s: &Sample) {
         let resting = s.rest == RestPhase::Resting;
+        if let Some(last) = self.last.filter(|last| last.rest == RestPhase::Resting) {
+            self.resting_time += s.time - last.time;
+        }
+        if s.lost {
+            self.first_lost.get_or_insert(s.time);
+        }
         if resting {
             self.first_rest.get_or_insert(s.time);
         }
@@ -192,6 +209,7 @@ impl SummaryBuilder {
             x_avg: f64::NAN,
             y_avg: f64::NAN,
             rest: RestPhase::Seeking,
+            lost: false,
             source: self.target,
             estimate: None,
         });
@@ -220,6 +238,11 @@ impl SummaryBuilder {
             source_estimate: (last.rest == RestPhase::Resting)
                 .then_some(last.estimate)
                 .flatten(),
+            rest_fraction: self
+                .first_rest
+                .filter(|&first| last.time > first)
+                .map(|first| self.resting_time / (last.time - first)),
+            time_lost: self.first_lost,
         }
     }
 }
