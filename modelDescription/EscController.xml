@@ -1,7 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EscController" guid="{e4e2eff6-11b3-68ca-0528-7754e1897e33}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EscController" guid="{90300694-1177-7b8f-145b-6d69e0192e3c}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EscController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
     <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
@@ -19,6 +20,12 @@
       <Enumeration>
         <Item name="truncate" value="1" description="send the command truncated toward zero, as the robot executes it"/>
         <Item name="error-feedback" value="2" description="send the nearest multiple of the quantum, carrying the remainder to the next sample"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="RestMode">
+      <Enumeration>
+        <Item name="off" value="1" description="the law dithers forever (the paper's behaviour)"/>
+        <Item name="auto" value="2" description="come to rest once the gradient is lost in the noise, restart when the readings change"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -142,17 +149,73 @@
     <ScalarVariable name="control.rate_hz" valueReference="27" causality="parameter" variability="fixed" initial="exact" description="Control rate of the sampled mode">
       <Real unit="Hz" start="100.0"/>
     </ScalarVariable>
+    <!-- 29 -->
+    <ScalarVariable name="law.rest" valueReference="29" causality="parameter" variability="fixed" initial="exact" description="Come to rest at the source and restart when it moves (sampled mode)">
+      <Enumeration declaredType="RestMode" start="1"/>
+    </ScalarVariable>
+    <!-- 30 -->
+    <ScalarVariable name="law.rest_window" valueReference="30" causality="parameter" variability="fixed" initial="exact" description="rest: averaging time of the gradient test and of the rest baseline">
+      <Real unit="s" start="2.0"/>
+    </ScalarVariable>
+    <!-- 31 -->
+    <ScalarVariable name="law.rest_decay" valueReference="31" causality="parameter" variability="fixed" initial="exact" description="rest: time constant of the speed's decay to rest">
+      <Real unit="s" start="2.0"/>
+    </ScalarVariable>
+    <!-- 32 -->
+    <ScalarVariable name="x" valueReference="32" causality="input" variability="continuous" description="Robot x where J was read (only the source estimate uses it)">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- 33 -->
+    <ScalarVariable name="y" valueReference="33" causality="input" variability="continuous" description="Robot y where J was read">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- 34 -->
+    <ScalarVariable name="source_x" valueReference="34" causality="output" variability="discrete" initial="calculated" description="Estimated source x (while settling or at rest; 0 while source_known is false)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 35 -->
+    <ScalarVariable name="source_y" valueReference="35" causality="output" variability="discrete" initial="calculated" description="Estimated source y (0 while source_known is false)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 36 -->
+    <ScalarVariable name="source_radius" valueReference="36" causality="output" variability="discrete" initial="calculated" description="Radius around (source_x, source_y) that holds the source with 99 % confidence (0 while source_known is false)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 37 -->
+    <ScalarVariable name="at_rest" valueReference="37" causality="output" variability="discrete" initial="calculated" description="The controller is at rest at the source, sending zero velocity (law.rest = auto)">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- 38 -->
+    <ScalarVariable name="source_known" valueReference="38" causality="output" variability="discrete" initial="calculated" description="source_x, source_y and source_radius hold an estimate">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- 39 -->
+    <ScalarVariable name="lost" valueReference="39" causality="output" variability="discrete" initial="calculated" description="The readings keep rising while the law seeks: the source gets away faster than it follows">
+      <Boolean/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
       <Unknown index="18" dependencies="17"/>
       <Unknown index="19" dependencies="17"/>
       <Unknown index="20" dependencies=""/>
+      <Unknown index="34" dependencies="17 32 33"/>
+      <Unknown index="35" dependencies="17 32 33"/>
+      <Unknown index="36" dependencies="17 32 33"/>
+      <Unknown index="37" dependencies="17 32 33"/>
+      <Unknown index="38" dependencies="17 32 33"/>
+      <Unknown index="39" dependencies="17 32 33"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="20"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

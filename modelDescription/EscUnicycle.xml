@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{81ca111a-3906-0c33-7e44-23c67b222eaa}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{702acbb0-5745-a06e-386c-ddd0cba34c6f}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EscUnicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -386,6 +386,30 @@
     <ScalarVariable name="measurement.lag" valueReference="79" causality="parameter" variability="fixed" initial="exact" description="The sensor's first-order lag, time constant (0: none; sampled mode)">
       <Real unit="s" start="0.0"/>
     </ScalarVariable>
+    <!-- 81 -->
+    <ScalarVariable name="source_x" valueReference="81" causality="output" variability="discrete" initial="calculated" description="Estimated source x (while settling or at rest; 0 while source_known is false)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 82 -->
+    <ScalarVariable name="source_y" valueReference="82" causality="output" variability="discrete" initial="calculated" description="Estimated source y (0 while source_known is false)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 83 -->
+    <ScalarVariable name="source_radius" valueReference="83" causality="output" variability="discrete" initial="calculated" description="Radius around (source_x, source_y) that holds the source with 99 % confidence (0 while source_known is false)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 84 -->
+    <ScalarVariable name="at_rest" valueReference="84" causality="output" variability="discrete" initial="calculated" description="The controller is at rest at the source, sending zero velocity (law.rest = auto)">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- 85 -->
+    <ScalarVariable name="source_known" valueReference="85" causality="output" variability="discrete" initial="calculated" description="source_x, source_y and source_radius hold an estimate">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- 86 -->
+    <ScalarVariable name="lost" valueReference="86" causality="output" variability="discrete" initial="calculated" description="The readings keep rising while the law seeks: the source gets away faster than it follows">
+      <Boolean/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -398,6 +422,12 @@
       <Unknown index="49" dependencies=""/>
       <Unknown index="50" dependencies=""/>
       <Unknown index="51" dependencies=""/>
+      <Unknown index="81" dependencies=""/>
+      <Unknown index="82" dependencies=""/>
+      <Unknown index="83" dependencies=""/>
+      <Unknown index="84" dependencies=""/>
+      <Unknown index="85" dependencies=""/>
+      <Unknown index="86" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="43"/>
@@ -409,6 +439,12 @@
       <Unknown index="49"/>
       <Unknown index="50"/>
       <Unknown index="51"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

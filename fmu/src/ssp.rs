@@ -34,9 +34,11 @@ pub const FILE_NAME: &str = "EscLoop.ssp";
 pub const COMPONENTS: [&str; 3] = ["EscController", "Unicycle", "Objective"];
 
 /// `(start element, start connector, end element, end connector)`: output → input.
-pub const CONNECTIONS: [(&str, &str, &str, &str); 5] = [
+pub const CONNECTIONS: [(&str, &str, &str, &str); 7] = [
     ("Unicycle", "x", "Objective", "x"),
     ("Unicycle", "y", "Objective", "y"),
+    ("Unicycle", "x", "EscController", "x"),
+    ("Unicycle", "y", "EscController", "y"),
     ("Objective", "J", "EscController", "J"),
     ("EscController", "v", "Unicycle", "v"),
     ("EscController", "omega", "Unicycle", "omega"),

@@ -1,7 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EscController" instantiationToken="{6c987009-fa13-3a27-a900-f6a40f0c13cc}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="EscController" instantiationToken="{811e3e06-2f5f-d701-b406-de48f6d12cba}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="EscController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
     <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
@@ -16,6 +17,10 @@
     <EnumerationType name="Quantisation">
       <Item name="truncate" value="1" description="send the command truncated toward zero, as the robot executes it"/>
       <Item name="error-feedback" value="2" description="send the nearest multiple of the quantum, carrying the remainder to the next sample"/>
+    </EnumerationType>
+    <EnumerationType name="RestMode">
+      <Item name="off" value="1" description="the law dithers forever (the paper's behaviour)"/>
+      <Item name="auto" value="2" description="come to rest once the gradient is lost in the noise, restart when the readings change"/>
     </EnumerationType>
   </TypeDefinitions>
   <LogCategories>
@@ -54,11 +59,34 @@
     <Int32 name="law.order_item" valueReference="25" causality="parameter" variability="fixed" initial="exact" description="Item number of law.order (1 = first, 2 = third, 3 = bounded) for masters that ignore Enumeration variables; 0: law.order decides" start="0"/>
     <Int32 name="control.quantisation_item" valueReference="26" causality="parameter" variability="fixed" initial="exact" description="Item number of control.quantisation (1 = truncate, 2 = error-feedback) for masters that ignore Enumeration variables; 0: control.quantisation decides" start="0"/>
     <Float64 name="control.rate_hz" valueReference="27" causality="parameter" variability="fixed" initial="exact" description="Control rate of the sampled mode" unit="Hz" start="100.0"/>
+    <Enumeration name="law.rest" valueReference="29" causality="parameter" variability="fixed" initial="exact" description="Come to rest at the source and restart when it moves (sampled mode)" declaredType="RestMode" start="1"/>
+    <Float64 name="law.rest_window" valueReference="30" causality="parameter" variability="fixed" initial="exact" description="rest: averaging time of the gradient test and of the rest baseline" unit="s" start="2.0"/>
+    <Float64 name="law.rest_decay" valueReference="31" causality="parameter" variability="fixed" initial="exact" description="rest: time constant of the speed's decay to rest" unit="s" start="2.0"/>
+    <Float64 name="x" valueReference="32" causality="input" variability="continuous" description="Robot x where J was read (only the source estimate uses it)" unit="m" start="0.0"/>
+    <Float64 name="y" valueReference="33" causality="input" variability="continuous" description="Robot y where J was read" unit="m" start="0.0"/>
+    <Float64 name="source_x" valueReference="34" causality="output" variability="discrete" initial="calculated" description="Estimated source x (while settling or at rest; 0 while source_known is false)" unit="m"/>
+    <Float64 name="source_y" valueReference="35" causality="output" variability="discrete" initial="calculated" description="Estimated source y (0 while source_known is false)" unit="m"/>
+    <Float64 name="source_radius" valueReference="36" causality="output" variability="discrete" initial="calculated" description="Radius around (source_x, source_y) that holds the source with 99 % confidence (0 while source_known is false)" unit="m"/>
+    <Boolean name="at_rest" valueReference="37" causality="output" variability="discrete" initial="calculated" description="The controller is at rest at the source, sending zero velocity (law.rest = auto)"/>
+    <Boolean name="source_known" valueReference="38" causality="output" variability="discrete" initial="calculated" description="source_x, source_y and source_radius hold an estimate"/>
+    <Boolean name="lost" valueReference="39" causality="output" variability="discrete" initial="calculated" description="The readings keep rising while the law seeks: the source gets away faster than it follows"/>
     <Clock name="tick" valueReference="28" causality="input" variability="discrete" intervalVariability="fixed" description="Samples J and updates v, omega, h in Event Mode"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="17" dependencies="16 28"/>
     <Output valueReference="18" dependencies="16 28"/>
     <Output valueReference="19" dependencies="28"/>
+    <Output valueReference="34" dependencies="16 32 33"/>
+    <Output valueReference="35" dependencies="16 32 33"/>
+    <Output valueReference="36" dependencies="16 32 33"/>
+    <Output valueReference="37" dependencies="16 32 33"/>
+    <Output valueReference="38" dependencies="16 32 33"/>
+    <Output valueReference="39" dependencies="16 32 33"/>
+    <InitialUnknown valueReference="34"/>
+    <InitialUnknown valueReference="35"/>
+    <InitialUnknown valueReference="36"/>
+    <InitialUnknown valueReference="37"/>
+    <InitialUnknown valueReference="38"/>
+    <InitialUnknown valueReference="39"/>
   </ModelStructure>
 </fmiModelDescription>

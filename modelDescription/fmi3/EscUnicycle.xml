@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EscUnicycle" instantiationToken="{9fd14f6b-034a-25ec-b4d6-01ff67a40a33}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="EscUnicycle" instantiationToken="{bcdb0433-e293-a2f2-bfad-32637afc2107}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="EscUnicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -132,6 +132,12 @@
     <Float64 name="objective.motion_vx" valueReference="77" causality="parameter" variability="fixed" initial="exact" description="ramp: the velocity along x" unit="m/s" start="0.0"/>
     <Float64 name="objective.motion_vy" valueReference="78" causality="parameter" variability="fixed" initial="exact" description="ramp: the velocity along y" unit="m/s" start="0.0"/>
     <Float64 name="measurement.lag" valueReference="79" causality="parameter" variability="fixed" initial="exact" description="The sensor's first-order lag, time constant (0: none; sampled mode)" unit="s" start="0.0"/>
+    <Float64 name="source_x" valueReference="81" causality="output" variability="discrete" initial="calculated" description="Estimated source x (while settling or at rest; 0 while source_known is false)" unit="m"/>
+    <Float64 name="source_y" valueReference="82" causality="output" variability="discrete" initial="calculated" description="Estimated source y (0 while source_known is false)" unit="m"/>
+    <Float64 name="source_radius" valueReference="83" causality="output" variability="discrete" initial="calculated" description="Radius around (source_x, source_y) that holds the source with 99 % confidence (0 while source_known is false)" unit="m"/>
+    <Boolean name="at_rest" valueReference="84" causality="output" variability="discrete" initial="calculated" description="The controller is at rest at the source, sending zero velocity (law.rest = auto)"/>
+    <Boolean name="source_known" valueReference="85" causality="output" variability="discrete" initial="calculated" description="source_x, source_y and source_radius hold an estimate"/>
+    <Boolean name="lost" valueReference="86" causality="output" variability="discrete" initial="calculated" description="The readings keep rising while the law seeks: the source gets away faster than it follows"/>
     <Float64 name="pose" valueReference="80" causality="output" variability="continuous" initial="calculated" description="Robot pose [x, y, theta] (m, m, rad): the scalar outputs x, y, theta as one array">
       <Dimension start="3"/>
     </Float64>
@@ -146,6 +152,12 @@
     <Output valueReference="48" dependencies=""/>
     <Output valueReference="49" dependencies=""/>
     <Output valueReference="50" dependencies=""/>
+    <Output valueReference="81" dependencies=""/>
+    <Output valueReference="82" dependencies=""/>
+    <Output valueReference="83" dependencies=""/>
+    <Output valueReference="84" dependencies=""/>
+    <Output valueReference="85" dependencies=""/>
+    <Output valueReference="86" dependencies=""/>
     <Output valueReference="80" dependencies=""/>
     <InitialUnknown valueReference="42"/>
     <InitialUnknown valueReference="43"/>
@@ -156,6 +168,12 @@
     <InitialUnknown valueReference="48"/>
     <InitialUnknown valueReference="49"/>
     <InitialUnknown valueReference="50"/>
+    <InitialUnknown valueReference="81"/>
+    <InitialUnknown valueReference="82"/>
+    <InitialUnknown valueReference="83"/>
+    <InitialUnknown valueReference="84"/>
+    <InitialUnknown valueReference="85"/>
+    <InitialUnknown valueReference="86"/>
     <InitialUnknown valueReference="80"/>
   </ModelStructure>
 </fmiModelDescription>

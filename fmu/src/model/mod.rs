@@ -10,5 +10,6 @@ pub use crate::error::ModelError;
 pub use info::{ArrayVariable, ClockInfo, DefaultExperiment, ModelInfo};
 pub use running::{restore_state, save_state, BoxedClone, Build, Running, StepEnd};
 pub use table::{
-    start_values, BaseType, Causality, EnumType, Initial, Kind, RealVar, Value, Values, Variability, Variable,
+    start_values, BaseType, BoolVar, Causality, EnumType, Initial, Kind, RealVar, Value, Values, Variability,
+    Variable,
 };

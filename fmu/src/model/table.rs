@@ -197,6 +197,15 @@ impl Variable {
         }
     }
 
+    /// A Boolean output (discrete, as FMI requires of Booleans), `initial="calculated"`.
+    pub fn boolean_output(name: &'static str, vr: u32, description: &str) -> Variable {
+        Variable {
+            kind: Kind::Boolean,
+            variability: Variability::Discrete,
+            ..Variable::output(name, vr, None, description)
+        }
+    }
+
     /// This variable with `variability="discrete"`.
     pub fn discrete(mut self) -> Variable {
         self.variability = Variability::Discrete;
@@ -244,7 +253,26 @@ pub struct Values<'a> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RealVar(usize);
 
+/// A Boolean variable of a table, resolved once like [`RealVar`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BoolVar(usize);
+
 impl Values<'_> {
+    /// The Boolean variable `name`.
+    pub fn bool_var(&self, name: &str) -> BoolVar {
+        let i = self.index(name);
+        assert!(
+            matches!(self.variables[i].kind, Kind::Boolean),
+            "`{name}` is not a Boolean"
+        );
+        BoolVar(i)
+    }
+
+    /// Sets `var` to `b`.
+    pub fn set_bool(&mut self, var: BoolVar, b: bool) {
+        self.data[var.0] = Value::Boolean(b);
+    }
+
     /// The Real variable `name`.
     pub fn real_var(&self, name: &str) -> RealVar {
         let i = self.index(name);

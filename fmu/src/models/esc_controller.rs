@@ -7,6 +7,7 @@
 //! instead: at each tick, in Event Mode, `J` is sampled and `v`, `omega`, `h` are updated, and
 //! they hold until the next tick, whatever the communication steps.
 
+use super::rest_outputs::{self, RestOutputs};
 use super::scenario_parameters::{
     item_aliases, parameters, scenario, Gains, BOUNDED_LAW_KEYS, LATER_LAW_KEYS,
 };
@@ -15,6 +16,7 @@ use crate::model::{
     StepEnd, Values, Variable,
 };
 use esc_core::controller::ControllerState;
+use esc_core::estimate::SourceLocator;
 use esc_core::unicycle::Command;
 use esc_core::{preset, Controller, Scenario};
 
@@ -38,6 +40,12 @@ const SCENARIO_KEYS: &[&str] = &[
 
 /// The rate of the FMI 3.0 clock (FMI 2.0: the importer's communication step is the period).
 const CLOCK_KEYS: &[&str] = &["control.rate_hz"];
+
+/// The rest supervisor: after the clock, so that every earlier value reference stays.
+const REST_KEYS: &[&str] = &["law.rest", "law.rest_window", "law.rest_decay"];
+
+/// The inputs the rest outputs depend on at the same instant.
+const REST_INPUTS: &[&str] = &["J", "x", "y"];
 
 fn table2() -> Scenario {
     preset("table2").expect("table2 is a preset")
@@ -85,6 +93,19 @@ pub fn info() -> ModelInfo {
     let next = variables.len() as u32;
     variables.extend(parameters(&defaults, CLOCK_KEYS, next));
     let tick = variables.len() as u32;
+    variables.extend(parameters(&defaults, REST_KEYS, tick + 1));
+    let next = tick + 1 + REST_KEYS.len() as u32;
+    variables.extend([
+        Variable::input(
+            "x",
+            next,
+            Some("m"),
+            0.0,
+            "Robot x where J was read (only the source estimate uses it)",
+        ),
+        Variable::input("y", next + 1, Some("m"), 0.0, "Robot y where J was read"),
+    ]);
+    variables.extend(rest_outputs::variables(next + 2, REST_INPUTS));
     ModelInfo {
         identifier: "EscController",
         description: "Extremum-seeking controller: measured J to unicycle speed and turn-rate commands",
@@ -117,6 +138,9 @@ fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {
     let s = scenario(&table2(), values)?;
     Ok(Box::new(EscController {
         controller: Controller::from_scenario(&s),
+        locator: SourceLocator::for_window(s.law.rest_window),
+        rest: RestOutputs::resolve(values),
+        pose: [values.real_var("x"), values.real_var("y")],
         gains: Gains::resolve(values),
         clocked: None,
         io: [
@@ -133,6 +157,11 @@ fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {
 #[derive(Clone)]
 struct EscController {
     controller: Controller,
+    /// The source estimate from (x, y, J) at each sample.
+    locator: SourceLocator,
+    rest: RestOutputs,
+    /// x, y (inputs).
+    pose: [RealVar; 2],
     gains: Gains,
     /// In clocked operation: the outputs of the last tick (v, omega, h).
     clocked: Option<[f64; 3]>,
@@ -146,12 +175,33 @@ impl EscController {
         let command = next.update(now, j).unwrap_or(Command::STOP);
         (next, command)
     }
+
+    /// The locator after the sample `j` at `now`, which gave the controller `after`.
+    fn located(&self, values: &Values, now: f64, j: f64, after: &Controller) -> SourceLocator {
+        let mut next = self.locator;
+        let [x, y] = self.pose.map(|var| values.get(var));
+        next.observe(now, after.rest_state().phase, x, y, j);
+        next
+    }
+
+    /// Takes the sample `j` at `now`: the controller and the locator move on.
+    fn take_sample(&mut self, values: &Values, now: f64, j: f64) -> Command {
+        let (next, command) = self.sampled(now, j);
+        self.locator = self.located(values, now, j, &next);
+        self.controller = next;
+        command
+    }
+
+    fn write_rest(&self, values: &mut Values, controller: &Controller, locator: &SourceLocator) {
+        let rest = controller.rest_state();
+        self.rest.write(values, rest.phase, rest.lost, locator.estimate());
+    }
 }
 
 impl Running for EscController {
     fn step(&mut self, values: &Values, from: f64, _to: f64) -> Result<StepEnd, ModelError> {
         if self.clocked.is_none() {
-            self.controller = self.sampled(from, values.get(self.io[0])).0;
+            self.take_sample(values, from, values.get(self.io[0]));
         }
         Ok(StepEnd::Completed)
     }
@@ -159,9 +209,15 @@ impl Running for EscController {
     fn outputs(&mut self, values: &mut Values, now: f64) {
         let [j, v, omega, h] = self.io;
         let held = match self.clocked {
-            Some(held) => held,
+            Some(held) => {
+                self.write_rest(values, &self.controller, &self.locator);
+                held
+            }
             None => {
-                let (next, command) = self.sampled(now, values.get(j));
+                let j = values.get(j);
+                let (next, command) = self.sampled(now, j);
+                let locator = self.located(values, now, j, &next);
+                self.write_rest(values, &next, &locator);
                 [command.v, command.omega, next.filter_state()]
             }
         };
@@ -176,8 +232,7 @@ impl Running for EscController {
     }
 
     fn tick(&mut self, values: &Values, now: f64) -> Result<(), ModelError> {
-        let (next, command) = self.sampled(now, values.get(self.io[0]));
-        self.controller = next;
+        let command = self.take_sample(values, now, values.get(self.io[0]));
         self.clocked = Some([command.v, command.omega, self.controller.filter_state()]);
         Ok(())
     }
@@ -190,13 +245,15 @@ impl Running for EscController {
     }
 
     fn save(&self) -> Vec<u8> {
-        save_state(&(SavedController::of(&self.controller), self.clocked))
+        save_state(&(SavedController::of(&self.controller), self.clocked, self.locator))
     }
 
     fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let (saved, clocked) = restore_state::<(SavedController, Option<[f64; 3]>)>(bytes)?;
+        let (saved, clocked, locator) =
+            restore_state::<(SavedController, Option<[f64; 3]>, SourceLocator)>(bytes)?;
         saved.into(&mut self.controller);
         self.clocked = clocked;
+        self.locator = locator;
         Ok(())
     }
 }

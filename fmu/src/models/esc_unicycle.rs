@@ -5,6 +5,7 @@
 //! (`1/control.rate_hz` sampled, the internal step continuous) and the robot moves by exact arcs.
 
 use super::esc_controller::SavedController;
+use super::rest_outputs::{self, RestOutputs};
 use super::scenario_parameters::{
     item_aliases, parameters, scenario, Gains, BOUNDED_LAW_KEYS, LATER_LAW_KEYS,
 };
@@ -12,6 +13,7 @@ use crate::model::{
     restore_state, save_state, ArrayVariable, DefaultExperiment, Kind, ModelError, ModelInfo, RealVar,
     Running, StepEnd, Value, Values, Variable,
 };
+use esc_core::estimate::SourceLocator;
 use esc_core::objective::Field;
 use esc_core::scenario::ControlMode;
 use esc_core::unicycle::{Command, Limits, Pose};
@@ -150,6 +152,8 @@ pub fn info() -> ModelInfo {
     let next = variables.len() as u32;
     variables.extend(parameters(&table1, REST_AND_LAMP_KEYS, next));
     let pose = ArrayVariable::pose(&variables);
+    // After the FMI 3.0 pose array, whose value reference stays.
+    variables.extend(rest_outputs::variables(pose.value_reference + 1, &[]));
     ModelInfo {
         identifier: "EscUnicycle",
         description: "Extremum-seeking source seeking by a unicycle: the closed loop of a scenario",
@@ -226,9 +230,10 @@ struct Arrival {
     grid_step: f64,
 }
 
-/// The outputs x, y, theta, v, omega, J, J_measured, h, distance, resolved once.
+/// The outputs x, y, theta, v, omega, J, J_measured, h, distance and the rest outputs,
+/// resolved once.
 #[derive(Clone, Copy)]
-struct Outputs([RealVar; 9]);
+struct Outputs([RealVar; 9], RestOutputs);
 
 impl Outputs {
     const NAMES: [&'static str; 9] = [
@@ -244,7 +249,7 @@ impl Outputs {
     ];
 
     fn resolve(values: &Values) -> Self {
-        Self(Self::NAMES.map(|name| values.real_var(name)))
+        Self(Self::NAMES.map(|name| values.real_var(name)), RestOutputs::resolve(values))
     }
 
     /// Writes the nine values in [`Outputs::NAMES`] order.
@@ -324,6 +329,7 @@ impl Running for Internal {
             distance,
         ];
         self.outputs.write(values, xs);
+        self.outputs.1.write(values, s.rest, s.lost, s.estimate);
     }
 
     fn tune(&mut self, values: &Values) -> Result<(), ModelError> {
@@ -362,6 +368,8 @@ struct ExternalState {
     t: f64,
     next_sample: u64,
     last_measured: f64,
+    #[serde(default)]
+    locator: SourceLocator,
 }
 
 impl ExternalLoop {
@@ -387,6 +395,7 @@ impl ExternalLoop {
                 t: 0.0,
                 next_sample: 0,
                 last_measured: j0,
+                locator: SourceLocator::for_window(s.law.rest_window),
             },
             controller,
             period: match s.control.mode {
@@ -437,6 +446,8 @@ impl Running for ExternalLoop {
             }
             let d = &mut self.dynamic;
             d.command = self.controller.update(sample_time, j).unwrap_or(Command::STOP);
+            let phase = self.controller.rest_state().phase;
+            d.locator.observe(sample_time, phase, d.pose.x, d.pose.y, j);
             d.last_measured = j;
             d.next_sample += 1;
         }
@@ -466,6 +477,9 @@ impl Running for ExternalLoop {
             distance,
         ];
         self.outputs.write(values, xs);
+        let rest = self.controller.rest_state();
+        let estimate = d.locator.estimate();
+        self.outputs.1.write(values, rest.phase, rest.lost, estimate);
     }
 
     fn tune(&mut self, values: &Values) -> Result<(), ModelError> {

@@ -3,6 +3,7 @@
 pub mod esc_controller;
 pub mod esc_unicycle;
 pub mod objective;
+pub mod rest_outputs;
 pub mod scenario_parameters;
 pub mod unicycle;
 
