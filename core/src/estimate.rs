@@ -132,6 +132,14 @@ impl SourceLocator {
         }
     }
 
+    /// Forgets every reading (a controller that starts afresh).
+    pub fn reset(&mut self) {
+        *self = Self {
+            memory: self.memory,
+            ..Self::default()
+        };
+    }
+
     /// The reading `j` at (x, y) at time `t`, in the supervisor's `phase`.
     pub fn observe(&mut self, t: f64, phase: RestPhase, x: f64, y: f64, j: f64) {
         self.phase = phase;

@@ -399,7 +399,12 @@ def test_the_pose_array_is_the_scalar_pose_in_fmpy(fmus3, model):
     md = read_model_description(str(fmus3[model]))
     pose = next(v for v in md.modelVariables if v.name == "pose")
     assert (pose.type, pose.causality, pose.shape) == ("Float64", "output", (3,))
-    assert pose.valueReference > max(v.valueReference for v in md.modelVariables if v.name != "pose")
+    # After every variable of the release that introduced it (so its reference stays); only the
+    # rest outputs, added later, come after it.
+    later = {"source_x", "source_y", "source_radius", "at_rest", "source_known", "lost"}
+    earlier = [v.valueReference for v in md.modelVariables if v.name != "pose" and v.name not in later]
+    assert pose.valueReference > max(earlier)
+    assert all(v.valueReference > pose.valueReference for v in md.modelVariables if v.name in later)
     inputs = {"v": 0.3, "omega": 0.5} if model == "Unicycle" else {}
     result = simulate_fmu(
         str(fmus3[model]),

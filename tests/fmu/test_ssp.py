@@ -24,6 +24,9 @@ LOOP = {
     ("Objective", "J", "EscController", "J"),
     ("EscController", "v", "Unicycle", "v"),
     ("EscController", "omega", "Unicycle", "omega"),
+    # The controller's source estimate reads the pose where J was taken.
+    ("Unicycle", "x", "EscController", "x"),
+    ("Unicycle", "y", "EscController", "y"),
 }
 SETS = {"table1": "table1", "table2": "table2", "table2_burger": "table2-burger"}
 TARGET = (1.0, -2.0)

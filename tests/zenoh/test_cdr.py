@@ -83,6 +83,13 @@ MAKERS = {
             twist=T["geometry_msgs/msg/TwistWithCovariance"](twist=twist(r), covariance=cov(r)),
         ),
     ),
+    "PoseWithCovarianceStamped": (
+        "geometry_msgs/msg/PoseWithCovarianceStamped",
+        lambda r: T["geometry_msgs/msg/PoseWithCovarianceStamped"](
+            header=header(r),
+            pose=T["geometry_msgs/msg/PoseWithCovariance"](pose=pose(r), covariance=cov(r)),
+        ),
+    ),
     "Float32": (
         "std_msgs/msg/Float32",
         lambda r: T["std_msgs/msg/Float32"](

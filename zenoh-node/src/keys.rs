@@ -6,7 +6,8 @@
 //!   attachment on every sample (sequence number, source timestamp, GID).
 
 use crate::cdr::{
-    Clock, Float32, Float64, Message, Odometry, Path, PointStamped, PoseStamped, Twist, TwistStamped,
+    Clock, Float32, Float64, Message, Odometry, Path, PointStamped, PoseStamped, PoseWithCovarianceStamped,
+    Twist, TwistStamped,
 };
 use serde::{Deserialize, Serialize};
 
@@ -68,6 +69,10 @@ pub const TYPE_HASHES: &[(&str, &str)] = &[
     (
         PointStamped::ROS_TYPE,
         "RIHS01_4c0296af86e01e562e9e0405d138a01537247580076c58ea38d7923ac1045897",
+    ),
+    (
+        PoseWithCovarianceStamped::ROS_TYPE,
+        "RIHS01_26432f9803e43727d3c8f668d1fdb3c630f548af631e2f4e31382371bfea3b6e",
     ),
     (
         Path::ROS_TYPE,

@@ -34,6 +34,7 @@ pub mod realtime;
 pub mod robot_sim;
 pub mod ros_params;
 pub mod session;
+pub mod source;
 pub mod sync;
 pub mod telemetry;
 pub mod visualisation;

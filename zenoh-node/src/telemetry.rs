@@ -1,7 +1,9 @@
 //! `<ns>/esc/telemetry`: one CBOR map per control step (t, x, y, J, J̃, h, v, omega, state,
-//! the message counters and the pose age's median and 99th percentile over the last 500 poses).
+//! the message counters, the pose age's median and 99th percentile over the last 500 poses,
+//! the rest phase, lost, and the source estimate).
 
 use crate::control::{Ages, Counters, Input, Step};
+use esc_core::law::RestPhase;
 use serde::{Deserialize, Serialize};
 
 /// A telemetry record as published (field names are the CBOR map keys).
@@ -50,6 +52,31 @@ pub struct Telemetry {
     /// A second publisher was seen on an input (rmw_zenoh): which input, else None.
     #[serde(default)]
     pub second_source: Option<String>,
+    /// The rest supervisor: `seeking`, `settling` or `resting` (`law.rest = "auto"`; always
+    /// `seeking` without it).
+    #[serde(default)]
+    pub rest: String,
+    /// The source gets away faster than the law follows.
+    #[serde(default)]
+    pub lost: bool,
+    /// The source estimate's x, m (None before the robot settles).
+    #[serde(default)]
+    pub source_x: Option<f64>,
+    /// The source estimate's y, m.
+    #[serde(default)]
+    pub source_y: Option<f64>,
+    /// The radius around (source_x, source_y) that holds the source with 99 % confidence, m.
+    #[serde(default)]
+    pub source_radius: Option<f64>,
+}
+
+/// The telemetry's name of a rest phase.
+pub fn rest_name(phase: RestPhase) -> &'static str {
+    match phase {
+        RestPhase::Seeking => "seeking",
+        RestPhase::Settling => "settling",
+        RestPhase::Resting => "resting",
+    }
 }
 
 impl Telemetry {
@@ -80,6 +107,11 @@ impl Telemetry {
             pose_age_p99: ages.summary().map(|s| s.1),
             delay_compensation: 0.0,
             second_source: second_source.map(|i| i.name().to_string()),
+            rest: rest_name(step.rest).to_string(),
+            lost: step.lost,
+            source_x: step.source.map(|e| e.x),
+            source_y: step.source.map(|e| e.y),
+            source_radius: step.source.map(|e| e.radius),
         }
     }
 
@@ -111,6 +143,13 @@ mod tests {
             v: 0.2,
             omega: 1.4,
             state: State::Running,
+            rest: RestPhase::Settling,
+            lost: false,
+            source: Some(esc_core::estimate::SourceEstimate {
+                x: 0.8,
+                y: -2.2,
+                radius: 0.05,
+            }),
         };
         let c = Counters {
             received: 3,
@@ -122,6 +161,7 @@ mod tests {
         ages.push(0.011);
         let t = Telemetry::new(&step, &c, &ages, true, None);
         assert_eq!(t.pose_age_p99, Some(0.011));
+        assert_eq!((t.rest.as_str(), t.source_radius), ("settling", Some(0.05)));
         assert_eq!(Telemetry::from_cbor(&t.to_cbor()).unwrap(), t);
     }
 }

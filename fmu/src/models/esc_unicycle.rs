@@ -249,7 +249,10 @@ impl Outputs {
     ];
 
     fn resolve(values: &Values) -> Self {
-        Self(Self::NAMES.map(|name| values.real_var(name)), RestOutputs::resolve(values))
+        Self(
+            Self::NAMES.map(|name| values.real_var(name)),
+            RestOutputs::resolve(values),
+        )
     }
 
     /// Writes the nine values in [`Outputs::NAMES`] order.

@@ -277,6 +277,37 @@ pub struct TwistWithCovariance {
     pub covariance: Covariance,
 }
 
+/// geometry_msgs/PoseWithCovarianceStamped.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct PoseWithCovarianceStamped {
+    /// `header`: stamp and frame of the pose.
+    pub header: Header,
+    /// `pose` and its covariance, in the header's frame.
+    pub pose: PoseWithCovariance,
+}
+
+impl Message for PoseWithCovarianceStamped {
+    const ROS_TYPE: &'static str = "geometry_msgs/msg/PoseWithCovarianceStamped";
+    const DDS_TYPE: &'static str = "geometry_msgs::msg::dds_::PoseWithCovarianceStamped_";
+    const SIZE_HINT: usize = 360;
+
+    fn write(&self, w: &mut Writer) {
+        self.header.write(w);
+        self.pose.pose.write(w);
+        self.pose.covariance.write(w);
+    }
+
+    fn read(r: &mut Reader<'_>) -> Result<Self, CdrError> {
+        Ok(Self {
+            header: Header::read(r)?,
+            pose: PoseWithCovariance {
+                pose: Pose::read(r)?,
+                covariance: Covariance::read(r, "pose.covariance")?,
+            },
+        })
+    }
+}
+
 /// geometry_msgs/PointStamped.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct PointStamped {

@@ -19,8 +19,8 @@ mod writer;
 
 pub use error::{CdrError, MAX_SAMPLE_BYTES};
 pub use geometry_msgs::{
-    Covariance, PointStamped, Pose, PoseStamped, PoseWithCovariance, Quaternion, Twist, TwistStamped,
-    TwistWithCovariance, Vector3,
+    Covariance, PointStamped, Pose, PoseStamped, PoseWithCovariance, PoseWithCovarianceStamped, Quaternion,
+    Twist, TwistStamped, TwistWithCovariance, Vector3,
 };
 pub use message::Message;
 pub use nav_msgs::{Odometry, Path};

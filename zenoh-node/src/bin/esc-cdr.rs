@@ -3,9 +3,11 @@
 //!
 //! `encode <Type> <json>` → the sample's hex; `decode <Type> <hex>` → the message as json;
 //! a failure answers `error: <reason>`. Types: Twist TwistStamped Odometry PoseStamped
-//! Float32 Float64 Clock.
+//! PoseWithCovarianceStamped Float32 Float64 Clock.
 
-use esc_zenoh_node::cdr::{Clock, Float32, Float64, Message, Odometry, PoseStamped, Twist, TwistStamped};
+use esc_zenoh_node::cdr::{
+    Clock, Float32, Float64, Message, Odometry, PoseStamped, PoseWithCovarianceStamped, Twist, TwistStamped,
+};
 use serde::{de::DeserializeOwned, Serialize};
 use std::io::{BufRead, Write};
 
@@ -58,6 +60,7 @@ fn answer(line: &str) -> Result<String, String> {
         "TwistStamped" => codec::<TwistStamped>(verb, arg),
         "Odometry" => codec::<Odometry>(verb, arg),
         "PoseStamped" => codec::<PoseStamped>(verb, arg),
+        "PoseWithCovarianceStamped" => codec::<PoseWithCovarianceStamped>(verb, arg),
         "Float32" => codec::<Float32>(verb, arg),
         "Float64" => codec::<Float64>(verb, arg),
         "Clock" => codec::<Clock>(verb, arg),

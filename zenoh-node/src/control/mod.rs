@@ -7,6 +7,8 @@ pub use crate::config::SecondSource;
 pub use crate::delay::Ages;
 use crate::delay::MeasuredDelay;
 use crate::watchdog::{Latest, Watchdog};
+use esc_core::estimate::{SourceEstimate, SourceLocator};
+use esc_core::law::RestPhase;
 use esc_core::objective::{Field, Objective};
 use esc_core::unicycle::{Command, Pose};
 use esc_core::{Controller, ControllerError, Scenario};
@@ -114,6 +116,12 @@ pub struct Step {
     pub omega: f64,
     /// What the step did.
     pub state: State,
+    /// Where the rest supervisor is (seeking without `law.rest = "auto"`).
+    pub rest: RestPhase,
+    /// The source gets away faster than the law follows.
+    pub lost: bool,
+    /// Where the controller says the source is (settling or at rest).
+    pub source: Option<SourceEstimate>,
 }
 
 /// One robot's controller with its inputs.
@@ -152,6 +160,8 @@ pub struct RobotControl {
     pub sources: Sources,
     /// What a second publisher on an input does.
     pub second_source: SecondSource,
+    /// The source estimate from the (pose, J) pairs of the running steps.
+    pub locator: SourceLocator,
     last_t: Option<f64>,
 }
 
@@ -175,6 +185,7 @@ impl RobotControl {
             stamp_window: None,
             sources: Sources::default(),
             second_source: SecondSource::Fault,
+            locator: SourceLocator::for_window(scenario.law.rest_window),
             last_t: None,
         }
     }
@@ -275,6 +286,7 @@ impl RobotControl {
     /// The clock went back (a simulator restarted): forget the inputs and the controller's history.
     pub fn restart(&mut self) {
         self.controller.reset();
+        self.locator.reset();
         self.pose = None;
         self.measurement = None;
         self.last_t = None;
@@ -334,6 +346,11 @@ impl RobotControl {
             },
         };
         self.state = state;
+        if state == State::Running && x.is_finite() && y.is_finite() {
+            let phase = self.controller.rest_state().phase;
+            self.locator.observe(t + self.lead, phase, x, y, j);
+        }
+        let rest = self.controller.rest_state();
         Step {
             t,
             x,
@@ -344,6 +361,9 @@ impl RobotControl {
             v: command.v,
             omega: command.omega,
             state,
+            rest: rest.phase,
+            lost: rest.lost,
+            source: self.locator.estimate(),
         }
     }
 }

@@ -12,6 +12,7 @@ use crate::params;
 use crate::publisher::{Delivery, RosPublisher};
 use crate::ros_params::{ParameterEvent, RosParameters, Service};
 use crate::session::{declare_error, SessionError};
+use crate::source::SourcePublisher;
 use crate::sync::lock;
 use crate::visualisation::Visualisation;
 use esc_core::unicycle::Pose;
@@ -297,8 +298,14 @@ impl RobotNode {
         } else {
             None
         };
+        let source = if robot.scenario.law.rest == esc_core::law::RestMode::Auto {
+            Some(SourcePublisher::declare(session, flavour, &ns, cfg.rate_hz).await?)
+        } else {
+            None
+        };
         Ok(Self {
             visualisation,
+            source,
             recorded,
             telemetry_tap: Tap::default(),
             namespace: ns,

@@ -7,6 +7,7 @@ use crate::keys::esc_key;
 use crate::publisher::RosPublisher;
 use crate::record::{Channel, RecordError, Recorder};
 use crate::ros_params::RosParameters;
+use crate::source::SourcePublisher;
 use crate::sync::lock;
 use crate::telemetry::Telemetry;
 use crate::visualisation::Visualisation;
@@ -47,6 +48,8 @@ pub struct RobotNode {
     pub(super) _alive: LivelinessToken,
     pub(super) _graph: Vec<LivelinessToken>,
     pub(super) visualisation: Option<Visualisation>,
+    /// `<ns>/esc/source`, with `law.rest = "auto"`.
+    pub(super) source: Option<SourcePublisher>,
 }
 
 impl RobotNode {
@@ -128,6 +131,9 @@ impl RobotNode {
         }
         if let Some(v) = &self.visualisation {
             v.publish(&step);
+        }
+        if let Some(source) = &self.source {
+            source.publish(&step, self.stamp(t));
         }
         (step, commanded)
     }

@@ -11,8 +11,8 @@ use crate::keys::{admits, topic_name, Flavour};
 use crate::publisher::{Delivery, RosPublisher};
 use crate::session::{declare_error, SessionError};
 use crate::sync::lock;
-use esc_core::measurement::HeldNoise;
-use esc_core::objective::{Field, Objective};
+use esc_core::measurement::{quantise, HeldNoise, SensorLag};
+use esc_core::objective::{Field, Motion, Objective};
 use esc_core::unicycle::{Command, Limits, Pose};
 use esc_core::Scenario;
 use std::collections::VecDeque;
@@ -70,8 +70,13 @@ pub struct SimRobot {
     /// The command being executed, after the model's limits (zero after the command timeout).
     pub executed: Command,
     objective: Objective,
+    /// The source's motion (`objective.motion`).
+    motion: Motion,
     limits: Limits,
+    /// The sensor's lag, noise and quantum (`measurement.lag`, `noise_variance`, `quantum`).
+    lag: Option<SensorLag>,
     noise: Option<HeldNoise>,
+    quantum: f64,
     delay: f64,
     timeout: f64,
     queue: VecDeque<(f64, Command)>,
@@ -174,9 +179,15 @@ impl SimRobot {
             },
             executed: Command::STOP,
             objective: scenario.objective(),
+            motion: scenario.motion(),
             limits: scenario.limits(),
+            lag: (m.lag > 0.0).then(|| {
+                let j0 = scenario.objective().value(r.x0, r.y0);
+                SensorLag::new(m.lag, j0)
+            }),
             noise: (m.noise_variance > 0.0)
                 .then(|| HeldNoise::new(m.noise_variance, m.noise_sample_time, m.seed)),
+            quantum: m.quantum,
             delay: cfg.command_delay,
             timeout: cfg.command_timeout,
             queue: VecDeque::new(),
@@ -197,10 +208,16 @@ impl SimRobot {
         (i.received, i.rejected)
     }
 
-    /// The sensor reading at the current pose and time `t`.
+    /// The sensor reading at the current pose and time `t`: the field where the source is
+    /// now, through the sensor's lag, plus noise, on the ADC's quantum.
     pub fn reading(&mut self, t: f64) -> f64 {
-        let j = self.objective.value(self.pose.x, self.pose.y);
-        j + self.noise.as_mut().map_or(0.0, |n| n.at(t))
+        let (dx, dy) = self.motion.displacement(t);
+        let j = self.objective.value(self.pose.x - dx, self.pose.y - dy);
+        let lagged = self.lag.as_mut().map_or(j, |lag| lag.advance(t, j));
+        quantise(
+            lagged + self.noise.as_mut().map_or(0.0, |n| n.at(t)),
+            self.quantum,
+        )
     }
 
     /// Takes the commands that have arrived and are due at `t` (after the command delay).
