@@ -180,3 +180,13 @@ fn the_new_keys_are_refused_outside_the_sampled_mode_by_name() {
         );
     }
 }
+
+#[test]
+fn rest_is_refused_for_the_papers_laws_by_name() {
+    let err = preset("table2-burger")
+        .unwrap()
+        .with_assignments(&["law.rest=\"auto\""])
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("law.rest") && err.contains("bounded"), "{err}");
+}

@@ -181,12 +181,20 @@ def test_type_hashes_match_rosbags(tmp_path):
         [binary("esc-node"), "--flavour", "rmw_zenoh", "--check"], capture_output=True, text=True, check=True
     ).stdout
     config = tmp_path / "node.toml"
-    config.write_text('flavour = "rmw_zenoh"\n[[robots]]\nnamespace = "tb3_0"\nvisualisation = true\n')
+    config.write_text(
+        'flavour = "rmw_zenoh"\n[[robots]]\nnamespace = "tb3_0"\nvisualisation = true\n'
+        '[[robots]]\nnamespace = "tb3_1"\nmodel = "burger"\nmeasurement = "float32"\npreset = "burger-lamp"\n'
+    )
     out += subprocess.run(
         [binary("esc-node"), "--config", str(config), "--check"], capture_output=True, text=True, check=True
     ).stdout
     found = dict(re.findall(r"/([a-z_]+::msg::dds_::\w+_)/(RIHS01_[0-9a-f]{64})", out))
-    assert {"nav_msgs::msg::dds_::Path_", "geometry_msgs::msg::dds_::PointStamped_"} <= set(found), out
+    expected = {
+        "nav_msgs::msg::dds_::Path_",
+        "geometry_msgs::msg::dds_::PointStamped_",
+        "geometry_msgs::msg::dds_::PoseWithCovarianceStamped_",
+    }
+    assert expected <= set(found), out
     for dds, digest in found.items():
         pkg, _, _, name = dds.split("::")
         assert TS.hash_rihs01(f"{pkg}/msg/{name[:-1]}") == digest

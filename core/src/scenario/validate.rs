@@ -82,6 +82,15 @@ impl Scenario {
         positive("law.rest_window", l.rest_window)?;
         positive("law.rest_decay", l.rest_decay)?;
         self.sampled_only("law.rest", "\"auto\"", l.rest != RestMode::Off)?;
+        if l.rest != RestMode::Off && l.order != Order::Bounded {
+            // Measured: table2-burger with noise 1e-4 came to rest at 12.4 s, 0.86 m away.
+            return Err(invalid(
+                "law.rest",
+                "\"auto\"",
+                "rests only the bounded law (law.order = \"bounded\"); with the paper's laws the gradient \
+                 test stops the robot far from the source",
+            ));
+        }
         if l.order == Order::Bounded && self.control.mode != ControlMode::Sampled {
             return Err(invalid(
                 "law.order",

@@ -91,7 +91,7 @@ async fn main() -> ExitCode {
     };
     if args.check {
         for r in &robots {
-            println!("{}", esc_zenoh_node::node::describe_keys(flavour, &r.config));
+            println!("{}", esc_zenoh_node::node::describe_keys(flavour, r));
         }
         return ExitCode::SUCCESS;
     }

@@ -15,7 +15,8 @@ use crate::config::MeasurementSource;
 use crate::keys::{esc_key, topic_key, topic_name, Flavour};
 
 /// The keys a robot uses, one per line (`esc-node --check`).
-pub fn describe_keys(flavour: Flavour, cfg: &crate::config::RobotConfig) -> String {
+pub fn describe_keys(flavour: Flavour, robot: &crate::config::ValidRobot) -> String {
+    let cfg = &robot.config;
     let ns = cfg.namespace.trim_matches('/');
     let cmd = topic_name(ns, &cfg.cmd_vel_topic);
     let pose = topic_name(ns, cfg.pose_topic());
@@ -36,6 +37,10 @@ pub fn describe_keys(flavour: Flavour, cfg: &crate::config::RobotConfig) -> Stri
     });
     for leaf in ["telemetry", "enable", "params", "alive"] {
         lines.push(format!("{leaf:<10} {}", esc_key(ns, leaf)));
+    }
+    if robot.scenario.law.rest == esc_core::law::RestMode::Auto {
+        let source = topic_key::<crate::cdr::PoseWithCovarianceStamped>(flavour, &esc_key(ns, "source"));
+        lines.push(format!("source     {source}"));
     }
     if cfg.visualisation {
         for leaf in ["j", "j_tilde"] {

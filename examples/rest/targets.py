@@ -1,0 +1,158 @@
+#!/usr/bin/env python3
+"""Issue 22's targets, measured by the shipped `esc`: prints the README's table of coming to
+rest, noise, moving sources and the estimate (Markdown). Usage:
+
+    cargo build --release -p esc-cli && python3 examples/rest/targets.py [--seeds 100]
+
+Only the standard library: every number comes from `esc simulate` or `esc sweep`."""
+
+import argparse
+import csv
+import json
+import math
+import subprocess
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+ESC = ROOT / "target" / "release" / "esc"
+LAMP = (0.8, -2.2)
+
+
+def simulate(out, preset, *sets):
+    args = [str(ESC), "simulate", "--preset", preset, "--out", str(out)]
+    for s in sets:
+        args += ["--set", s]
+    subprocess.run(args, check=True, capture_output=True)
+    rows = list(csv.DictReader(open(out / "trajectory.csv")))
+    return json.loads((out / "summary.json").read_text()), rows
+
+
+def sweep(out, preset, seeds, *sets):
+    args = [str(ESC), "sweep", "--preset", preset, "--seeds", str(seeds), "--out", str(out)]
+    for s in sets:
+        args += ["--set", s]
+    subprocess.run(args, check=True, capture_output=True)
+    return list(csv.DictReader(open(out / "sweep.csv")))
+
+
+def time_within(rows, source, distance):
+    """The first row time after which the robot itself stays within `distance` of `source`."""
+    inside = None
+    for r in rows:
+        t, x, y = float(r["time"]), float(r["x"]), float(r["y"])
+        if math.dist((x, y), source(t)) < distance:
+            inside = t if inside is None else inside
+        else:
+            inside = None
+    return inside
+
+
+def fmt(x, digits=3):
+    return "—" if x is None else f"{x:.{digits}g}"
+
+
+def rest_rows(tmp):
+    lines = []
+    for preset in ["burger-light-gaussian", "burger-light-flat", "burger-lamp"]:
+        off, off_rows = simulate(tmp / f"{preset}-off", preset, "law.rest=off")
+        on, _ = simulate(tmp / f"{preset}-on", preset, "law.rest=auto")
+        t05 = time_within(off_rows, lambda t: LAMP_OF[preset], 0.05)
+        lines.append(
+            f"| `{preset}` | {fmt(off['rest_speed'])} m/s, {fmt(off['path_at_rest'])} m/min "
+            f"| {fmt(on['rest_distance'])} m | {fmt(on['rest_speed'])} m/s, {fmt(on['path_at_rest'])} m/min "
+            f"| {fmt(on['time_to_rest'])} s (2 × {fmt(t05)} s = {fmt(None if t05 is None else 2 * t05)} s) |"
+        )
+    return lines
+
+
+LAMP_OF = {"burger-light-gaussian": (0.8035, -2.202), "burger-light-flat": (0.8035, -2.202), "burger-lamp": LAMP}
+
+
+def noise_rows(tmp, seeds):
+    lines = []
+    for preset, within, by in [("burger-lamp", 0.05, 120.0), ("burger-lamp-noisy", 0.08, 300.0)]:
+        runs = sweep(tmp / f"{preset}-sweep", preset, seeds)
+        rested = [r for r in runs if r["time_to_rest"]]
+        good = [r for r in rested if float(r["time_to_rest"]) <= by and float(r["rest_distance"]) <= within]
+        worst_t = max(float(r["time_to_rest"]) for r in rested)
+        worst_d = max(float(r["rest_distance"]) for r in rested)
+        est = [r for r in runs if r["source_radius"]]
+        inside = [r for r in est if math.dist((float(r["source_x"]), float(r["source_y"])), LAMP) <= float(r["source_radius"])]
+        radii = sorted(float(r["source_radius"]) for r in est)
+        lines.append(
+            f"| `{preset}` | {len(good)}/{len(runs)} at rest within {within} m by {by:.0f} s "
+            f"(worst {worst_t:.0f} s, {worst_d:.3f} m) | {len(inside)}/{len(runs)} inside "
+            f"| median {radii[len(radii) // 2]:.3f} m, largest {radii[-1]:.3f} m |"
+        )
+    return lines
+
+
+def stays_rows(tmp, seeds):
+    runs = sweep(tmp / "stay", "burger-lamp", seeds, "sim.t_end=420")
+    fractions = sorted(float(r["rest_fraction"]) for r in runs if r["rest_fraction"])
+    return f"{len(fractions)}/{len(runs)} seeds rest; the least of them at rest {fractions[0]:.3f} of the time after first resting (300 s and more)"
+
+
+def motion_rows(tmp):
+    lines = []
+    cases = [
+        ("step 0.5 m at 150 s", ["objective.motion=step", "objective.motion_start=150", "objective.motion_dx=0.5", "sim.t_end=300"]),
+        (
+            "ramp 0.03 m/s, 150–210 s",
+            ["objective.motion=ramp", "objective.motion_start=150", "objective.motion_end=210", "objective.motion_vx=0.03", "sim.t_end=330"],
+        ),
+        (
+            "ramp 0.15 m/s, 150–210 s",
+            ["objective.motion=ramp", "objective.motion_start=150", "objective.motion_end=210", "objective.motion_vx=0.15", "sim.t_end=330"],
+        ),
+    ]
+    for name, sets in cases:
+        s, rows = simulate(tmp / name.replace(" ", "_").replace("/", "_"), "burger-lamp", *sets)
+        motion = dict(x.split("=") for x in sets)
+        start = float(motion["objective.motion_start"])
+        end = float(motion.get("objective.motion_end", start))
+        vx = float(motion.get("objective.motion_vx", 0))
+        dx = float(motion.get("objective.motion_dx", 0))
+
+        def source(t):
+            if motion["objective.motion"] == "step":
+                return (LAMP[0] + (dx if t >= start else 0.0), LAMP[1])
+            return (LAMP[0] + vx * (min(max(t, start), end) - start), LAMP[1])
+
+        lag = max(
+            math.dist((float(r["x_avg"]), float(r["y_avg"])), source(float(r["time"])))
+            for r in rows
+            if start + 5 <= float(r["time"]) <= end
+        ) if end > start else None
+        within = time_within([r for r in rows if float(r["time"]) >= start], source, 0.05)
+        lines.append(
+            f"| {name} | {fmt(None if within is None else within - start)} s | {fmt(s['reacquire_time'])} s "
+            f"| {fmt(lag)} m | {fmt(s['time_lost'])} s | {fmt(s['rest_distance'])} m |"
+        )
+    return lines
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--seeds", type=int, default=100)
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as d:
+        tmp = Path(d)
+        print("| preset | without rest: mean \\|v\\|, path (last 60 s) | with `law.rest = auto`: robot to source | mean \\|v\\|, path | time to rest (target 2 × time to 0.05 m) |")
+        print("|---|---|---|---|---|")
+        print("\n".join(rest_rows(tmp)))
+        print()
+        print(f"| preset, {args.seeds} seeds | at rest | source inside the estimate's radius | radius |")
+        print("|---|---|---|---|")
+        print("\n".join(noise_rows(tmp, args.seeds)))
+        print()
+        print(f"No false restarts (`burger-lamp`, 20 seeds, 420 s): {stays_rows(tmp, 20)}.")
+        print()
+        print("| `burger-lamp`, the source moves | within 0.05 m again after | at rest again after its stop | largest orbit-centre lag while it moves | `time_lost` | robot to source at the end |")
+        print("|---|---|---|---|---|---|")
+        print("\n".join(motion_rows(tmp)))
+
+
+if __name__ == "__main__":
+    main()
