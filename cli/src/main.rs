@@ -44,7 +44,7 @@ enum Command {
     Tune(tune::TuneArgs),
     #[command(args_conflicts_with_subcommands = true)]
     Sweep(sweep::SweepArgs),
-    /// Build the FMI 2.0 co-simulation FMUs
+    /// Build the FMI 2.0 and FMI 3.0 co-simulation FMUs
     Fmu(fmu::FmuArgs),
 }
 

@@ -49,7 +49,6 @@ fn value_references_are_unique_over_all_types_and_guids_differ() {
             "{}: token shared",
             info.identifier
         );
-        assert_eq!(info.guid(), info.guid());
     }
 }
 

@@ -50,6 +50,8 @@ pub enum KeyType {
 pub enum Range {
     /// A finite number > 0.
     Positive,
+    /// A finite number > 1.
+    AboveOne,
     /// A finite number ≥ 0.
     NonNegative,
     /// Any finite number.
@@ -68,6 +70,7 @@ impl fmt::Display for Range {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(match self {
             Range::Positive => "> 0",
+            Range::AboveOne => "> 1",
             Range::NonNegative => "≥ 0",
             Range::Finite => "finite",
             Range::Limit => "> 0 or inf",
@@ -228,7 +231,7 @@ const fn unlimited_at_zero(k: Key) -> Key {
 }
 
 use KeyType::{Boolean, Choice, Integer};
-use Range::{Any, AtLeastOne, EvenPower, Finite, Limit, NonNegative, Positive};
+use Range::{AboveOne, Any, AtLeastOne, EvenPower, Finite, Limit, NonNegative, Positive};
 
 /// Every scenario key, by section in the order of a scenario file.
 pub static KEYS: &[Key] = &[
@@ -539,7 +542,7 @@ pub static KEYS: &[Key] = &[
     real(
         "sim.divergence_factor",
         "",
-        Positive,
+        AboveOne,
         "... or farther than this many times the initial distance (never less than 0.5 m)",
     ),
 ];

@@ -19,6 +19,7 @@ fn outside(range: Range) -> Option<toml::Value> {
     use toml::Value::{Float, Integer};
     match range {
         Range::Positive | Range::Limit => Some(Float(0.0)),
+        Range::AboveOne => Some(Float(1.0)),
         Range::NonNegative => Some(Float(-1.0)),
         Range::Finite => Some(Float(f64::NAN)),
         Range::AtLeastOne => Some(Integer(0)),
