@@ -29,7 +29,10 @@ const PLOT_POINTS: usize = 4000;
 ///   summary.json    preset, diverged, final_x, final_y (the robot), final_x_avg, final_y_avg,
 ///                   final_distance and time_to_0.01 (of the averaged position), their
 ///                   _instantaneous versions (of the robot), max_abs_v,
-///                   steps, wall_seconds, and divergence, final_time, law_order, scenario, set
+///                   steps, wall_seconds, and divergence, final_time, law_order, scenario, set;
+///                   coming to rest (law.rest = "auto"): time_to_rest, rest_distance,
+///                   rest_speed, path_at_rest, reacquire_time, rest_fraction, time_lost and
+///                   source_estimate {x, y, radius} (docs/rest.md)
 ///   trajectory.svg  x(t), y(t) and the path y(x), as in the paper's Figure 3, and the
 ///                   orbit centre's distance to the target on a log scale
 ///   scenario.toml   the resolved scenario (`esc simulate --scenario DIR/scenario.toml` repeats the run)

@@ -12,6 +12,7 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 
 from fmu_helpers import ROOT, Slave, esc_binary, esc_scenario, start_values
+from test_fmi3 import Slave3, fmus3, unpacked3  # noqa: F401  (fixtures)
 
 LAMP = (0.8, -2.2)
 REST_OUTPUTS = ["at_rest", "source_known", "lost", "source_x", "source_y", "source_radius", "x", "y", "v"]
@@ -52,12 +53,15 @@ def test_the_lamp_loop_rests_and_reports_the_summarys_estimate(fmus, tmp_path, v
     assert np.hypot(last["source_x"] - LAMP[0], last["source_y"] - LAMP[1]) <= last["source_radius"]
 
 
-def test_the_controller_rests_on_a_flat_reading_and_restarts_when_it_jumps(unpacked):
-    c = Slave(unpacked["EscController"], "rest-controller")
-    auto = next(int(i.value) for i in c.variables["law.rest"].declaredType.items if i.name == "auto")
-    c.start(stop_time=60.0, **{"law.rest": auto})
+@pytest.mark.parametrize("version", ["2.0", "3.0"])
+def test_the_controller_rests_on_a_flat_reading_and_restarts_when_it_jumps(unpacked, unpacked3, version):
+    model = unpacked["EscController"] if version == "2.0" else unpacked3["EscController"]
+    c = Slave(model, "rest-controller") if version == "2.0" else Slave3(model, "rest-controller-3")
+    item = lambda key, name: next(int(i.value) for i in c.variables[key].declaredType.items if i.name == name)
+    # Rest mode is for the bounded law (the paper's laws are refused with it).
+    c.start(stop_time=60.0, **{"law.order": item("law.order", "bounded"), "law.rest": item("law.rest", "auto")})
     rng = np.random.default_rng(4)
-    h, t, rested_at, restarted_at = 0.02, 0.0, None, None
+    h, rested_at, restarted_at = 0.02, None, None
     for k in range(int(40.0 / h)):
         t = k * h
         jump = 100.0 if t >= 30.0 else 0.0
@@ -75,3 +79,12 @@ def test_the_controller_rests_on_a_flat_reading_and_restarts_when_it_jumps(unpac
     # τ = 2 s to judge, τ/2 held, then the decay from 1 to 0.02 over 2 ln 50 = 7.8 s.
     assert rested_at is not None and rested_at < 20.0, rested_at
     assert restarted_at is not None and restarted_at - 30.0 < 3.0, restarted_at
+
+
+def test_rest_with_the_papers_law_is_refused_by_name(unpacked):
+    c = Slave(unpacked["EscController"], "rest-refused")
+    auto = next(int(i.value) for i in c.variables["law.rest"].declaredType.items if i.name == "auto")
+    with pytest.raises(Exception):
+        c.start(stop_time=60.0, **{"law.rest": auto})
+    assert any("law.rest" in e and "bounded" in e for e in c.errors()), c.messages
+    c.free()
