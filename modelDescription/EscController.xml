@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EscController" guid="{90300694-1177-7b8f-145b-6d69e0192e3c}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EscController" guid="{ea1bc7cb-eed7-36eb-6313-88efc67988b0}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EscController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -192,6 +192,10 @@
     <!-- 39 -->
     <ScalarVariable name="lost" valueReference="39" causality="output" variability="discrete" initial="calculated" description="The readings keep rising while the law seeks: the source gets away faster than it follows">
       <Boolean/>
+    </ScalarVariable>
+    <!-- 40 -->
+    <ScalarVariable name="law.rest_item" valueReference="40" causality="parameter" variability="fixed" initial="exact" description="Item number of law.rest (1 = off, 2 = auto) for masters that ignore Enumeration variables; 0: law.rest decides">
+      <Integer start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{702acbb0-5745-a06e-386c-ddd0cba34c6f}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{a63066a2-375a-8885-8bb0-6cba2adec376}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EscUnicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -409,6 +409,14 @@
     <!-- 86 -->
     <ScalarVariable name="lost" valueReference="86" causality="output" variability="discrete" initial="calculated" description="The readings keep rising while the law seeks: the source gets away faster than it follows">
       <Boolean/>
+    </ScalarVariable>
+    <!-- 87 -->
+    <ScalarVariable name="law.rest_item" valueReference="87" causality="parameter" variability="fixed" initial="exact" description="Item number of law.rest (1 = off, 2 = auto) for masters that ignore Enumeration variables; 0: law.rest decides">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- 88 -->
+    <ScalarVariable name="objective.motion_item" valueReference="88" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.motion (1 = none, 2 = step, 3 = ramp) for masters that ignore Enumeration variables; 0: objective.motion decides">
+      <Integer start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

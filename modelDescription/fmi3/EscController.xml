@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EscController" instantiationToken="{811e3e06-2f5f-d701-b406-de48f6d12cba}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="EscController" instantiationToken="{5a1235a6-ee30-e3b9-85ed-5e8ceb2f065c}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="EscController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -70,6 +70,7 @@
     <Boolean name="at_rest" valueReference="37" causality="output" variability="discrete" initial="calculated" description="The controller is at rest at the source, sending zero velocity (law.rest = auto)"/>
     <Boolean name="source_known" valueReference="38" causality="output" variability="discrete" initial="calculated" description="source_x, source_y and source_radius hold an estimate"/>
     <Boolean name="lost" valueReference="39" causality="output" variability="discrete" initial="calculated" description="The readings keep rising while the law seeks: the source gets away faster than it follows"/>
+    <Int32 name="law.rest_item" valueReference="40" causality="parameter" variability="fixed" initial="exact" description="Item number of law.rest (1 = off, 2 = auto) for masters that ignore Enumeration variables; 0: law.rest decides" start="0"/>
     <Clock name="tick" valueReference="28" causality="input" variability="discrete" intervalVariability="fixed" description="Samples J and updates v, omega, h in Event Mode"/>
   </ModelVariables>
   <ModelStructure>

@@ -53,13 +53,16 @@ def test_the_lamp_loop_rests_and_reports_the_summarys_estimate(fmus, tmp_path, v
     assert np.hypot(last["source_x"] - LAMP[0], last["source_y"] - LAMP[1]) <= last["source_radius"]
 
 
-@pytest.mark.parametrize("version", ["2.0", "3.0"])
+@pytest.mark.parametrize("version", ["2.0", "3.0", "2.0 items"])
 def test_the_controller_rests_on_a_flat_reading_and_restarts_when_it_jumps(unpacked, unpacked3, version):
-    model = unpacked["EscController"] if version == "2.0" else unpacked3["EscController"]
-    c = Slave(model, "rest-controller") if version == "2.0" else Slave3(model, "rest-controller-3")
+    model = unpacked3["EscController"] if version == "3.0" else unpacked["EscController"]
+    c = Slave3(model, "rest-controller-3") if version == "3.0" else Slave(model, f"rest-controller {version}")
     item = lambda key, name: next(int(i.value) for i in c.variables[key].declaredType.items if i.name == name)
-    # Rest mode is for the bounded law (the paper's laws are refused with it).
-    c.start(stop_time=60.0, **{"law.order": item("law.order", "bounded"), "law.rest": item("law.rest", "auto")})
+    # Rest mode is for the bounded law (the paper's laws are refused with it). A master that
+    # ignores Enumeration variables (libcosim) sets the Integer item aliases instead.
+    keys = ("law.order_item", "law.rest_item") if version == "2.0 items" else ("law.order", "law.rest")
+    choice = {keys[0]: item("law.order", "bounded"), keys[1]: item("law.rest", "auto")}
+    c.start(stop_time=60.0, **choice)
     rng = np.random.default_rng(4)
     h, rested_at, restarted_at = 0.02, None, None
     for k in range(int(40.0 / h)):

@@ -106,6 +106,8 @@ pub fn info() -> ModelInfo {
         Variable::input("y", next + 1, Some("m"), 0.0, "Robot y where J was read"),
     ]);
     variables.extend(rest_outputs::variables(next + 2, REST_INPUTS));
+    let next = variables.iter().map(|v| v.value_reference).max().unwrap_or(0) + 1;
+    variables.extend(item_aliases(REST_KEYS, next));
     ModelInfo {
         identifier: "EscController",
         description: "Extremum-seeking controller: measured J to unicycle speed and turn-rate commands",

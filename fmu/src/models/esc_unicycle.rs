@@ -154,6 +154,8 @@ pub fn info() -> ModelInfo {
     let pose = ArrayVariable::pose(&variables);
     // After the FMI 3.0 pose array, whose value reference stays.
     variables.extend(rest_outputs::variables(pose.value_reference + 1, &[]));
+    let next = variables.iter().map(|v| v.value_reference).max().unwrap_or(0) + 1;
+    variables.extend(item_aliases(REST_AND_LAMP_KEYS, next));
     ModelInfo {
         identifier: "EscUnicycle",
         description: "Extremum-seeking source seeking by a unicycle: the closed loop of a scenario",

@@ -51,6 +51,8 @@ pub const ITEM_ALIASES: &[(&str, &str)] = &[
     ("objective.profile", "objective.profile_item"),
     ("control.mode", "control.mode_item"),
     ("control.quantisation", "control.quantisation_item"),
+    ("law.rest", "law.rest_item"),
+    ("objective.motion", "objective.motion_item"),
 ];
 
 /// The enumeration type of scenario key `key`.
