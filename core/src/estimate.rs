@@ -25,7 +25,7 @@ pub struct SourceEstimate {
 /// χ²₂'s 99 % quantile: the delta method underrates the spread when the curvature is poorly
 /// resolved, and the 95 % quantile held the minimum in only 93 % of such fits (Fieller's
 /// interval, exact for the ratio, gave no estimate in most of them).
-const CHI2_2_99: f64 = 9.21;
+pub const CHI2_2_99: f64 = 9.21;
 
 /// The locator's memory in rest windows τ: 1.5 τ held the lamp's source within the radius in
 /// 100 of 100 seeds of `burger-lamp`, 1 τ left the curvature unresolved (radii up to 4 m), and

@@ -12,13 +12,11 @@ use crate::control::Step;
 use crate::keys::{esc_key, Flavour};
 use crate::publisher::{Delivery, RosPublisher};
 use crate::session::SessionError;
-use esc_core::estimate::SourceEstimate;
+use esc_core::estimate::{SourceEstimate, CHI2_2_99};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// The variance of what the estimate does not say (z, roll, pitch, yaw).
 pub const NOT_ESTIMATED: f64 = 1e6;
-/// χ²₂'s 99 % quantile: the radius is √(9.21 σ²) for an isotropic σ² per axis.
-const CHI2_2_99: f64 = 9.21;
 const FRAME: &str = "odom";
 
 /// The source publisher of one robot.
