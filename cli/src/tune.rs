@@ -4,9 +4,10 @@
 use crate::check::{format_report, status_word};
 use crate::source::ScenarioSource;
 use anyhow::{bail, Context, Result};
-use esc_core::law::Order;
+use esc_core::law::{Order, RestMode};
 use esc_core::objective::Field;
 use esc_core::scenario::ControlMode;
+use esc_core::simulate::Summary;
 use esc_core::tuning::{self, TuneRequest};
 use esc_core::Scenario;
 use std::io::Write;
@@ -16,9 +17,9 @@ use std::time::Instant;
 /// Propose a, c, ε, Ω (and the filter) for a robot, then verify them in simulation.
 ///
 /// The robot, the objective and the control loop come from the scenario (table1 by default);
-/// the options below override them. Two laws (--law): `third`, the paper's, for a quartic J
-/// and a delay known exactly (the default there), and `bounded` (the default on any other
-/// field or with --delay-uncertainty), whose design needs no model of J:
+/// the options below override them. Two laws (--law): `bounded`, the default, whose design
+/// needs no model of J, no start distance and no exact delay, and `third`, the paper's, for a
+/// quartic J, a known J(0) and a delay known exactly:
 ///   1. ω the largest with ω τ_eff (1 + u) ≤ 0.72 rad, at most 2π/ε_min and 25 samples a
 ///      period when sampled (a continuous scenario is sampled at 100 samples a period);
 ///   2. Ω = min(5 rad/s, ω/20, robot.omega_max/2), A = min(0.2 m · Ω, 0.95 robot.v_max);
@@ -40,8 +41,11 @@ use std::time::Instant;
 ///      reading.
 ///
 /// Writes the design as a scenario file (--out), checks it, and simulates it (sampled,
-/// saturated and delayed as the scenario says) to report time_to_0.01. The exit status is 1
-/// when the verifying run does not converge.
+/// saturated and delayed as the scenario says) to report time_to_0.01 (with law.rest = auto:
+/// the time to rest and the distance it rests at). It then runs the design from 16 other
+/// starts, 8 directions at the start's distance and 8 at twice it (the robot does not know how
+/// far the source is), and reports how many converge. The exit status is 1 when the verifying
+/// run from the scenario's start does not converge.
 #[derive(clap::Args)]
 #[command(verbatim_doc_comment)]
 pub struct TuneArgs {
@@ -81,8 +85,7 @@ pub struct TuneArgs {
     #[arg(long, value_name = "J")]
     pub j0: Option<f64>,
 
-    /// The law to design: third or bounded [default: third on a quartic with an exact delay,
-    /// else bounded]
+    /// The law to design: bounded or third (the paper's) [default: bounded]
     #[arg(long, value_name = "LAW", value_parser = parse_law)]
     pub law: Option<Order>,
 
@@ -147,18 +150,32 @@ pub fn run(args: TuneArgs) -> Result<()> {
         ),
     );
     match &proposal.bounded {
-        Some(b) => add_line(&mut text, format!(
-            "  law.order = bounded: law.epsilon = {:.6e} s (ε_min {:.4e}), law.omega = {:.6} rad/s, \
+        Some(b) => add_line(
+            &mut text,
+            format!(
+                "  law.order = bounded: law.epsilon = {:.6e} s (ε_min {:.4e}), law.omega = {:.6} rad/s, \
              law.speed_amplitude = {:.6} m/s, law.phase_gain = {:.6}, law.gradient_time = {:.6} s, \
              law.increment_clip = {}, control.rate_hz = {:.6} Hz; ω τ_eff (1 + {}) = {:.3} rad",
-            proposal.epsilon, proposal.epsilon_min, proposal.omega, b.speed_amplitude, b.phase_gain,
-            b.gradient_time, b.increment_clip, b.control_rate_hz, b.delay_uncertainty, b.worst_phase_lag
-        )),
-        None => add_line(&mut text, format!(
-            "  law.a = {:.6e}, law.c = {:.6e}, law.epsilon = {:.6e} s (ε_min {:.4e}), law.omega = {:.6} rad/s, \
-             law.delay_compensation = {:.6e} s",
-            proposal.a, proposal.c, proposal.epsilon, proposal.epsilon_min, proposal.omega, proposal.delay_compensation
-        )),
+                proposal.epsilon,
+                proposal.epsilon_min,
+                proposal.omega,
+                b.speed_amplitude,
+                b.phase_gain,
+                b.gradient_time,
+                b.increment_clip,
+                b.control_rate_hz,
+                b.delay_uncertainty,
+                b.worst_phase_lag
+            ),
+        ),
+        None => {
+            add_line(&mut text, format!(
+                "  law.a = {:.6e}, law.c = {:.6e}, law.epsilon = {:.6e} s (ε_min {:.4e}), law.omega = {:.6} rad/s, \
+                 law.delay_compensation = {:.6e} s",
+                proposal.a, proposal.c, proposal.epsilon, proposal.epsilon_min, proposal.omega, proposal.delay_compensation
+            ));
+            add_line(&mut text, THIRD_ORDER_LIMITS.to_string());
+        }
     }
     add_line(
         &mut text,
@@ -206,6 +223,7 @@ pub fn run(args: TuneArgs) -> Result<()> {
             run.measurement.delay = delay;
             converged &= verify(&run, &mut text)?;
         }
+        verify_starts(s, &mut text)?;
         add_line(
             &mut text,
             format!(
@@ -227,11 +245,84 @@ pub fn run(args: TuneArgs) -> Result<()> {
     Ok(())
 }
 
+/// What `--law third` cannot promise, printed with its design.
+const THIRD_ORDER_LIMITS: &str =
+    "  the paper's third-order law: the design assumes a quartic J, the start's J(0) and an \
+exactly known delay; from other starts, or with the delay off by its jitter, it may not converge \
+(the starts below say how often it does); without --law, esc tune designs the bounded law, which \
+needs none of these";
+
+/// Rest distance within which a run with `law.rest = "auto"` counts as converged, m.
+const REST_TOLERANCE: f64 = 0.05;
+
+/// Whether a run reached the source: at rest within [`REST_TOLERANCE`] with `law.rest =
+/// "auto"`, else its orbit centre within 0.01 m.
+fn converged(s: &Scenario, summary: &Summary) -> bool {
+    if summary.diverged {
+        return false;
+    }
+    match s.law.rest {
+        RestMode::Auto => summary.rest_distance.is_some_and(|d| d <= REST_TOLERANCE),
+        RestMode::Off => summary.time_to_tolerance.is_some(),
+    }
+}
+
+/// Runs `s` from 8 directions at the start's distance from the target and 8 at twice it (with
+/// twice the time), on two threads, and reports how many converge.
+fn verify_starts(s: &Scenario, text: &mut String) -> Result<()> {
+    let (tx, ty) = s.objective().target();
+    let distance = (s.robot.x0 - tx).hypot(s.robot.y0 - ty);
+    let starts: Vec<Scenario> = [1.0, 2.0]
+        .into_iter()
+        .flat_map(|scale| (0..8).map(move |k| (scale, f64::from(k) * std::f64::consts::TAU / 8.0)))
+        .map(|(scale, angle)| {
+            let mut run = s.clone();
+            run.robot.x0 = tx + scale * distance * angle.cos();
+            run.robot.y0 = ty + scale * distance * angle.sin();
+            run.sim.t_end *= scale;
+            run
+        })
+        .collect();
+    let results: Vec<Result<bool>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = starts
+            .chunks(starts.len() / 2)
+            .map(|chunk| {
+                scope.spawn(move || {
+                    chunk
+                        .iter()
+                        .map(|run| Ok(converged(run, &esc_core::run(run, |_| {})?)))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("a start's run"))
+            .collect()
+    });
+    let results = results.into_iter().collect::<Result<Vec<bool>>>()?;
+    let count = |half: &[bool]| half.iter().filter(|&&c| c).count();
+    add_line(text, format!(
+        "  from other starts (8 directions each, t_end scaled with the distance): {}/8 converged at {distance:.3} m, {}/8 at {:.3} m",
+        count(&results[..8]),
+        count(&results[8..]),
+        2.0 * distance
+    ));
+    Ok(())
+}
+
 /// Simulates `s` and reports it; true when it converged.
 fn verify(s: &Scenario, text: &mut String) -> Result<bool> {
     let started = Instant::now();
     let summary = esc_core::run(s, |_| {})?;
     let wall = started.elapsed().as_secs_f64();
+    if s.law.rest == RestMode::Auto {
+        add_line(text, format!(
+            "  at rest (law.rest = auto): time_to_rest = {}, rest_distance = {} (counts as converged within {REST_TOLERANCE} m)",
+            summary.time_to_rest.map_or("null".to_string(), |t| format!("{t} s")),
+            summary.rest_distance.map_or("null".to_string(), |d| format!("{d:.3e} m")),
+        ));
+    }
     add_line(text, format!(
         "  verified ({}, measurement.delay = {} s, t_end = {} s, {:.2} s wall): time_to_0.01 = {}, final distance {:.3e} m, diverged: {}",
         match s.control.mode {
@@ -247,13 +338,13 @@ fn verify(s: &Scenario, text: &mut String) -> Result<bool> {
         summary.final_distance,
         summary.diverged
     ));
-    Ok(summary.time_to_tolerance.is_some() && !summary.diverged)
+    Ok(converged(s, &summary))
 }
 
 fn parse_law(text: &str) -> Result<Order, String> {
     match text {
-        "third" => Ok(Order::Third),
         "bounded" => Ok(Order::Bounded),
+        "third" => Ok(Order::Third),
         other => Err(format!("`{other}`: esc tune designs `third` or `bounded`")),
     }
 }

@@ -98,6 +98,8 @@ fn tuned_run(delay: f64, dir: &Path) -> serde_json::Value {
             "tune",
             "--preset",
             "table1",
+            "--law",
+            "third",
             "--delay",
             &delay_text,
             "--out",
@@ -177,6 +179,8 @@ fn tuned_sampled_design_compensates_the_hold_and_closes_in() {
             "tune",
             "--preset",
             "table1",
+            "--law",
+            "third",
             "--rate-hz",
             "10000",
             "--delay",
@@ -253,6 +257,65 @@ fn tune_designs_the_bounded_law_for_an_uncertain_delay() {
     let third = esc(&[&args[..], &["--law", "third"]].concat(), dir.path());
     assert!(!third.status.success());
     assert!(stderr(&third).contains("--law bounded"), "{}", stderr(&third));
+}
+
+/// Without `--law`, `esc tune --preset table1` designs the bounded law, and that design
+/// converges from starts twice as far as the one it was tuned from (simulated here, 4 of the
+/// 8 directions it reports on); `--law third` prints the paper's law's assumptions.
+#[test]
+fn tune_designs_the_bounded_law_by_default_and_reports_other_starts() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("default.toml");
+    let args = ["tune", "--preset", "table1", "--out", file.to_str().unwrap()];
+    let output = esc(&args, dir.path());
+    assert!(output.status.success(), "{}{}", stdout(&output), stderr(&output));
+    assert!(
+        stdout(&output).contains("8/8 converged at 0.849 m, 8/8 at 1.697 m"),
+        "{}",
+        stdout(&output)
+    );
+    let s: toml::Table = std::fs::read_to_string(&file).unwrap().parse().unwrap();
+    assert_eq!(s["law"]["order"].as_str(), Some("bounded"));
+    let float = |section: &str, key: &str| s[section][key].as_float().unwrap();
+    let (xd, yd) = (float("objective", "xd"), float("objective", "yd"));
+    let start = (float("robot", "x0") - xd).hypot(float("robot", "y0") - yd);
+    assert!((start - 0.8485).abs() < 1e-3, "{start}");
+    let t_end = float("sim", "t_end");
+    for (k, (dx, dy)) in [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)]
+        .into_iter()
+        .enumerate()
+    {
+        let (x0, y0) = (xd + 2.0 * start * dx, yd + 2.0 * start * dy);
+        let out = dir.path().join(format!("far-{k}"));
+        simulate(
+            &[
+                "--scenario",
+                file.to_str().unwrap(),
+                "--set",
+                &format!("robot.x0={x0}"),
+                "--set",
+                &format!("robot.y0={y0}"),
+                "--set",
+                &format!("sim.t_end={}", 2.0 * t_end),
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            dir.path(),
+        );
+        let summary = summary(&out.join("summary.json"));
+        assert!(
+            summary["time_to_0.01"].is_number(),
+            "from ({x0}, {y0}): {summary}"
+        );
+    }
+    let third = esc(&[&args[..], &["--law", "third"]].concat(), dir.path());
+    assert!(third.status.success(), "{}", stderr(&third));
+    assert!(
+        stdout(&third).contains("the design assumes a quartic J"),
+        "{}",
+        stdout(&third)
+    );
+    assert!(stdout(&third).contains("from other starts"), "{}", stdout(&third));
 }
 
 /// On a field that is not a quartic `esc tune` designs the bounded law (it used to refuse).

@@ -1,6 +1,7 @@
 //! Divergence, `final_distance` and `time_to_0.01` are judged on the centre of the dither orbit
 //! (the position averaged over one dither period), not on a state inside one period.
 
+use esc_core::law::Order;
 use esc_core::simulate::{output_times, Simulation};
 use esc_core::tuning::{tune, TuneRequest};
 use esc_core::{preset, run, Scenario};
@@ -54,7 +55,7 @@ fn final_distance_is_that_of_the_period_average_at_any_t_end() {
         convergence_time: 20.0,
         epsilon_min: 0.001,
         delay_uncertainty: 0.0,
-        law: None,
+        law: Some(Order::Third),
     };
     let tuned = tune(&table1(&[]), &request).unwrap().scenario;
     let epsilon = tuned.law.epsilon;

@@ -11,7 +11,7 @@ OUT=docs/studies
 $ESC sweep --preset table1 --set sim.t_end=40 --range measurement.delay=0:0.25:51 --out $OUT/delay-grid
 $ESC sweep --preset table1 --set sim.t_end=40 --uniform measurement.delay=0:0.25 --draws 100 --out $OUT/delay-plain
 $ESC sweep --preset table1 --set sim.t_end=40 --uniform measurement.delay=0:0.25 --draws 100 --delay-aware --out $OUT/delay-tuned
-$ESC tune --preset table1 --delay 0.0005 --out $OUT/delay-tuned/tuned-0.0005.toml
+$ESC tune --preset table1 --law third --delay 0.0005 --out $OUT/delay-tuned/tuned-0.0005.toml
 
 # 2. Basin: rings of 16 starting points at 0.85, 1.2 and 1.6 m around the target.
 $ESC sweep --preset table1 --set sim.t_end=60 --ic-ring radius=0.85,n=16 --ic-ring radius=1.2,n=16 \

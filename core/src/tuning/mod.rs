@@ -316,7 +316,7 @@ mod tests {
             convergence_time: 20.0,
             epsilon_min: 0.001,
             delay_uncertainty: 0.0,
-            law: None,
+            law: Some(Order::Third),
         };
         let p = tune(&preset("table1").unwrap(), &request).unwrap();
         // 2τ/ε_min = 1: ε = 2τ, the delay is half a period and compensated.
@@ -341,7 +341,7 @@ mod tests {
             convergence_time: 10.0,
             epsilon_min: 0.001,
             delay_uncertainty: 0.0,
-            law: None,
+            law: Some(Order::Third),
         };
         let p = tune(&base, &request).unwrap();
         assert!(p.predicted_time.unwrap() <= 10.0 + 1e-6, "{p:?}");

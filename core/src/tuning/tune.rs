@@ -12,21 +12,9 @@ pub struct TuneRequest {
     pub epsilon_min: f64,
     /// u: the true delay may be anywhere in [(1 − u) τ, (1 + u) τ].
     pub delay_uncertainty: f64,
-    /// The law to design; `None`: the third-order law on a quartic with an exactly known delay,
-    /// else the bounded law.
+    /// The law to design; `None`: the bounded law, whose design needs neither the shape of J,
+    /// nor the start's distance, nor the exact delay (`Some(Order::Third)`: the paper's law).
     pub law: Option<Order>,
-}
-
-impl TuneRequest {
-    /// The law [`tune`] designs for `base`.
-    pub fn law_for(&self, base: &Scenario) -> Order {
-        self.law
-            .unwrap_or(if quartic(base).is_some() && self.delay_uncertainty == 0.0 {
-                Order::Third
-            } else {
-                Order::Bounded
-            })
-    }
 }
 
 /// `esc tune`'s proposal and the numbers behind it.
@@ -106,7 +94,7 @@ pub fn tune(base: &Scenario, request: &TuneRequest) -> Result<Proposal, TuneErro
             "--delay-uncertainty = {u}: must be a fraction in [0, 1)"
         )));
     }
-    match request.law_for(base) {
+    match request.law.unwrap_or(Order::Bounded) {
         Order::Bounded => super::bounded::tune_bounded(base, request),
         Order::Third if u > 0.0 => Err(TuneError::Request(format!(
             "--law third --delay-uncertainty {u}: the third-order law needs the delay to a fraction \
