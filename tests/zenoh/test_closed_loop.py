@@ -239,3 +239,23 @@ def test_the_bounded_law_drives_both_lights_through_the_node(tmp_path, processes
             s.undeclare()
     finally:
         peer.close()
+
+
+def test_the_defaults_reach_the_light(processes):
+    """esc-node and esc-robot-sim with no configuration at all (only the network flags): the
+    bounded law of `burger-light-gaussian` at 50 Hz, in real time and not in lockstep. The
+    core puts that design within 0.05 m of the light at 11.4 s from 0.85 m; the robot the
+    simulator drives must be within 0.05 m of it at 30 s."""
+    endpoint = f"tcp/127.0.0.1:{free_port()}"
+    sim = processes([binary("esc-robot-sim"), "--t-end", "30", *net_flags(listen=[endpoint])])
+    time.sleep(0.5)
+    node = processes([binary("esc-node"), *net_flags(connect=[endpoint])])
+    try:
+        sim.proc.wait(timeout=90)
+    finally:
+        assert node.proc.poll() is None, node.stop()
+    code, _, err = sim.stop()
+    assert code == 0, err
+    final = [line for line in err.splitlines() if ", pose (" in line][-1]
+    x, y = (float(v) for v in final.split(", pose (")[1].split(")")[0].split(","))
+    assert math.dist((x, y), LAMP) < 0.05, final

@@ -40,6 +40,8 @@ fn robots(n: usize, measurement: MeasurementSource) -> Vec<esc_zenoh_node::confi
             .map(|i| RobotConfig {
                 namespace: format!("r{i}"),
                 measurement,
+                // The figures in docs/node.md were measured on Table 2's design.
+                preset: "table2".into(),
                 ..RobotConfig::default()
             })
             .collect(),

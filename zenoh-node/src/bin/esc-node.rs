@@ -17,7 +17,8 @@ use std::time::Duration;
 #[derive(Parser, Debug)]
 #[command(version, about = "ESC source seeking for ROS 2 robots over zenoh")]
 struct Args {
-    /// The node's configuration (TOML or json5); without it, one Burger on Table 2 over ros2dds.
+    /// The node's configuration (TOML or json5); without it, one Burger over ros2dds with the
+    /// bounded law of preset `burger-light-gaussian`.
     #[arg(short, long)]
     config: Option<PathBuf>,
     /// A zenoh configuration file (json5), used untouched; overrides the one the config names.

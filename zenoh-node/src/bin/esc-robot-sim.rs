@@ -16,7 +16,8 @@ use std::sync::Arc;
 #[derive(Parser, Debug)]
 #[command(version, about = "A virtual TurtleBot3 over zenoh for esc-node")]
 struct Args {
-    /// The simulator's configuration (TOML or json5); without it, one Burger on Table 2.
+    /// The simulator's configuration (TOML or json5); without it, one Burger on preset
+    /// `burger-light-gaussian`.
     #[arg(short, long)]
     config: Option<PathBuf>,
     /// A zenoh configuration file (json5), used untouched.

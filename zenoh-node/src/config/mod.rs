@@ -10,7 +10,7 @@ mod transport;
 pub(crate) use document::invalid;
 pub use document::{check_name, read_document, resolve, ConfigError};
 pub use options::{CmdVelType, MeasurementSource, PoseSource, RobotModel, SecondSource};
-pub use robot::{build_scenario, RobotConfig, ScenarioOverrides};
+pub use robot::{build_scenario, RobotConfig, ScenarioOverrides, DEFAULT_PRESET};
 pub use transport::TransportConfig;
 
 use crate::keys::Flavour;
@@ -93,13 +93,19 @@ mod tests {
     }
 
     #[test]
-    fn defaults_are_a_burger_on_table2() {
+    fn defaults_are_a_burger_on_the_bounded_law() {
         let (flavour, robots) = NodeConfig::default().validate().unwrap();
         assert_eq!(flavour, Flavour::Ros2dds);
         let s = &robots[0].scenario;
+        assert_eq!(s.law.order, esc_core::law::Order::Bounded);
         assert_eq!(
-            (s.law.a, s.law.c, s.robot.v_max, s.robot.v_quantum),
-            (0.01121, 10.0, 0.22, 0.01)
+            (
+                s.law.speed_amplitude,
+                s.control.rate_hz,
+                s.robot.v_max,
+                s.robot.v_quantum
+            ),
+            (0.21, 50.0, 0.22, 0.01)
         );
     }
 

@@ -7,6 +7,12 @@ use esc_core::{preset, Scenario};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 
+/// The preset of a robot whose configuration names none: the bounded law on a Burger at
+/// 50 Hz (a Gaussian light at Table 4's peak), which needs no model of the field and holds
+/// with the bridge's 5–25 ms pose age; Table 2's third-order design (`preset = "table2"`)
+/// crawls from 0.85 m to 0.80 m in 90 s behind the real bridge.
+pub const DEFAULT_PRESET: &str = "burger-light-gaussian";
+
 /// Core scenario keys by section (`law = { c = 20.0 }`), applied over the preset.
 pub type ScenarioOverrides = BTreeMap<String, BTreeMap<String, toml::Value>>;
 
@@ -117,7 +123,7 @@ impl Default for RobotConfig {
             stamp_max_future: 0.05,
             second_source: SecondSource::Fault,
             visualisation: false,
-            preset: "table2".into(),
+            preset: DEFAULT_PRESET.into(),
             scenario: ScenarioOverrides::new(),
         }
     }

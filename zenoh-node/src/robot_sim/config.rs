@@ -2,7 +2,7 @@
 
 use crate::config::{
     build_scenario, check_name, invalid, read_document, resolve, CmdVelType, ConfigError, RobotModel,
-    ScenarioOverrides, TransportConfig,
+    ScenarioOverrides, TransportConfig, DEFAULT_PRESET,
 };
 use crate::keys::Flavour;
 use esc_core::Scenario;
@@ -70,7 +70,7 @@ impl Default for SimRobotConfig {
             sensor_rate_hz: 50.0,
             command_delay: 0.0,
             command_timeout: 0.5,
-            preset: "table2".into(),
+            preset: DEFAULT_PRESET.into(),
             scenario: ScenarioOverrides::new(),
         }
     }
