@@ -9,7 +9,9 @@ the last command (clamped to the Burger's 0.22 m/s and 2.84 rad/s), publishes od
 (optionally) the light field at `odom_rate_hz`, each stamped with the wall time the pose was
 taken, and prints one JSON line per command received: `{"t": wall time, "v": .., "w": ..}`.
 Optional keys: `pose_age` [min, max] s (each sample shows the state that much older),
-`mocap_topic` (a geometry_msgs/PoseStamped of the same pose), `light` (the field's parameters).
+`mocap_topic` (a geometry_msgs/PoseStamped of the same pose), `light` (the field's parameters:
+xd, yd, ambient, peak, width, and optionally `profile` "flat-top" or "gaussian", `noise` σ of
+the Gaussian noise on every reading, `jump` [dx, dy] by which SIGUSR2 moves the light).
 SIGUSR1 stops the odometry (a failed driver) while the process stays up."""
 
 import collections
@@ -193,10 +195,12 @@ def stamp(t):
 
 
 def light(x, y, field_cfg):
-    """The flat-top light field J = ambient − peak·exp(−q²), q = r²/2w², of the burger-light
-    presets (an independent copy of the core's formula)."""
+    """The light field of the burger-light presets (an independent copy of the core's
+    formula): J = ambient − peak·exp(−q²) (flat-top, the default) or ambient − peak·exp(−q)
+    (gaussian), q = r²/2w²."""
     q = ((x - field_cfg["xd"]) ** 2 + (y - field_cfg["yd"]) ** 2) / (2 * field_cfg["width"] ** 2)
-    return field_cfg["ambient"] - field_cfg["peak"] * math.exp(-q * q)
+    exponent = q if field_cfg.get("profile") == "gaussian" else q * q
+    return field_cfg["ambient"] - field_cfg["peak"] * math.exp(-exponent)
 
 
 class Robot:
@@ -213,6 +217,7 @@ class Robot:
         self.odom_on = True
         self.history = collections.deque(maxlen=200)
         self.rng = random.Random(cfg.get("seed", 1))
+        self.noise_rng = random.Random(cfg.get("seed", 1) + 1)
         self.age_range = cfg.get("pose_age", [0.0, 0.0])
         self.node.reader("cmd_vel", Twist_)
         self.odom = self.node.writer("odom", Odometry_)
@@ -250,7 +255,13 @@ class Robot:
         if self.mocap is not None:
             self.mocap.write(PoseStamped_(header=Header_(stamp=stamp(t), frame_id="map"), pose=pose))
         if self.light is not None:
-            self.light.write(Float64_(data=light(x, y, self.cfg["light"])))
+            noise = self.noise_rng.gauss(0.0, self.cfg["light"].get("noise", 0.0))
+            self.light.write(Float64_(data=light(x, y, self.cfg["light"]) + noise))
+
+    def jump_light(self):
+        """Moves the light by its `jump` (SIGUSR2): the source moved under a resting robot."""
+        dx, dy = self.cfg["light"]["jump"]
+        self.cfg["light"] = dict(self.cfg["light"], xd=self.cfg["light"]["xd"] + dx, yd=self.cfg["light"]["yd"] + dy)
 
     def run(self):
         dt = 0.002
@@ -277,6 +288,7 @@ def main():
     cfg = json.loads(open(sys.argv[1]).read())
     robot = Robot(cfg)
     signal.signal(signal.SIGUSR1, lambda *_: setattr(robot, "odom_on", False))
+    signal.signal(signal.SIGUSR2, lambda *_: robot.jump_light())
     signal.signal(signal.SIGTERM, lambda *_: os._exit(0))
     print(json.dumps({"ready": True}), flush=True)
     robot.run()

@@ -368,3 +368,102 @@ def test_the_node_compensates_the_pose_age_it_measures(tmp_path, processes, dds_
     assert 0.014 < age < 0.020, snapshot
     assert age + 0.010 - 0.002 < tau_c < age + 0.010 + 0.020 + 0.002, snapshot
     assert "delay compensation τc = " in err and "median pose age at use" in err, err
+
+
+REST_NODE = """
+[[robots]]
+namespace = "tb3_0"
+model = "burger"
+pose_source = "odom"
+measurement = "float64"
+measurement_topic = "light"
+rate_hz = 50.0
+preset = "burger-light-gaussian"
+[robots.scenario.law]
+rest = "auto"
+"""
+# σ of the light's noise on every 50 Hz reading (counts of a 2000-count peak): the rest test
+# needs noise, and the core rests 28–32 s into this design at σ = 1 over 20 seeds.
+REST_NOISE = 1.0
+REST_JUMP = 0.5
+
+
+def core_rest(tmp_path):
+    """The core's time to rest for the node's design, pose age and noise."""
+    out = tmp_path / "core-rest"
+    sets = ["law.rest=auto", f"measurement.noise_variance={REST_NOISE ** 2}", "measurement.noise_sample_time=0", "sim.t_end=120"]
+    cmd = [binary("esc"), "simulate", "--preset", "burger-light-gaussian", *[a for k in sets for a in ("--set", k)], "--out", str(out)]
+    subprocess.run(cmd, check=True, capture_output=True)
+    return json.loads((out / "summary.json").read_text())["time_to_rest"]
+
+
+def rest_history(endpoint):
+    """A telemetry listener that keeps (wall time, rest phase) of every record."""
+    session = zenoh.open(zenoh_peer_config(connect=[endpoint], extra={"mode": "client"}))
+    history, lock = [], threading.Lock()
+
+    def on_record(sample):
+        record = cbor2.loads(sample.payload.to_bytes())
+        with lock:
+            history.append((time.time(), record["rest"]))
+
+    sub = session.declare_subscriber("tb3_0/esc/telemetry", on_record)
+    return session, sub, history, lock
+
+
+def wait_for_rest(robot, history, lock, since, timeout):
+    """The wall time from which telemetry says resting and the DDS robot has received only zero
+    velocity for 2 s (not a stream of dither), after `since`."""
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        with lock:
+            rested = next((t for t, phase in history if t > since and phase == "resting"), None)
+        if rested is not None and time.time() > rested + 2.0:
+            with robot.lock:
+                after = [(v, w) for t, v, w in robot.commands if t > rested + 0.1]
+            if after and all(c == (0.0, 0.0) for c in after):
+                return rested
+        time.sleep(0.1)
+    return None
+
+
+@pytest.mark.parametrize("distro,gid_size,domain", DISTROS)
+def test_a_burger_behind_the_bridge_comes_to_rest_and_follows_the_light(tmp_path, processes, dds_env, distro, gid_size, domain):
+    """Rest mode through the real bridge: a Burger with a noisy light (σ = 1 count on every
+    50 Hz reading) and 5–25 ms of pose age comes to rest, the DDS robot then receiving zero
+    velocity only, within 30 % of the core's time to rest; the light then jumps 0.5 m, and the
+    node leaves rest by itself, reaches the moved light and rests again."""
+    gaussian = preset("burger-light-gaussian")
+    o, r = gaussian["objective"], gaussian["robot"]
+    field_cfg = {k: o[k] for k in ("xd", "yd", "ambient", "peak", "width")}
+    light_cfg = dict(field_cfg, profile="gaussian", noise=REST_NOISE, jump=[REST_JUMP, 0.0])
+    robot_cfg = {"domain_id": domain, "gid_size": gid_size, "x0": r["x0"], "y0": r["y0"], "theta0": 0.0,
+                 "odom_rate_hz": 50, "pose_age": POSE_AGE, "light": light_cfg}
+    expected = core_rest(tmp_path)
+    _, endpoint = start_bridge(processes, tmp_path, distro, domain, namespace="/tb3_0")
+    robot = RobotProcess(processes, tmp_path, robot_cfg)
+    session, sub, history, lock = rest_history(endpoint)
+    try:
+        node = start_node(processes, tmp_path, endpoint, REST_NODE)
+        wait_for(lambda: robot.commands, 30, "commands at the DDS robot")
+        t0 = robot.commands[0][0]
+        rested = wait_for_rest(robot, history, lock, t0, 90)
+        assert rested is not None, (robot.poses[-1], history[-5:])
+        print(f"{distro}: at rest {rested - t0:.1f} s after the first command (core: {expected} s)")
+        assert abs((rested - t0) - expected) <= 0.3 * expected, (rested - t0, expected)
+        _, x, y, _ = robot.poses[-1]
+        assert math.dist((x, y), (o["xd"], o["yd"])) < 0.03, (x, y)
+
+        robot.signal(signal.SIGUSR2)
+        jumped = time.time()
+        moved = (o["xd"] + REST_JUMP, o["yd"])
+        wait_for(lambda: any(t > jumped and phase != "resting" for t, phase in list(history)), 10, "the node leaving rest")
+        again = wait_for_rest(robot, history, lock, jumped + 1.0, 120)
+        assert again is not None, (robot.poses[-1], history[-5:])
+        _, x, y, _ = robot.poses[-1]
+        print(f"{distro}: at rest again {again - jumped:.1f} s after the jump, {math.dist((x, y), moved):.4f} m from the light")
+        assert math.dist((x, y), moved) < 0.05, (x, y)
+        assert node.proc.poll() is None, node.stop()
+    finally:
+        sub.undeclare()
+        session.close()
