@@ -199,6 +199,7 @@ fn simulate(
     label: &str,
     mcap: Option<&Path>,
 ) -> Result<Outcome> {
+    esc_core::simulate::preflight(scenario)?;
     let mut sim = Simulation::new(scenario)?;
     let mut csv = TrajectoryCsv::create(&dir.join(TRAJECTORY_CSV))?;
     let mut summary = SummaryBuilder::for_scenario(scenario);

@@ -5,6 +5,44 @@ mod common;
 use common::*;
 use std::path::Path;
 
+/// The time "within 0.01 m from …" that docs/simulation.md's preset table gives for `preset`
+/// (a row such as "`ic-a`, `ic-b`, `ic-c`" lists one time per preset, in order), as printed.
+fn documented_time(preset: &str) -> String {
+    let docs =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/simulation.md")).unwrap();
+    let cells = docs
+        .lines()
+        .filter(|l| l.starts_with("| `"))
+        .map(|l| l.split('|').map(str::trim).collect::<Vec<_>>())
+        .find(|cells| cells[1].split(", ").any(|name| name == format!("`{preset}`")))
+        .unwrap_or_else(|| panic!("docs/simulation.md has no row for `{preset}`"));
+    let index = cells[1]
+        .split(", ")
+        .position(|name| name == format!("`{preset}`"))
+        .unwrap();
+    let times = cells[3]
+        .split("0.01 m from ")
+        .nth(1)
+        .and_then(|after| after.split(" s").next())
+        .unwrap_or_else(|| panic!("`{preset}`'s row gives no time to 0.01 m: {}", cells[3]));
+    let times: Vec<&str> = times.split(", ").collect();
+    times[index.min(times.len() - 1)].to_string()
+}
+
+/// A run's `time_to_0.01` equals the docs' figure for it to the digits the docs print (half
+/// of the last one, and the 0.01 s output grid).
+fn assert_documented(preset: &str, summary: &serde_json::Value) {
+    let text = documented_time(preset);
+    let documented: f64 = text.parse().unwrap();
+    let decimals = text.split('.').nth(1).map_or(0, str::len) as i32;
+    let tolerance = 0.5 * 10f64.powi(-decimals) + 0.01;
+    let measured = number(summary, "time_to_0.01");
+    assert!(
+        (measured - documented).abs() <= tolerance,
+        "{preset}: time_to_0.01 = {measured} s, docs/simulation.md says {documented} s (± {tolerance})"
+    );
+}
+
 /// Runs a preset into `dir/out` and reads back its trajectory and summary.
 fn run_preset(preset: &str, extra: &[&str], dir: &Path) -> (Trajectory, serde_json::Value) {
     let out = dir.join("out");
@@ -32,6 +70,7 @@ fn table1_starts_at_the_papers_speed_and_converges_within_20_s() {
     assert_eq!(csv.last()[TIME], 100.0);
     let time_to = number(&summary, "time_to_0.01");
     assert!(time_to <= 20.0, "time_to_0.01 = {time_to}");
+    assert_documented("table1", &summary);
     assert_eq!(summary["diverged"], false);
     assert_eq!(summary["preset"], "table1");
     assert_eq!(summary["steps"], 10_000_000, "ε/100 = 1e-5 s steps over 100 s");
@@ -77,6 +116,7 @@ fn converges(preset: &str) {
         summary["time_to_0.01"].is_number(),
         "{preset}: never stayed within 0.01 m of the target: {summary}"
     );
+    assert_documented(preset, &summary);
 }
 
 #[test]
@@ -238,5 +278,14 @@ fn the_plot_is_a_real_svg() {
     assert!(svg.contains("<svg"));
     for label in ["t [s]", "x [m]", "y [m]", "table1"] {
         assert!(svg.contains(label), "no `{label}` in the SVG");
+    }
+}
+
+#[test]
+fn the_burger_light_presets_reach_the_source_when_the_docs_say() {
+    for preset in ["burger-light-flat", "burger-light-gaussian"] {
+        let dir = tempfile::tempdir().unwrap();
+        let (_, summary) = run_preset(preset, &[], dir.path());
+        assert_documented(preset, &summary);
     }
 }

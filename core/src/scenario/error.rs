@@ -29,6 +29,26 @@ pub enum ScenarioError {
     /// No preset has this name.
     #[error("unknown preset `{0}`; `esc presets` lists them")]
     UnknownPreset(String),
+    /// The run's numbers overflow from its start, and this key's value is why.
+    #[error(
+        "`{key}` = {value:e}: the run's numbers overflow (its first steps are not finite); the \
+         largest {key} that keeps them finite here is {largest:.3e}"
+    )]
+    Overflow {
+        /// The key to blame (its default value keeps the numbers finite).
+        key: String,
+        /// The value given.
+        value: f64,
+        /// The value between the default and the one given, farthest from the default, that
+        /// keeps the numbers finite.
+        largest: f64,
+    },
+    /// The run's numbers overflow from its start, and no one key's default value avoids it.
+    #[error(
+        "the run's numbers overflow (its first steps are not finite), and no one key set back to \
+         its default avoids it: lower the gains, amplitudes and field coefficients"
+    )]
+    OverflowUnattributed,
 }
 
 pub(super) fn invalid(key: &str, value: impl std::fmt::Display, reason: &str) -> ScenarioError {

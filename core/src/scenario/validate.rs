@@ -44,7 +44,42 @@ fn limit(key: &str, value: f64) -> Result<(), ScenarioError> {
         "must be > 0 (inf for no limit)",
     )
 }
+/// The most integration steps a run may take.
+const MAX_STEPS: f64 = 1e11;
+
 impl Scenario {
+    /// Without `sim.step`, refuses the ε or control rate whose implicit step would make the run
+    /// take more than [`MAX_STEPS`] steps.
+    fn implicit_step_in_range(&self) -> Result<(), ScenarioError> {
+        if self.sim.t_end / self.step() <= MAX_STEPS {
+            return Ok(());
+        }
+        let (key, value, step) = match self.control.mode {
+            ControlMode::Continuous => ("law.epsilon", self.law.epsilon, "ε/100"),
+            ControlMode::Sampled => (
+                "control.rate_hz",
+                self.control.rate_hz,
+                "a tenth of the control period",
+            ),
+        };
+        Err(invalid(
+            key,
+            value,
+            &format!("the integration step {step} makes sim.t_end a run of more than 1e11 steps: raise {key} or set sim.step"),
+        ))
+    }
+
+    /// Refuses `key = value` when it makes more than [`MAX_STEPS`] events (`rate` a second)
+    /// in `sim.t_end`.
+    fn events_in_range(&self, key: &str, value: f64, rate: f64) -> Result<(), ScenarioError> {
+        require(
+            key,
+            value,
+            self.sim.t_end * rate <= MAX_STEPS,
+            "makes more than 1e11 events in sim.t_end",
+        )
+    }
+
     /// Refuses `key = value` (in force when `used`) outside the sampled mode, whose sample
     /// sequence it needs.
     fn sampled_only(
@@ -170,6 +205,14 @@ impl Scenario {
         non_negative("measurement.delay", m.delay)?;
         non_negative("measurement.quantum", m.quantum)?;
         non_negative("measurement.sample_rate_hz", m.sample_rate_hz)?;
+        self.events_in_range("measurement.sample_rate_hz", m.sample_rate_hz, m.sample_rate_hz)?;
+        if m.noise_sample_time > 0.0 {
+            self.events_in_range(
+                "measurement.noise_sample_time",
+                m.noise_sample_time,
+                1.0 / m.noise_sample_time,
+            )?;
+        }
         non_negative("measurement.delay_jitter", m.delay_jitter)?;
         require(
             "measurement.delay_jitter",
@@ -192,6 +235,7 @@ impl Scenario {
             "must be below robot.v_max",
         )?;
         positive("control.rate_hz", self.control.rate_hz)?;
+        self.events_in_range("control.rate_hz", self.control.rate_hz, self.control.rate_hz)?;
         if self.control.quantisation == Quantisation::ErrorFeedback
             && self.control.mode != ControlMode::Sampled
         {
@@ -203,14 +247,17 @@ impl Scenario {
         }
         let s = &self.sim;
         positive("sim.t_end", s.t_end)?;
-        if let Some(h) = s.step {
-            positive("sim.step", h)?;
-            require(
-                "sim.step",
-                h,
-                s.t_end / h <= 1e11,
-                "more than 1e11 steps: raise sim.step",
-            )?;
+        match s.step {
+            Some(h) => {
+                positive("sim.step", h)?;
+                require(
+                    "sim.step",
+                    h,
+                    s.t_end / h <= MAX_STEPS,
+                    "more than 1e11 steps: raise sim.step",
+                )?;
+            }
+            None => self.implicit_step_in_range()?,
         }
         positive("sim.output_interval", s.output_interval)?;
         require(

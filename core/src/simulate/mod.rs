@@ -23,12 +23,14 @@ use crate::with_field;
 mod continuous;
 mod lanes;
 mod measure;
+mod preflight;
 mod sampled;
 mod summary;
 
 pub use crate::estimate::SourceEstimate;
 pub use lanes::{lane_key, run_lanes, LaneError, LaneKey, LANES};
 use measure::{measurement_chain, Ideal, Measure, MeasurePath, Noisy};
+pub use preflight::preflight;
 use sampled::Sampled;
 pub use summary::{Summary, SummaryBuilder, CONVERGENCE_TOLERANCE, REST_WINDOW};
 
@@ -291,6 +293,7 @@ impl Simulation {
 /// Runs a scenario to `sim.t_end`, handing each output row (every `sim.output_interval`, the
 /// first at t = 0, a last one at `t_end`) to `on_row`.
 pub fn run(s: &Scenario, mut on_row: impl FnMut(&Sample)) -> Result<Summary, ScenarioError> {
+    preflight(s)?;
     let mut sim = Simulation::new(s)?;
     let mut summary = SummaryBuilder::for_scenario(s);
     for t in output_times(s.sim.t_end, s.sim.output_interval) {

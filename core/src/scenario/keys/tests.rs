@@ -51,6 +51,61 @@ fn validate_refuses_each_value_outside_the_tables_range_by_name() {
     }
 }
 
+/// Whether `value` lies in `range` as the table states it.
+fn in_range(range: Range, value: f64) -> bool {
+    match range {
+        Range::Positive => value.is_finite() && value > 0.0,
+        Range::AboveOne => value.is_finite() && value > 1.0,
+        Range::NonNegative => value.is_finite() && value >= 0.0,
+        Range::Finite => value.is_finite(),
+        Range::Limit => value > 0.0,
+        Range::AtLeastOne => value >= 1.0 && value.fract() == 0.0,
+        Range::EvenPower => [2.0, 4.0, 6.0, 8.0].contains(&value),
+        Range::Any => true,
+    }
+}
+
+#[test]
+fn validate_accepts_a_value_inside_each_tables_range() {
+    let contexts = [
+        vec![],
+        vec!["filter.enabled=true"],
+        vec!["objective.kind=\"light\""],
+        vec!["objective.kind=\"power\""],
+        vec!["control.mode=\"sampled\""],
+    ];
+    let bases: Vec<Scenario> = contexts
+        .iter()
+        .map(|c| Scenario::default().with_assignments(c).unwrap())
+        .collect();
+    for k in KEYS
+        .iter()
+        .filter(|k| matches!(k.ty, KeyType::Real | KeyType::Integer))
+    {
+        let default =
+            value_in(&bases[0], k.name).and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)));
+        let mut candidates = vec![1.0, 2.0, 4.0, 0.5, 1.5];
+        if let Some(d) = default {
+            candidates.splice(0..0, [d * 1.1, d * 0.9, d + 1.0]);
+        }
+        let accepted = candidates.iter().filter(|&&v| in_range(k.range, v)).any(|&v| {
+            let value = match k.ty {
+                KeyType::Integer => toml::Value::Integer(v.round() as i64),
+                _ => toml::Value::Float(v),
+            };
+            bases.iter().any(|base| {
+                base.with_overrides(vec![(k.name.to_string(), value.clone())])
+                    .is_ok()
+            })
+        });
+        assert!(
+            accepted,
+            "`{}` ({}): no value inside the stated range is accepted",
+            k.name, k.range
+        );
+    }
+}
+
 #[test]
 fn choices_number_their_items_from_one() {
     assert_eq!(LAW_ORDER.value_of("third"), Some(2));
