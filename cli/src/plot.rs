@@ -165,6 +165,23 @@ fn path_panel(area: &DrawingArea<SVGBackend, Shift>, figure: &Figure) -> Result<
     legend(&mut chart, points().map(|p| (p[1], p[2])).chain(marks))
 }
 
+/// A log axis' label in plain numbers: 0.001, 0.02, 1, 100 (two significant digits), or 1e-5
+/// beyond four places either way.
+pub fn log_label(v: f64) -> String {
+    let k = v.log10().floor() as i32;
+    let mantissa = (v / 10f64.powi(k) * 10.0).round() / 10.0;
+    match k {
+        0..=4 => format!("{}", mantissa * 10f64.powi(k)),
+        -4..=-1 => format!(
+            "{:.*}",
+            (-k) as usize + usize::from(mantissa.fract() != 0.0),
+            mantissa * 10f64.powi(k)
+        ),
+        _ if mantissa == 1.0 => format!("1e{k}"),
+        _ => format!("{mantissa}e{k}"),
+    }
+}
+
 /// The orbit centre's distance to the target against time, log scale, with the 0.01 m line.
 fn distance_panel(area: &DrawingArea<SVGBackend, Shift>, figure: &Figure, t_end: f64) -> Result<()> {
     let distances = figure.traces.iter().flat_map(|t| t.points.iter().map(|p| p[3]));
@@ -184,7 +201,7 @@ fn distance_panel(area: &DrawingArea<SVGBackend, Shift>, figure: &Figure, t_end:
         .y_desc("orbit centre to target [m]")
         .axis_desc_style((FONT, 16))
         .label_style((FONT, 13))
-        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .y_label_formatter(&|v| log_label(*v))
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
     let floor = low.max(1e-12) * 0.5;
@@ -300,6 +317,17 @@ fn equal_spans(x: Range<f64>, y: Range<f64>) -> (Range<f64>, Range<f64>) {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn log_labels_are_plain_numbers() {
+        let labels: Vec<String> = [1e-5, 1e-4, 0.001, 0.002, 0.05, 1.0, 20.0, 1000.0, 1e5]
+            .map(super::log_label)
+            .into();
+        assert_eq!(
+            labels,
+            ["1e-5", "0.0001", "0.001", "0.002", "0.05", "1", "20", "1000", "1e5"]
+        );
+    }
     use super::*;
 
     /// 100 000 rows of a run that converges monotonically: no polyline keeps more points than

@@ -577,3 +577,105 @@ fn sharded_sweep_merges_into_the_unsharded_files_and_resumes() {
         stderr(&partial)
     );
 }
+
+/// A sweep over two keys draws the second by colour, says so in the title, labels the log
+/// axis at decades in plain numbers and keeps the legend outside the data (a panel right of
+/// the plot area).
+#[test]
+fn sweep_plots_show_the_second_key_and_plain_decades() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("two");
+    let output = sweep(
+        &[
+            "--preset",
+            "burger-light-gaussian",
+            "--set",
+            "sim.t_end=30",
+            "--grid",
+            "measurement.noise_variance=0,9",
+            "--grid",
+            "measurement.quantum=0,1",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let svg = std::fs::read_to_string(out.join("final_distance.svg")).unwrap();
+    assert!(
+        svg.contains("final distance (colour: measurement.quantum)"),
+        "no colour note"
+    );
+    for entry in [
+        "measurement.quantum = 0",
+        "measurement.quantum = 1",
+        "not converged",
+    ] {
+        assert!(svg.contains(entry), "no legend entry `{entry}`");
+    }
+    // Tick labels are whole decades in plain numbers, none like "1e-2.5".
+    let texts: Vec<&str> = svg
+        .split("<text")
+        .skip(1)
+        .map(|t| {
+            t.split('>')
+                .nth(1)
+                .unwrap_or("")
+                .split('<')
+                .next()
+                .unwrap()
+                .trim()
+        })
+        .collect();
+    assert!(
+        texts
+            .iter()
+            .any(|t| ["0.01", "0.001", "0.0001", "0.1"].contains(t)),
+        "{texts:?}"
+    );
+    assert!(
+        !texts.iter().any(|t| t.starts_with("1e-") && t.contains('.')),
+        "{texts:?}"
+    );
+    // The legend's text starts right of every data point.
+    let x_of = |tag: &str, attr: &str| -> Vec<f64> {
+        svg.split(tag)
+            .skip(1)
+            .filter_map(|t| {
+                t.split(&format!("{attr}=\""))
+                    .nth(1)?
+                    .split('"')
+                    .next()?
+                    .parse()
+                    .ok()
+            })
+            .collect()
+    };
+    let legend_x = svg
+        .split("<text")
+        .filter(|t| {
+            t.split('<')
+                .next()
+                .unwrap()
+                .trim_end()
+                .ends_with("measurement.quantum = 0")
+        })
+        .find_map(|t| t.split("x=\"").nth(1)?.split('"').next()?.parse::<f64>().ok())
+        .unwrap();
+    let rightmost = x_of("<circle", "cx")
+        .into_iter()
+        .filter(|&x| x < legend_x - 40.0)
+        .fold(0.0, f64::max);
+    assert!(
+        rightmost > 0.0 && rightmost < legend_x,
+        "{rightmost} vs {legend_x}"
+    );
+    assert!(
+        x_of("<circle", "cx")
+            .iter()
+            .filter(|&&x| x > legend_x - 40.0)
+            .count()
+            <= 6,
+        "data under the legend"
+    );
+}
