@@ -159,13 +159,16 @@ pub fn write_all(
     let x_desc = columns[xi].as_str();
     let groups = Groups::of(columns, records, xi, rings);
     let xs = dodged(&numeric(records, xi).unwrap_or_default(), &groups);
-    let mut figures = vec![
-        time_figure(name, x_desc, records, &xs, &groups),
-        distance_figure(name, x_desc, records, &xs, &groups),
-        success_figure(name, x_desc, records, &xs, &groups),
-    ];
+    let data = Data {
+        name,
+        x_desc,
+        records,
+        xs,
+        groups,
+    };
+    let mut figures = vec![time_figure(&data), distance_figure(&data), success_figure(&data)];
     if records.iter().any(|r| r.measured_rate.is_some()) {
-        figures.push(rate_figure(name, x_desc, records, &xs));
+        figures.push(rate_figure(name, x_desc, records, &data.xs));
     }
     let mut written = Vec::new();
     for figure in &figures {
@@ -217,25 +220,36 @@ fn group_entries(groups: &Groups, marker: Marker, single: &str, color: RGBColor)
     }
 }
 
-fn time_figure<'a>(
-    name: &str,
+/// What every figure of a sweep draws from.
+struct Data<'a> {
+    name: &'a str,
     x_desc: &'a str,
-    records: &[Record],
-    xs: &[f64],
-    groups: &Groups,
-) -> Figure<'a> {
+    records: &'a [Record],
+    /// Each run's x (dodged by group).
+    xs: Vec<f64>,
+    groups: Groups,
+}
+
+/// One series per group, in its colour (the converged colour for a single group).
+fn per_group(groups: &Groups, marker: Marker, points: impl Fn(&[usize]) -> Vec<(f64, f64)>) -> Vec<Series> {
     let single = groups.key.is_none();
-    let series = (0..groups.members.len())
+    (0..groups.members.len())
         .map(|g| Series {
             color: if single { CONVERGED } else { groups.color(g) },
-            marker: Marker::Filled,
-            points: groups.members[g]
-                .1
-                .iter()
-                .filter_map(|&i| records[i].summary.time_to_tolerance.map(|t| (xs[i], t)))
-                .collect(),
+            marker,
+            points: points(&groups.members[g].1),
         })
-        .collect();
+        .collect()
+}
+
+fn time_figure<'a>(d: &Data<'a>) -> Figure<'a> {
+    let (name, x_desc, records, xs, groups) = (d.name, d.x_desc, d.records, &d.xs[..], &d.groups);
+    let series = per_group(groups, Marker::Filled, |members| {
+        members
+            .iter()
+            .filter_map(|&i| records[i].summary.time_to_tolerance.map(|t| (xs[i], t)))
+            .collect()
+    });
     Figure {
         file: "time_to_0.01.svg",
         title: format!("{name}: time to 0.01 m{}", groups.note()),
@@ -249,13 +263,8 @@ fn time_figure<'a>(
 
 /// The outcomes, by marker: converged (filled), not converged (hollow), diverged (a cross at
 /// the last distance); by colour the groups, or the outcomes when there is one group.
-fn distance_figure<'a>(
-    name: &str,
-    x_desc: &'a str,
-    records: &[Record],
-    xs: &[f64],
-    groups: &Groups,
-) -> Figure<'a> {
+fn distance_figure<'a>(d: &Data<'a>) -> Figure<'a> {
+    let (name, x_desc, records, xs, groups) = (d.name, d.x_desc, d.records, &d.xs[..], &d.groups);
     let outcomes: [(&str, Marker, RGBColor, Pick<bool>); 3] = [
         ("converged", Marker::Filled, CONVERGED, |r| {
             r.summary.time_to_tolerance.is_some()
@@ -303,26 +312,15 @@ fn distance_figure<'a>(
     }
 }
 
-fn success_figure<'a>(
-    name: &str,
-    x_desc: &'a str,
-    records: &[Record],
-    xs: &[f64],
-    groups: &Groups,
-) -> Figure<'a> {
-    let single = groups.key.is_none();
-    let series = (0..groups.members.len())
-        .map(|g| Series {
-            color: if single { CONVERGED } else { groups.color(g) },
-            marker: Marker::Line,
-            points: success_rate(
-                groups.members[g]
-                    .1
-                    .iter()
-                    .map(|&i| (xs[i], records[i].summary.time_to_tolerance.is_some())),
-            ),
-        })
-        .collect();
+fn success_figure<'a>(d: &Data<'a>) -> Figure<'a> {
+    let (name, x_desc, records, xs, groups) = (d.name, d.x_desc, d.records, &d.xs[..], &d.groups);
+    let series = per_group(groups, Marker::Line, |members| {
+        success_rate(
+            members
+                .iter()
+                .map(|&i| (xs[i], records[i].summary.time_to_tolerance.is_some())),
+        )
+    });
     Figure {
         file: "success_rate.svg",
         title: format!("{name}: success rate{}", groups.note()),
