@@ -18,8 +18,9 @@ use crate::progress::Bars;
 use crate::source::ScenarioSource;
 use anyhow::{anyhow, bail, Context, Result};
 use esc_core::simulate::LANES;
+use esc_core::Scenario;
 use execute::Runner;
-use plan::plan;
+use plan::{plan, Plan};
 use record::{csv_header, csv_row};
 pub use record::{Record, SWEEP_CSV};
 use shard::{parse_shard, Manifest, MergeArgs, Part, Shard};
@@ -168,24 +169,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         })
     };
     if let Some(shard) = args.shard {
-        if args.compare_threads || args.compare_lanes {
-            bail!("--compare-threads and --compare-lanes run the whole sweep twice; they do not combine with --shard");
-        }
-        if args.format != Format::Csv {
-            bail!(
-                "--format parquet or both does not combine with --shard: shards write CSV parts, \
-                 which `esc sweep merge` joins into sweep.csv"
-            );
-        }
-        let manifest = Manifest {
-            name: name.clone(),
-            scenario: base.to_toml(),
-            columns: plan.columns.clone(),
-            rings: !args.ic_ring.is_empty(),
-            runs: plan.len(),
-            shard: shard.index,
-            shards: shard.count,
-        };
+        let manifest = shard_manifest(&args, shard, &name, &base, &plan)?;
         return run_shard(&runner(threads, args.lanes)?, &manifest, &dir);
     }
     let bars = Bars::for_stdout();
@@ -212,35 +196,22 @@ pub fn run(args: SweepArgs) -> Result<()> {
         ..output
     };
     if args.compare_threads {
-        let (single, single_wall) =
-            stream(&runner(1, args.lanes)?, quiet, &bars, &format!("{name} (1 thr)"))?;
-        let identical = single.digest == tally.digest;
-        writeln!(
-            text,
-            "  1 thread: {single_wall:.2} s ({:.2} runs/s); {threads} threads: {:.2}× the 1-thread throughput; \
-             results {}",
-            single.runs as f64 / single_wall,
-            single_wall / wall,
-            if identical { "identical" } else { "DIFFER" }
-        )?;
-        if !identical {
-            bail!("the sweep's results differ between 1 and {threads} threads");
-        }
+        let rerun = Rerun {
+            label: format!("{name} (1 thr)"),
+            theirs: "1 thread".to_string(),
+            ours: format!("{threads} threads"),
+            unit: "the 1-thread throughput",
+        };
+        rerun.compare(&mut text, &runner(1, args.lanes)?, quiet, &bars, (&tally, wall))?;
     }
     if args.compare_lanes {
-        let (alone, alone_wall) = stream(&runner(threads, 1)?, quiet, &bars, &format!("{name} (alone)"))?;
-        let identical = alone.digest == tally.digest;
-        writeln!(
-            text,
-            "  each run alone: {alone_wall:.2} s ({:.2} runs/s); {} lanes: {:.2}× the throughput; results {}",
-            alone.runs as f64 / alone_wall,
-            args.lanes,
-            alone_wall / wall,
-            if identical { "identical" } else { "DIFFER" }
-        )?;
-        if !identical {
-            bail!("the sweep's results differ between lanes and runs alone");
-        }
+        let rerun = Rerun {
+            label: format!("{name} (alone)"),
+            theirs: "each run alone".to_string(),
+            ours: format!("{} lanes", args.lanes),
+            unit: "the throughput",
+        };
+        rerun.compare(&mut text, &runner(threads, 1)?, quiet, &bars, (&tally, wall))?;
     }
     writeln!(
         text,
@@ -250,28 +221,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         tally.diverged,
         n = tally.runs
     )?;
-    let mut tables = Vec::new();
-    if args.format != Format::Parquet {
-        tables.push(SWEEP_CSV);
-    }
-    if args.format != Format::Csv {
-        tables.push(columnar::SWEEP_PARQUET);
-    }
-    let plots = plot::write_all(
-        &dir,
-        &name,
-        &plan.columns,
-        &tally.plotted,
-        !args.ic_ring.is_empty(),
-        &base,
-    )?;
-    writeln!(
-        text,
-        "  wrote {}: {}, {}",
-        dir.display(),
-        tables.join(", "),
-        plots.join(", ")
-    )?;
+    write_plots(&mut text, &args, &dir, &name, &plan, &tally, &base)?;
     let mut out = std::io::stdout().lock();
     out.write_all(text.as_bytes())?;
     out.flush()?;
@@ -295,6 +245,113 @@ struct Tally {
     diverged: usize,
     digest: u64,
     plotted: Vec<Record>,
+}
+
+/// Draws the plots and says which files the sweep wrote.
+fn write_plots(
+    text: &mut String,
+    args: &SweepArgs,
+    dir: &Path,
+    name: &str,
+    plan: &Plan,
+    tally: &Tally,
+    base: &Scenario,
+) -> Result<()> {
+    let mut tables = Vec::new();
+    if args.format != Format::Parquet {
+        tables.push(SWEEP_CSV);
+    }
+    if args.format != Format::Csv {
+        tables.push(columnar::SWEEP_PARQUET);
+    }
+    let plots = plot::write_all(
+        dir,
+        name,
+        &plan.columns,
+        &tally.plotted,
+        !args.ic_ring.is_empty(),
+        base,
+    )?;
+    writeln!(
+        text,
+        "  wrote {}: {}, {}",
+        dir.display(),
+        tables.join(", "),
+        plots.join(", ")
+    )?;
+    Ok(())
+}
+
+/// The manifest of shard `shard` of the sweep; the options a shard cannot take are refused.
+fn shard_manifest(
+    args: &SweepArgs,
+    shard: Shard,
+    name: &str,
+    base: &Scenario,
+    plan: &Plan,
+) -> Result<Manifest> {
+    if args.compare_threads || args.compare_lanes {
+        bail!("--compare-threads and --compare-lanes run the whole sweep twice; they do not combine with --shard");
+    }
+    if args.format != Format::Csv {
+        bail!(
+            "--format parquet or both does not combine with --shard: shards write CSV parts, \
+             which `esc sweep merge` joins into sweep.csv"
+        );
+    }
+    Ok(Manifest {
+        name: name.to_string(),
+        scenario: base.to_toml(),
+        columns: plan.columns.clone(),
+        rings: !args.ic_ring.is_empty(),
+        runs: plan.len(),
+        shard: shard.index,
+        shards: shard.count,
+    })
+}
+
+/// The sweep run once more another way (`--compare-threads`, `--compare-lanes`).
+struct Rerun {
+    label: String,
+    /// The other way, e.g. "1 thread".
+    theirs: String,
+    /// This run's way, e.g. "2 threads".
+    ours: String,
+    /// What the speed-up is of.
+    unit: &'static str,
+}
+
+impl Rerun {
+    /// Reruns the sweep, writes the speed-up and fails when the results differ.
+    fn compare(
+        &self,
+        text: &mut String,
+        runner: &Runner,
+        output: Output,
+        bars: &Bars,
+        (ours, wall): (&Tally, f64),
+    ) -> Result<()> {
+        let (theirs, their_wall) = stream(runner, output, bars, &self.label)?;
+        let identical = theirs.digest == ours.digest;
+        writeln!(
+            text,
+            "  {}: {their_wall:.2} s ({:.2} runs/s); {}: {:.2}× {}; results {}",
+            self.theirs,
+            theirs.runs as f64 / their_wall,
+            self.ours,
+            their_wall / wall,
+            self.unit,
+            if identical { "identical" } else { "DIFFER" }
+        )?;
+        if !identical {
+            bail!(
+                "the sweep's results differ between {} and {}",
+                self.theirs,
+                self.ours
+            );
+        }
+        Ok(())
+    }
 }
 
 /// Does every run of the runner's plan, writing each row as it comes; returns the tally and
