@@ -36,51 +36,94 @@ fn pose_of_stamped(p: &PoseStamped) -> Pose {
     planar_pose(&p.pose)
 }
 
-/// Subscribes `key` (the robot's `input`), decoding `M` and handing it to `take` with the
-/// arrival time; samples that do not decode, or that `flavour` would drop (rmw_zenoh without
-/// its attachment), are counted as rejected. With rmw_zenoh the attachment names the
-/// publisher: a second one on the input is logged once and, as configured, faults.
-async fn subscribe<M, F>(
-    session: &zenoh::Session,
+/// A message the node reads as one of a robot's inputs, and what its arrival does.
+trait InputMessage: Message + 'static {
+    /// Hands the message, arrived at node time `now` (`stamp_now` on the stamps' clock), to the
+    /// robot's control state.
+    fn arrived(self, c: &mut RobotControl, now: f64, stamp_now: f64);
+}
+
+impl InputMessage for Odometry {
+    fn arrived(self, c: &mut RobotControl, now: f64, stamp_now: f64) {
+        let age = stamp_now - self.header.stamp.seconds();
+        c.stamped_pose_arrived(pose_of_odometry(&self), now, age)
+    }
+}
+
+impl InputMessage for PoseStamped {
+    fn arrived(self, c: &mut RobotControl, now: f64, stamp_now: f64) {
+        let age = stamp_now - self.header.stamp.seconds();
+        c.stamped_pose_arrived(pose_of_stamped(&self), now, age)
+    }
+}
+
+impl InputMessage for Float32 {
+    fn arrived(self, c: &mut RobotControl, now: f64, _: f64) {
+        c.measurement_arrived(f64::from(self.data), now)
+    }
+}
+
+impl InputMessage for Float64 {
+    fn arrived(self, c: &mut RobotControl, now: f64, _: f64) {
+        c.measurement_arrived(self.data, now)
+    }
+}
+
+/// What every input subscription of one robot shares.
+struct Inputs<'a> {
+    session: &'a zenoh::Session,
     flavour: Flavour,
-    (key, input, tap): (String, Input, Tap),
     control: Arc<Mutex<RobotControl>>,
     clock: NodeClock,
-    take: F,
-) -> Result<Subscriber<()>, SessionError>
-where
-    M: Message + 'static,
-    F: Fn(&mut RobotControl, M, f64, f64) + Send + Sync + 'static,
-{
-    let name = key.clone();
-    session
-        .declare_subscriber(key.clone())
-        .callback(move |sample| {
-            let (now, stamp_now) = (clock.now(), clock.stamp_now());
-            let attachment = sample.attachment().map(|a| a.to_bytes());
-            // The size first: an oversized sample is never copied.
-            let fits = sample.payload().len() <= MAX_SAMPLE_BYTES;
-            let payload = sample.payload().to_bytes();
-            let decoded = (fits && admits(flavour, attachment.as_deref()))
-                .then(|| M::from_cdr(&payload).ok())
-                .flatten();
-            let mut c = lock(&control);
-            match decoded {
-                Some(m) => {
-                    if let Some((recorder, channel)) = tap.get() {
-                        recorder.write(*channel, &payload);
+}
+
+impl Inputs<'_> {
+    /// Subscribes topic `name` (the robot's `input`), decoding `M`; samples that do not decode,
+    /// or that the flavour would drop (rmw_zenoh without its attachment), are counted as
+    /// rejected. With rmw_zenoh the attachment names the publisher: a second one on the input
+    /// is logged once and, as configured, faults.
+    async fn subscribe<M: InputMessage>(
+        &self,
+        name: &str,
+        input: Input,
+        tap: Tap,
+    ) -> Result<Subscriber<()>, SessionError> {
+        let key = topic_key::<M>(self.flavour, name);
+        let (flavour, control, clock, label) = (
+            self.flavour,
+            self.control.clone(),
+            self.clock.clone(),
+            key.clone(),
+        );
+        self.session
+            .declare_subscriber(key.clone())
+            .callback(move |sample| {
+                let (now, stamp_now) = (clock.now(), clock.stamp_now());
+                let attachment = sample.attachment().map(|a| a.to_bytes());
+                // The size first: an oversized sample is never copied.
+                let fits = sample.payload().len() <= MAX_SAMPLE_BYTES;
+                let payload = sample.payload().to_bytes();
+                let decoded = (fits && admits(flavour, attachment.as_deref()))
+                    .then(|| M::from_cdr(&payload).ok())
+                    .flatten();
+                let mut c = lock(&control);
+                match decoded {
+                    Some(m) => {
+                        if let Some((recorder, channel)) = tap.get() {
+                            recorder.write(*channel, &payload);
+                        }
+                        let publisher = attachment.as_deref().and_then(|a| Attachment::from_bytes(a).ok());
+                        if let Some(line) = publisher.and_then(|a| c.source_seen(input, a.gid)) {
+                            tracing::warn!("{label}: {line}");
+                        }
+                        m.arrived(&mut c, now, stamp_now)
                     }
-                    let publisher = attachment.as_deref().and_then(|a| Attachment::from_bytes(a).ok());
-                    if let Some(line) = publisher.and_then(|a| c.source_seen(input, a.gid)) {
-                        tracing::warn!("{name}: {line}");
-                    }
-                    take(&mut c, m, now, stamp_now)
+                    None => c.rejected(),
                 }
-                None => c.rejected(),
-            }
-        })
-        .await
-        .map_err(|e| declare_error(&key, e))
+            })
+            .await
+            .map_err(|e| declare_error(&key, e))
+    }
 }
 
 /// `true`/`false` (also `1`/`0`, `on`/`off`) as text.
@@ -95,6 +138,106 @@ pub fn parse_enable(payload: &[u8]) -> Option<bool> {
         "false" | "0" | "off" => Some(false),
         _ => None,
     }
+}
+
+/// The robot's control state as its configuration sets it up.
+fn control_state(robot: &ValidRobot) -> RobotControl {
+    let cfg = &robot.config;
+    let mut state = RobotControl::new(&robot.scenario, cfg.measurement, cfg.stale_timeout, cfg.enabled);
+    state.lead = cfg.loop_delay;
+    if cfg.delay_compensation == DelayCompensation::Measured {
+        let initial = robot.scenario.law.delay_compensation;
+        state.measured_delay = Some(MeasuredDelay::new(cfg.rate_hz, initial));
+    }
+    state.stamp_window = (cfg.stamp_max_age > 0.0).then_some((cfg.stamp_max_age, cfg.stamp_max_future));
+    state.second_source = cfg.second_source;
+    state
+}
+
+/// The recording taps of the pose, the measurement (a default tap when J is known) and
+/// cmd_vel, in that order, and the two input taps.
+fn taps(
+    cfg: &crate::config::RobotConfig,
+    pose: &str,
+    measurement: &str,
+    cmd_vel: &str,
+) -> (Vec<Recorded>, Tap, Tap) {
+    let mut recorded = Vec::new();
+    let mut recorded_as = |topic: &str, ros_type: &'static str| -> Tap {
+        let tap = Tap::default();
+        recorded.push(Recorded {
+            tap: tap.clone(),
+            topic: topic.to_string(),
+            ros_type,
+        });
+        tap
+    };
+    let pose_tap = recorded_as(pose, cfg.pose_source.message_type().ros_type);
+    let m_tap = cfg
+        .measurement
+        .message_type()
+        .map_or_else(Tap::default, |m| recorded_as(measurement, m.ros_type));
+    recorded_as(cmd_vel, cfg.cmd_vel_type.message_type().ros_type);
+    (recorded, pose_tap, m_tap)
+}
+
+/// The cmd_vel publisher of the configured type; on sim time lossless (the simulator's clock
+/// waits for the command: dropping one loses a step).
+async fn declare_cmd_vel(
+    session: &zenoh::Session,
+    flavour: Flavour,
+    kind: CmdVelType,
+    name: &str,
+    clock: &NodeClock,
+) -> Result<RosPublisher, SessionError> {
+    let delivery = match clock {
+        NodeClock::Sim(_) => Delivery::Lossless,
+        NodeClock::Wall(_) => Delivery::Express,
+    };
+    match kind {
+        CmdVelType::Twist => RosPublisher::declare::<Twist>(session, flavour, name, delivery).await,
+        CmdVelType::TwistStamped => {
+            RosPublisher::declare::<TwistStamped>(session, flavour, name, delivery).await
+        }
+    }
+}
+
+/// The rviz2/Foxglove topics, with the target when J is known from the pose.
+async fn declare_visualisation(
+    session: &zenoh::Session,
+    flavour: Flavour,
+    ns: &str,
+    robot: &ValidRobot,
+    control: &Arc<Mutex<RobotControl>>,
+) -> Result<Visualisation, SessionError> {
+    let cfg = &robot.config;
+    let (target, dither_period) = {
+        let c = lock(control);
+        let known = cfg.measurement == MeasurementSource::Known;
+        (
+            known.then(|| esc_core::objective::Field::target(&c.objective)),
+            c.controller.law.dither_period(),
+        )
+    };
+    Visualisation::declare(session, flavour, ns, target, dither_period, cfg.rate_hz).await
+}
+
+/// `<ns>/esc/enable`: `true` or `false` switches the robot's control on or off.
+async fn declare_enable(
+    session: &zenoh::Session,
+    ns: &str,
+    control: Arc<Mutex<RobotControl>>,
+) -> Result<Subscriber<()>, SessionError> {
+    let key = esc_key(ns, "enable");
+    session
+        .declare_subscriber(key.clone())
+        .callback(move |sample| {
+            if let Some(on) = parse_enable(&sample.payload().to_bytes()) {
+                lock(&control).enabled = on;
+            }
+        })
+        .await
+        .map_err(|e| declare_error(&key, e))
 }
 
 /// rmw_zenoh: the graph tokens of the robot's controller node and its topics (none for ros2dds).
@@ -145,29 +288,9 @@ impl RobotNode {
     ) -> Result<Self, SessionError> {
         let cfg = &robot.config;
         let ns = cfg.namespace.trim_matches('/').to_string();
-        let mut state = RobotControl::new(&robot.scenario, cfg.measurement, cfg.stale_timeout, cfg.enabled);
-        state.lead = cfg.loop_delay;
-        if cfg.delay_compensation == DelayCompensation::Measured {
-            let initial = robot.scenario.law.delay_compensation;
-            state.measured_delay = Some(MeasuredDelay::new(cfg.rate_hz, initial));
-        }
-        state.stamp_window = (cfg.stamp_max_age > 0.0).then_some((cfg.stamp_max_age, cfg.stamp_max_future));
-        state.second_source = cfg.second_source;
-        let control = Arc::new(Mutex::new(state));
+        let control = Arc::new(Mutex::new(control_state(robot)));
         let cmd_name = topic_name(&ns, &cfg.cmd_vel_topic);
-        // On sim time the simulator's clock waits for the command: dropping one loses a step.
-        let delivery = match &clock {
-            NodeClock::Sim(_) => Delivery::Lossless,
-            NodeClock::Wall(_) => Delivery::Express,
-        };
-        let cmd_vel = match cfg.cmd_vel_type {
-            CmdVelType::Twist => {
-                RosPublisher::declare::<Twist>(session, flavour, &cmd_name, delivery).await?
-            }
-            CmdVelType::TwistStamped => {
-                RosPublisher::declare::<TwistStamped>(session, flavour, &cmd_name, delivery).await?
-            }
-        };
+        let cmd_vel = declare_cmd_vel(session, flavour, cfg.cmd_vel_type, &cmd_name, &clock).await?;
         let telemetry_key = esc_key(&ns, "telemetry");
         let telemetry = session
             .declare_publisher(telemetry_key.clone())
@@ -176,100 +299,41 @@ impl RobotNode {
             .map_err(|e| declare_error(&telemetry_key, e))?;
 
         let mut subscribers = Vec::new();
-        let mut recorded = Vec::new();
-        let mut recorded_as = |topic: &str, ros_type: &'static str| -> Tap {
-            let tap = Tap::default();
-            recorded.push(Recorded {
-                tap: tap.clone(),
-                topic: topic.to_string(),
-                ros_type,
-            });
-            tap
-        };
         let pose_name = topic_name(&ns, cfg.pose_topic());
-        let pose_tap = recorded_as(&pose_name, cfg.pose_source.message_type().ros_type);
         let m_name = topic_name(&ns, &cfg.measurement_topic);
-        let m_tap = cfg
-            .measurement
-            .message_type()
-            .map_or_else(Tap::default, |m| recorded_as(&m_name, m.ros_type));
-        recorded_as(&cmd_name, cfg.cmd_vel_type.message_type().ros_type);
+        let (recorded, pose_tap, m_tap) = taps(cfg, &pose_name, &m_name, &cmd_name);
+        let inputs = Inputs {
+            session,
+            flavour,
+            control: control.clone(),
+            clock: clock.clone(),
+        };
         subscribers.push(match cfg.pose_source {
             PoseSource::Odom => {
-                let key = topic_key::<Odometry>(flavour, &pose_name);
-                subscribe::<Odometry, _>(
-                    session,
-                    flavour,
-                    (key, Input::Pose, pose_tap.clone()),
-                    control.clone(),
-                    clock.clone(),
-                    |c, m, now, stamp_now| {
-                        let age = stamp_now - m.header.stamp.seconds();
-                        c.stamped_pose_arrived(pose_of_odometry(&m), now, age)
-                    },
-                )
-                .await?
+                inputs
+                    .subscribe::<Odometry>(&pose_name, Input::Pose, pose_tap)
+                    .await?
             }
             PoseSource::Pose => {
-                let key = topic_key::<PoseStamped>(flavour, &pose_name);
-                subscribe::<PoseStamped, _>(
-                    session,
-                    flavour,
-                    (key, Input::Pose, pose_tap),
-                    control.clone(),
-                    clock.clone(),
-                    |c, m, now, stamp_now| {
-                        let age = stamp_now - m.header.stamp.seconds();
-                        c.stamped_pose_arrived(pose_of_stamped(&m), now, age)
-                    },
-                )
-                .await?
+                inputs
+                    .subscribe::<PoseStamped>(&pose_name, Input::Pose, pose_tap)
+                    .await?
             }
         });
         match cfg.measurement {
             MeasurementSource::Known => {}
-            MeasurementSource::Float32 => {
-                let key = topic_key::<Float32>(flavour, &m_name);
-                subscribers.push(
-                    subscribe::<Float32, _>(
-                        session,
-                        flavour,
-                        (key, Input::Measurement, m_tap.clone()),
-                        control.clone(),
-                        clock.clone(),
-                        |c, m, now, _| c.measurement_arrived(f64::from(m.data), now),
-                    )
+            MeasurementSource::Float32 => subscribers.push(
+                inputs
+                    .subscribe::<Float32>(&m_name, Input::Measurement, m_tap)
                     .await?,
-                );
-            }
-            MeasurementSource::Float64 => {
-                let key = topic_key::<Float64>(flavour, &m_name);
-                subscribers.push(
-                    subscribe::<Float64, _>(
-                        session,
-                        flavour,
-                        (key, Input::Measurement, m_tap.clone()),
-                        control.clone(),
-                        clock.clone(),
-                        |c, m, now, _| c.measurement_arrived(m.data, now),
-                    )
+            ),
+            MeasurementSource::Float64 => subscribers.push(
+                inputs
+                    .subscribe::<Float64>(&m_name, Input::Measurement, m_tap)
                     .await?,
-                );
-            }
+            ),
         }
-        let enable_key = esc_key(&ns, "enable");
-        let switch = control.clone();
-        subscribers.push(
-            session
-                .declare_subscriber(enable_key.clone())
-                .callback(move |sample| {
-                    if let Some(on) = parse_enable(&sample.payload().to_bytes()) {
-                        lock(&switch).enabled = on;
-                    }
-                })
-                .await
-                .map_err(|e| declare_error(&enable_key, e))?,
-        );
+        subscribers.push(declare_enable(session, &ns, control.clone()).await?);
         let tuning = params::Tuning::new(robot.scenario.clone(), control.clone());
         let params = params::declare(session, esc_key(&ns, "params"), tuning.clone()).await?;
         let ros_parameters = match flavour {
@@ -285,18 +349,9 @@ impl RobotNode {
             .await
             .map_err(|e| declare_error(&alive_key, e))?;
         let graph = declare_graph(session, flavour, &ns, cfg).await?;
-        let visualisation = if cfg.visualisation {
-            let (target, dither_period) = {
-                let c = lock(&control);
-                let known = cfg.measurement == MeasurementSource::Known;
-                (
-                    known.then(|| esc_core::objective::Field::target(&c.objective)),
-                    c.controller.law.dither_period(),
-                )
-            };
-            Some(Visualisation::declare(session, flavour, &ns, target, dither_period, cfg.rate_hz).await?)
-        } else {
-            None
+        let visualisation = match cfg.visualisation {
+            true => Some(declare_visualisation(session, flavour, &ns, robot, &control).await?),
+            false => None,
         };
         let source = if robot.scenario.law.rest == esc_core::law::RestMode::Auto {
             Some(SourcePublisher::declare(session, flavour, &ns, cfg.rate_hz).await?)
