@@ -5,6 +5,10 @@ measured it. Ratios measured side by side in one run carry the claims; absolute 
 to the machine named.
 
     python3 examples/performance/table.py            # builds what it needs (release)
+    python3 examples/performance/table.py --write docs/performance.md
+
+With `--write FILE` the table replaces the one between FILE's `<!-- table -->` and
+`<!-- /table -->` lines.
 
 The FMU row needs the venv of `tests/run.sh` (fmpy); without it the row says so.
 """
@@ -82,13 +86,24 @@ def rows():
     yield ("esc-node: 100 robots at 50 Hz for 10 s", f"{cpu} s CPU", f"{share} % of one core", command)
 
 
+def table():
+    lines = [f"Measured on {machine()} by `python3 examples/performance/table.py`:", ""]
+    lines += ["| what | figure | ratio or verdict | command |", "|---|---|---|---|"]
+    lines += ["| " + " | ".join(row) + " |" for row in rows()]
+    return "\n".join(lines)
+
+
 def main():
-    print(f"Measured on {machine()} by `python3 examples/performance/table.py`:")
-    print()
-    print("| what | figure | ratio or verdict | command |")
-    print("|---|---|---|---|")
-    for row in rows():
-        print("| " + " | ".join(row) + " |")
+    text = table()
+    if len(sys.argv) == 3 and sys.argv[1] == "--write":
+        path = Path(sys.argv[2])
+        doc = path.read_text()
+        start, end = "<!-- table -->\n", "<!-- /table -->"
+        if start not in doc or end not in doc:
+            sys.exit(f"{path} has no {start.strip()} ... {end} lines")
+        head, rest = doc.split(start, 1)
+        path.write_text(head + start + text + "\n" + end + rest.split(end, 1)[1])
+    print(text)
 
 
 if __name__ == "__main__":
