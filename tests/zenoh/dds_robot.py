@@ -7,7 +7,8 @@ its endpoints under one ROS node, with Humble's 24-byte or Iron and later's 16-b
 Run as a process: `python dds_robot.py CONFIG.json`. It integrates the unicycle at 500 Hz from
 the last command (clamped to the Burger's 0.22 m/s and 2.84 rad/s), publishes odometry and
 (optionally) the light field at `odom_rate_hz`, each stamped with the wall time the pose was
-taken, and prints one JSON line per command received: `{"t": wall time, "v": .., "w": ..}`.
+taken, and prints one JSON line per command received: `{"t": wall time, "v": .., "w": ..}`, and
+every 0.1 s its pose and the median age its odometry samples had when written (`age_median`).
 Optional keys: `pose_age` [min, max] s (each sample shows the state that much older),
 `mocap_topic` (a geometry_msgs/PoseStamped of the same pose), `light` (the field's parameters:
 xd, yd, ambient, peak, width, and optionally `profile` "flat-top" or "gaussian", `noise` σ of
@@ -218,6 +219,8 @@ class Robot:
         self.history = collections.deque(maxlen=200)
         self.rng = random.Random(cfg.get("seed", 1))
         self.noise_rng = random.Random(cfg.get("seed", 1) + 1)
+        # The age each odometry sample had when it was written (its stamp's age then).
+        self.ages = collections.deque(maxlen=500)
         self.age_range = cfg.get("pose_age", [0.0, 0.0])
         self.node.reader("cmd_vel", Twist_)
         self.odom = self.node.writer("odom", Odometry_)
@@ -249,6 +252,7 @@ class Robot:
 
     def publish(self, now):
         t, x, y, theta = self.aged_state(now)
+        self.ages.append(now - t)
         pose = Pose_(position=Point_(x=x, y=y), orientation=Quaternion_(z=math.sin(theta / 2), w=math.cos(theta / 2)))
         header = Header_(stamp=stamp(t), frame_id="odom")
         self.odom.write(Odometry_(header=header, child_frame_id="base_footprint", pose=PoseWithCovariance_(pose=pose)))
@@ -278,7 +282,9 @@ class Robot:
             if k % 50 == 0:
                 if k % 500 == 0:
                     self.node.announce()
-                print(json.dumps({"t": now, "pose": [self.x, self.y, self.theta]}), flush=True)
+                ages = sorted(self.ages)
+                median = ages[len(ages) // 2] if ages else None
+                print(json.dumps({"t": now, "pose": [self.x, self.y, self.theta], "age_median": median}), flush=True)
             k += 1
             next_t += dt
             time.sleep(max(0.0, next_t - time.monotonic()))

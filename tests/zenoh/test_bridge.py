@@ -161,6 +161,7 @@ class RobotProcess:
         script = ROOT / "tests" / "zenoh" / "dds_robot.py"
         self.process = processes([sys.executable, str(script), str(path)])
         self.commands, self.poses, self.lock = [], [], threading.Lock()
+        self.age_median = None
         threading.Thread(target=self._read, daemon=True).start()
         wait_for(lambda: self.poses, 20, "the DDS robot")
 
@@ -170,6 +171,7 @@ class RobotProcess:
             with self.lock:
                 if "pose" in msg:
                     self.poses.append((msg["t"], *msg["pose"]))
+                    self.age_median = msg.get("age_median")
                 elif "v" in msg:
                     self.commands.append((msg["t"], msg["v"], msg["w"]))
 
@@ -194,6 +196,8 @@ stale_timeout = 0.5
 preset = "burger-light-flat"
 """
 POSE_AGE = [0.005, 0.025]
+# The most the bridge's path (DDS, the bridge, zenoh on loopback) may add to a pose's age, s.
+TRANSPORT = 0.010
 
 
 def humble_example():
@@ -281,7 +285,14 @@ def test_a_burger_behind_the_bridge_reaches_the_source(tmp_path, processes, dds_
         print(f"{distro}: within 0.05 m after {reached} s (core: {expected} s); telemetry {telemetry}")
         assert reached is not None, (robot.poses[-1], telemetry)
         assert abs(reached - expected) < 0.3 * expected, (reached, expected)
-        assert 0.010 < telemetry["pose_age_median"] < 0.020 and telemetry["pose_age_p99"] < 0.035, telemetry
+        # The node's median age at arrival is the age the robot gave its samples when it wrote
+        # them (U(5, 25) ms and the 2 ms of its state history) plus the transport through DDS,
+        # the bridge and zenoh on loopback, which a loaded 2-core machine stretches by a few ms.
+        # The two medians are over different windows of the same draws: 2 ms apart at most.
+        written = robot.age_median
+        assert written is not None and 0.010 < written < 0.020, written
+        assert written - 0.002 <= telemetry["pose_age_median"] < written + TRANSPORT, (written, telemetry)
+        assert telemetry["pose_age_p99"] < POSE_AGE[1] + TRANSPORT, telemetry
         for t, v, w in robot.commands:
             assert abs(v) <= 0.22 + 1e-12 and abs(w) <= 2.84 + 1e-12 and round(v * 100) == pytest.approx(v * 100)
         check_fail_safe(processes, tmp_path, endpoint, robot, node, case["node"](), robot_cfg)
