@@ -10,6 +10,7 @@ use esc_core::scenario::ControlMode;
 use esc_core::simulate::Summary;
 use esc_core::tuning::{self, TuneRequest};
 use esc_core::Scenario;
+use rayon::prelude::*;
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -268,7 +269,7 @@ fn converged(s: &Scenario, summary: &Summary) -> bool {
 }
 
 /// Runs `s` from 8 directions at the start's distance from the target and 8 at twice it (with
-/// twice the time), on two threads, and reports how many converge.
+/// twice the time), in parallel, and reports how many converge.
 fn verify_starts(s: &Scenario, text: &mut String) -> Result<()> {
     let (tx, ty) = s.objective().target();
     let distance = (s.robot.x0 - tx).hypot(s.robot.y0 - ty);
@@ -283,24 +284,10 @@ fn verify_starts(s: &Scenario, text: &mut String) -> Result<()> {
             run
         })
         .collect();
-    let results: Vec<Result<bool>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = starts
-            .chunks(starts.len() / 2)
-            .map(|chunk| {
-                scope.spawn(move || {
-                    chunk
-                        .iter()
-                        .map(|run| Ok(converged(run, &esc_core::run(run, |_| {})?)))
-                        .collect::<Vec<_>>()
-                })
-            })
-            .collect();
-        handles
-            .into_iter()
-            .flat_map(|h| h.join().expect("a start's run"))
-            .collect()
-    });
-    let results = results.into_iter().collect::<Result<Vec<bool>>>()?;
+    let results = starts
+        .par_iter()
+        .map(|run| Ok(converged(run, &esc_core::run(run, |_| {})?)))
+        .collect::<Result<Vec<bool>>>()?;
     let count = |half: &[bool]| half.iter().filter(|&&c| c).count();
     add_line(text, format!(
         "  from other starts (8 directions each, t_end scaled with the distance): {}/8 converged at {distance:.3} m, {}/8 at {:.3} m",
