@@ -18,9 +18,9 @@ pub fn preflight(s: &Scenario) -> Result<(), ScenarioError> {
     if !overflows(s)? {
         return Ok(());
     }
-    let defaults = toml::Table::try_from(Scenario::default()).expect("a scenario always serialises");
+    let defaults = Scenario::default();
     for key in KEYS.iter().filter(|k| k.ty == KeyType::Real) {
-        let (Some(value), Some(default)) = (real(s, key.name), default_of(&defaults, key.name)) else {
+        let (Some(value), Some(default)) = (real(s, key.name), real(&defaults, key.name)) else {
             continue;
         };
         if value == default || !works(&with(s, key.name, default)) {
@@ -89,9 +89,4 @@ fn with(s: &Scenario, key: &str, value: f64) -> Option<Scenario> {
 
 fn real(s: &Scenario, key: &str) -> Option<f64> {
     crate::scenario::keys::value_in(s, key)?.as_float()
-}
-
-fn default_of(defaults: &toml::Table, key: &str) -> Option<f64> {
-    let (section, field) = key.split_once('.')?;
-    defaults.get(section)?.get(field)?.as_float()
 }
