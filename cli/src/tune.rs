@@ -8,7 +8,7 @@ use esc_core::law::{Order, RestMode};
 use esc_core::objective::Field;
 use esc_core::scenario::ControlMode;
 use esc_core::simulate::Summary;
-use esc_core::tuning::{self, TuneRequest};
+use esc_core::tuning::{self, Proposal, RestDesign, RestRequest, TuneRequest, LOCK_IN_MARGIN};
 use esc_core::Scenario;
 use rayon::prelude::*;
 use std::io::Write;
@@ -40,6 +40,13 @@ use std::time::Instant;
 ///      exceed a tenth of the dither; c = k/(24 a³).
 ///   5. A constant offset in J gets the high-pass filter with e = ω/20, started at the first
 ///      reading.
+///
+/// Rest (--rest auto, or a scenario with law.rest = auto; the bounded law): the robot stands
+/// still --stand seconds at its start and σ of its readings (from their second differences,
+/// as the rest supervisor measures it) sets law.rest_window τ, the shortest with the lock-in
+/// bound σ/(|∇J| d √(f τ)) at a sixth of --rest-tolerance (d = A/ω; |∇J| the field's least
+/// gradient a sixth of the tolerance from the source), and at least 4 dither periods;
+/// law.rest_decay = 4 dither periods.
 ///
 /// Writes the design as a scenario file (--out), checks it, and simulates it (sampled,
 /// saturated and delayed as the scenario says) to report time_to_0.01 (with law.rest = auto:
@@ -102,9 +109,59 @@ pub struct TuneArgs {
     /// Do not simulate the design
     #[arg(long)]
     pub no_verify: bool,
+
+    /// Propose the rest settings (auto) or not (off) [default: the scenario's law.rest]
+    #[arg(long, value_name = "MODE", value_parser = parse_rest)]
+    pub rest: Option<RestMode>,
+
+    /// With --rest auto: how long the robot stands still at its start to measure its noise, s
+    #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
+    pub stand: f64,
+
+    /// With --rest auto: how far from the source the robot may rest, m (verifying runs count
+    /// as converged when they rest within it)
+    #[arg(long, value_name = "METRES", default_value_t = 0.05)]
+    pub rest_tolerance: f64,
 }
 
 pub fn run(args: TuneArgs) -> Result<()> {
+    let (name, base) = base_scenario(&args)?;
+    let request = tune_request(&args, &base);
+    let proposal = tuning::tune(&base, &request)?;
+    let s = &proposal.scenario;
+    std::fs::write(&args.out, s.to_toml()).with_context(|| format!("writing {}", args.out.display()))?;
+
+    let mut text = describe(&name, &request, &proposal);
+    add_line(&mut text, format!("  wrote {}", args.out.display()));
+    let report = tuning::check(s);
+    text.push_str(&format_report("  check", &report));
+    let mut converged = true;
+    if !args.no_verify {
+        converged = verify_delays(s, &request, args.rest_tolerance, &mut text)?;
+        verify_starts(s, args.rest_tolerance, &mut text)?;
+        add_line(
+            &mut text,
+            format!(
+                "  repeat: esc simulate --scenario {} (check status: {})",
+                args.out.display(),
+                status_word(report.status)
+            ),
+        );
+    }
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())?;
+    out.flush()?;
+    if !converged {
+        bail!(
+            "the verifying simulation did not converge within {} s",
+            s.sim.t_end
+        );
+    }
+    Ok(())
+}
+
+/// The scenario with the robot options and --j0 applied, and its name.
+fn base_scenario(args: &TuneArgs) -> Result<(String, Scenario)> {
     let (name, scenario) = args.source.resolve()?;
     let mut set = Vec::new();
     let mut push = |key: &str, value: Option<f64>| {
@@ -128,7 +185,12 @@ pub fn run(args: TuneArgs) -> Result<()> {
         base.objective.c1 *= j0 / j;
         base.objective.c2 *= j0 / j;
     }
-    let request = TuneRequest {
+    Ok((name, base))
+}
+
+fn tune_request(args: &TuneArgs, base: &Scenario) -> TuneRequest {
+    let rest = args.rest.unwrap_or(base.law.rest);
+    TuneRequest {
         delay: args.delay.unwrap_or(base.measurement.delay),
         convergence_time: args.time,
         epsilon_min: args.epsilon.unwrap_or(match base.control.mode {
@@ -137,11 +199,15 @@ pub fn run(args: TuneArgs) -> Result<()> {
         }),
         delay_uncertainty: args.delay_uncertainty,
         law: args.law,
-    };
-    let proposal = tuning::tune(&base, &request)?;
-    let s = &proposal.scenario;
-    std::fs::write(&args.out, s.to_toml()).with_context(|| format!("writing {}", args.out.display()))?;
+        rest: (rest == RestMode::Auto).then_some(RestRequest {
+            stand: args.stand,
+            tolerance: args.rest_tolerance,
+        }),
+    }
+}
 
+/// The design's report: the law's gains, the filter, the rate and the rest settings.
+fn describe(name: &str, request: &TuneRequest, proposal: &Proposal) -> String {
     let mut text = String::new();
     add_line(
         &mut text,
@@ -150,34 +216,7 @@ pub fn run(args: TuneArgs) -> Result<()> {
             request.delay, proposal.effective_delay, request.convergence_time
         ),
     );
-    match &proposal.bounded {
-        Some(b) => add_line(
-            &mut text,
-            format!(
-                "  law.order = bounded: law.epsilon = {:.6e} s (ε_min {:.4e}), law.omega = {:.6} rad/s, \
-             law.speed_amplitude = {:.6} m/s, law.phase_gain = {:.6}, law.gradient_time = {:.6} s, \
-             law.increment_clip = {}, control.rate_hz = {:.6} Hz; ω τ_eff (1 + {}) = {:.3} rad",
-                proposal.epsilon,
-                proposal.epsilon_min,
-                proposal.omega,
-                b.speed_amplitude,
-                b.phase_gain,
-                b.gradient_time,
-                b.increment_clip,
-                b.control_rate_hz,
-                b.delay_uncertainty,
-                b.worst_phase_lag
-            ),
-        ),
-        None => {
-            add_line(&mut text, format!(
-                "  law.a = {:.6e}, law.c = {:.6e}, law.epsilon = {:.6e} s (ε_min {:.4e}), law.omega = {:.6} rad/s, \
-                 law.delay_compensation = {:.6e} s",
-                proposal.a, proposal.c, proposal.epsilon, proposal.epsilon_min, proposal.omega, proposal.delay_compensation
-            ));
-            add_line(&mut text, THIRD_ORDER_LIMITS.to_string());
-        }
-    }
+    add_line(&mut text, describe_law(proposal));
     add_line(
         &mut text,
         match proposal.filter_e {
@@ -203,47 +242,78 @@ pub fn run(args: TuneArgs) -> Result<()> {
     if let Some(why) = &proposal.limited_by {
         add_line(&mut text, format!("  slower than wanted: limited by {why}"));
     }
-    add_line(&mut text, format!("  wrote {}", args.out.display()));
-    let report = tuning::check(s);
-    text.push_str(&format_report("  check", &report));
+    if let Some(rest) = &proposal.rest {
+        add_line(&mut text, describe_rest(rest, request));
+    }
+    text
+}
 
+fn describe_law(proposal: &Proposal) -> String {
+    match &proposal.bounded {
+        Some(b) => format!(
+            "  law.order = bounded: law.epsilon = {:.6e} s (ε_min {:.4e}), law.omega = {:.6} rad/s, \
+             law.speed_amplitude = {:.6} m/s, law.phase_gain = {:.6}, law.gradient_time = {:.6} s, \
+             law.increment_clip = {}, control.rate_hz = {:.6} Hz; ω τ_eff (1 + {}) = {:.3} rad",
+            proposal.epsilon,
+            proposal.epsilon_min,
+            proposal.omega,
+            b.speed_amplitude,
+            b.phase_gain,
+            b.gradient_time,
+            b.increment_clip,
+            b.control_rate_hz,
+            b.delay_uncertainty,
+            b.worst_phase_lag
+        ),
+        None => format!(
+            "  law.a = {:.6e}, law.c = {:.6e}, law.epsilon = {:.6e} s (ε_min {:.4e}), law.omega = {:.6} rad/s, \
+             law.delay_compensation = {:.6e} s\n{THIRD_ORDER_LIMITS}",
+            proposal.a, proposal.c, proposal.epsilon, proposal.epsilon_min, proposal.omega, proposal.delay_compensation
+        ),
+    }
+}
+
+fn describe_rest(rest: &RestDesign, request: &TuneRequest) -> String {
+    let tolerance = request.rest.map_or(f64::NAN, |r| r.tolerance);
+    format!(
+        "  rest: stood still {} s at the start ({} readings): σ = {:.4e}; law.rest = auto, \
+         law.rest_window = {:.4} s, law.rest_decay = {:.4} s ({}); the lock-in bound σ/(H d √(f τ)) is \
+         {:.4e} m with d = {:.4e} m and |∇J| = {:.4e} at {:.4} m (a {LOCK_IN_MARGIN}th of the tolerance {tolerance} m)",
+        rest.stood,
+        rest.readings,
+        rest.noise_sigma,
+        rest.window,
+        rest.decay,
+        rest.limited_by
+            .as_deref()
+            .map_or("τ from the noise".to_string(), |why| format!("τ limited by {why}")),
+        rest.lock_in_bound,
+        rest.dither_displacement,
+        rest.gradient,
+        tolerance / LOCK_IN_MARGIN,
+    )
+}
+
+/// Simulates `s` at the request's delay, and at both ends of its uncertainty; true when every
+/// run converged.
+fn verify_delays(s: &Scenario, request: &TuneRequest, tolerance: f64, text: &mut String) -> Result<bool> {
+    let u = request.delay_uncertainty;
+    let delays: Vec<f64> = if u > 0.0 {
+        vec![
+            (1.0 - u) * request.delay,
+            request.delay,
+            (1.0 + u) * request.delay,
+        ]
+    } else {
+        vec![request.delay]
+    };
     let mut converged = true;
-    if !args.no_verify {
-        let u = request.delay_uncertainty;
-        let delays: Vec<f64> = if u > 0.0 {
-            vec![
-                (1.0 - u) * request.delay,
-                request.delay,
-                (1.0 + u) * request.delay,
-            ]
-        } else {
-            vec![request.delay]
-        };
-        for delay in delays {
-            let mut run = s.clone();
-            run.measurement.delay = delay;
-            converged &= verify(&run, &mut text)?;
-        }
-        verify_starts(s, &mut text)?;
-        add_line(
-            &mut text,
-            format!(
-                "  repeat: esc simulate --scenario {} (check status: {})",
-                args.out.display(),
-                status_word(report.status)
-            ),
-        );
+    for delay in delays {
+        let mut run = s.clone();
+        run.measurement.delay = delay;
+        converged &= verify(&run, tolerance, text)?;
     }
-    let mut out = std::io::stdout().lock();
-    out.write_all(text.as_bytes())?;
-    out.flush()?;
-    if !converged {
-        bail!(
-            "the verifying simulation did not converge within {} s",
-            s.sim.t_end
-        );
-    }
-    Ok(())
+    Ok(converged)
 }
 
 /// What `--law third` cannot promise, printed with its design.
@@ -253,24 +323,21 @@ exactly known delay; from other starts, or with the delay off by its jitter, it 
 (the starts below say how often it does); without --law, esc tune designs the bounded law, which \
 needs none of these";
 
-/// Rest distance within which a run with `law.rest = "auto"` counts as converged, m.
-const REST_TOLERANCE: f64 = 0.05;
-
-/// Whether a run reached the source: at rest within [`REST_TOLERANCE`] with `law.rest =
-/// "auto"`, else its orbit centre within 0.01 m.
-fn converged(s: &Scenario, summary: &Summary) -> bool {
+/// Whether a run reached the source: at rest within `tolerance` with `law.rest = "auto"`, else
+/// its orbit centre within 0.01 m.
+fn converged(s: &Scenario, summary: &Summary, tolerance: f64) -> bool {
     if summary.diverged {
         return false;
     }
     match s.law.rest {
-        RestMode::Auto => summary.rest_distance.is_some_and(|d| d <= REST_TOLERANCE),
+        RestMode::Auto => summary.rest_distance.is_some_and(|d| d <= tolerance),
         RestMode::Off => summary.time_to_tolerance.is_some(),
     }
 }
 
 /// Runs `s` from 8 directions at the start's distance from the target and 8 at twice it (with
 /// twice the time), in parallel, and reports how many converge.
-fn verify_starts(s: &Scenario, text: &mut String) -> Result<()> {
+fn verify_starts(s: &Scenario, tolerance: f64, text: &mut String) -> Result<()> {
     let (tx, ty) = s.objective().target();
     let distance = (s.robot.x0 - tx).hypot(s.robot.y0 - ty);
     let starts: Vec<Scenario> = [1.0, 2.0]
@@ -286,7 +353,7 @@ fn verify_starts(s: &Scenario, text: &mut String) -> Result<()> {
         .collect();
     let results = starts
         .par_iter()
-        .map(|run| Ok(converged(run, &esc_core::run(run, |_| {})?)))
+        .map(|run| Ok(converged(run, &esc_core::run(run, |_| {})?, tolerance)))
         .collect::<Result<Vec<bool>>>()?;
     let count = |half: &[bool]| half.iter().filter(|&&c| c).count();
     add_line(text, format!(
@@ -299,13 +366,13 @@ fn verify_starts(s: &Scenario, text: &mut String) -> Result<()> {
 }
 
 /// Simulates `s` and reports it; true when it converged.
-fn verify(s: &Scenario, text: &mut String) -> Result<bool> {
+fn verify(s: &Scenario, tolerance: f64, text: &mut String) -> Result<bool> {
     let started = Instant::now();
     let summary = esc_core::run(s, |_| {})?;
     let wall = started.elapsed().as_secs_f64();
     if s.law.rest == RestMode::Auto {
         add_line(text, format!(
-            "  at rest (law.rest = auto): time_to_rest = {}, rest_distance = {} (counts as converged within {REST_TOLERANCE} m)",
+            "  at rest (law.rest = auto): time_to_rest = {}, rest_distance = {} (counts as converged within {tolerance} m)",
             summary.time_to_rest.map_or("null".to_string(), |t| format!("{t} s")),
             summary.rest_distance.map_or("null".to_string(), |d| format!("{d:.3e} m")),
         ));
@@ -325,7 +392,7 @@ fn verify(s: &Scenario, text: &mut String) -> Result<bool> {
         summary.final_distance,
         summary.diverged
     ));
-    Ok(converged(s, &summary))
+    Ok(converged(s, &summary, tolerance))
 }
 
 fn parse_law(text: &str) -> Result<Order, String> {
@@ -333,6 +400,14 @@ fn parse_law(text: &str) -> Result<Order, String> {
         "bounded" => Ok(Order::Bounded),
         "third" => Ok(Order::Third),
         other => Err(format!("`{other}`: esc tune designs `third` or `bounded`")),
+    }
+}
+
+fn parse_rest(text: &str) -> Result<RestMode, String> {
+    match text {
+        "auto" => Ok(RestMode::Auto),
+        "off" => Ok(RestMode::Off),
+        other => Err(format!("`{other}`: --rest is `auto` or `off`")),
     }
 }
 

@@ -17,7 +17,7 @@ use std::f64::consts::PI;
 pub mod bounded;
 pub mod rest;
 pub use bounded::{BoundedLaw, BoundedState};
-pub use rest::{RestMode, RestPhase, RestState, RestSupervisor};
+pub use rest::{noise_variance, RestMode, RestPhase, RestState, RestSupervisor};
 
 /// Which Lie bracket the dithers excite.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]

@@ -56,6 +56,7 @@ fn final_distance_is_that_of_the_period_average_at_any_t_end() {
         epsilon_min: 0.001,
         delay_uncertainty: 0.0,
         law: Some(Order::Third),
+        rest: None,
     };
     let tuned = tune(&table1(&[]), &request).unwrap().scenario;
     let epsilon = tuned.law.epsilon;

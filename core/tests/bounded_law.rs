@@ -15,6 +15,7 @@ fn tuned(delay: f64, delay_uncertainty: f64) -> Scenario {
         epsilon_min: 0.001,
         delay_uncertainty,
         law: Some(Order::Bounded),
+        rest: None,
     };
     tune(&preset("table1").unwrap(), &request).unwrap().scenario
 }

@@ -317,6 +317,13 @@ impl RestSupervisor {
     }
 }
 
+/// σ² of readings taken standing still, from their second differences as the supervisor
+/// estimates it while it runs (`E[(Δ²J)²] = 6σ²` for white noise): `None` for fewer than three.
+pub fn noise_variance(readings: &[f64]) -> Option<f64> {
+    let seconds: Vec<f64> = readings.windows(3).map(|w| w[2] - 2.0 * w[1] + w[0]).collect();
+    (!seconds.is_empty()).then(|| seconds.iter().map(|d| d * d).sum::<f64>() / (6.0 * seconds.len() as f64))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

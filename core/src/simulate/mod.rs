@@ -25,6 +25,7 @@ mod lanes;
 mod measure;
 mod preflight;
 mod sampled;
+mod stand;
 mod summary;
 
 pub use crate::estimate::SourceEstimate;
@@ -32,6 +33,7 @@ pub use lanes::{lane_key, run_lanes, LaneError, LaneKey, LANES};
 use measure::{measurement_chain, Ideal, Measure, MeasurePath, Noisy};
 pub use preflight::preflight;
 use sampled::Sampled;
+pub use stand::stand_still;
 pub use summary::{Summary, SummaryBuilder, CONVERGENCE_TOLERANCE, REST_WINDOW};
 
 /// The loop's state at one instant (a CSV row).

@@ -15,21 +15,20 @@
 //!   `2 ω^(3/4) (a + 3 c J̃(0))` is smallest at `a⁴ = 3 J̃(0) k / 8`, where the J-term is a third
 //!   of the dither.
 
-use crate::law::Order;
-use crate::lbs::{floquet_rate, theorem1};
 use crate::objective::{EvenPower, Field};
 use crate::scenario::{ControlMode, ObjectiveKind, Scenario};
 use crate::simulate::CONVERGENCE_TOLERANCE;
 use crate::unicycle::Limits;
 use serde::Serialize;
 use serde_json::Value;
-use std::f64::consts::PI;
 
 mod bounded;
 mod check;
+mod rest;
 mod tune;
 pub use bounded::BoundedDesign;
 pub use check::{check, check_composed, largest_master_step, MASTER_DELAY_STEPS};
+pub use rest::{propose_rest, with_rest, RestDesign, RestRequest, LOCK_IN_MARGIN, WINDOW_PERIODS};
 pub use tune::{tune, Proposal, TuneError, TuneRequest};
 
 /// The outcome of one condition.
@@ -242,7 +241,10 @@ pub fn delay_design(tau: f64, epsilon_min: f64) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::law::Order;
+    use crate::lbs::theorem1;
     use crate::preset;
+    use std::f64::consts::PI;
 
     #[test]
     fn table1_passes_theorem1_with_the_papers_numbers() {
@@ -317,6 +319,7 @@ mod tests {
             epsilon_min: 0.001,
             delay_uncertainty: 0.0,
             law: Some(Order::Third),
+            rest: None,
         };
         let p = tune(&preset("table1").unwrap(), &request).unwrap();
         // 2τ/ε_min = 1: ε = 2τ, the delay is half a period and compensated.
@@ -342,6 +345,7 @@ mod tests {
             epsilon_min: 0.001,
             delay_uncertainty: 0.0,
             law: Some(Order::Third),
+            rest: None,
         };
         let p = tune(&base, &request).unwrap();
         assert!(p.predicted_time.unwrap() <= 10.0 + 1e-6, "{p:?}");

@@ -1,6 +1,18 @@
 //! `esc tune`: the third-order design for a quartic, a known delay and a wanted time.
 
-use super::*;
+use super::bounded::{tune_bounded, BoundedDesign};
+use super::rest::{propose_rest, with_rest, RestDesign, RestRequest};
+use super::{
+    delay_design, effective_delay, initial_distance, initial_j_tilde, predicted_time, quartic, DESIGN_SAMPLES,
+};
+use crate::law::Order;
+use crate::lbs::{floquet_rate, theorem1};
+use crate::objective::{EvenPower, Field};
+use crate::scenario::{ControlMode, Scenario};
+use crate::simulate::CONVERGENCE_TOLERANCE;
+use serde::Serialize;
+use std::f64::consts::PI;
+
 /// What `esc tune` is asked for, besides the base scenario (robot, objective, control loop).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TuneRequest {
@@ -15,7 +27,13 @@ pub struct TuneRequest {
     /// The law to design; `None`: the bounded law, whose design needs neither the shape of J,
     /// nor the start's distance, nor the exact delay (`Some(Order::Third)`: the paper's law).
     pub law: Option<Order>,
+    /// Rest settings to propose from the noise the robot measures standing still (`None`: the
+    /// base scenario's own).
+    pub rest: Option<RestRequest>,
 }
+
+/// Rest windows added to a verifying run's horizon with rest settings.
+const REST_HORIZON_WINDOWS: f64 = 40.0;
 
 /// `esc tune`'s proposal and the numbers behind it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -51,6 +69,8 @@ pub struct Proposal {
     pub order: Order,
     /// The bounded law's gains (`None` for the third-order law).
     pub bounded: Option<BoundedDesign>,
+    /// The rest settings proposed, and the noise they were designed for.
+    pub rest: Option<RestDesign>,
 }
 
 /// Why a request has no proposal.
@@ -94,8 +114,8 @@ pub fn tune(base: &Scenario, request: &TuneRequest) -> Result<Proposal, TuneErro
             "--delay-uncertainty = {u}: must be a fraction in [0, 1)"
         )));
     }
-    match request.law.unwrap_or(Order::Bounded) {
-        Order::Bounded => super::bounded::tune_bounded(base, request),
+    let mut proposal = match request.law.unwrap_or(Order::Bounded) {
+        Order::Bounded => tune_bounded(base, request),
         Order::Third if u > 0.0 => Err(TuneError::Request(format!(
             "--law third --delay-uncertainty {u}: the third-order law needs the delay to a fraction \
              of a percent of ε (5 µs more than a tuned 0.0777 s diverges); use --law bounded"
@@ -104,7 +124,18 @@ pub fn tune(base: &Scenario, request: &TuneRequest) -> Result<Proposal, TuneErro
         Order::First => Err(TuneError::Request(
             "--law first: `esc tune` designs the third-order or the bounded law".to_string(),
         )),
+    }?;
+    if let Some(rest) = &request.rest {
+        let design = propose_rest(&proposal.scenario, rest)?;
+        let mut s = with_rest(&proposal.scenario, &design);
+        // Settling and the gradient tests take windows: measured, `burger-lamp` rests 29–37 τ
+        // into the run.
+        let horizon = s.sim.t_end + REST_HORIZON_WINDOWS * design.window;
+        set_output(&mut s, proposal.epsilon, horizon);
+        proposal.scenario = s;
+        proposal.rest = Some(design);
     }
+    Ok(proposal)
 }
 
 /// The third-order design (the module notes of [`super`]).
@@ -121,30 +152,74 @@ fn tune_third(base: &Scenario, request: &TuneRequest) -> Result<Proposal, TuneEr
     let epsilon_min = request.epsilon_min.max(sampled_epsilon_min);
     let tau = effective_delay(&s);
     let (epsilon, tau_c) = delay_design(tau, epsilon_min);
-    let dither_frequency = 2.0 * PI / epsilon;
-    let amplitude = 2.0 * dither_frequency.powf(0.75);
+    let gains = third_gains(&s, &q, epsilon, request.convergence_time)?;
+    let omega = on_turn_quantum(&s, gains.ratio * gains.k);
+    let rate = floquet_rate(gains.k * q.c1, gains.k * q.c2, omega);
+    let predicted = predicted_time(rate, initial_distance(&s));
+    s.law.a = gains.a;
+    s.law.c = gains.k / (24.0 * gains.a.powi(3));
+    s.law.epsilon = epsilon;
+    s.law.omega = omega;
+    s.law.delay_compensation = tau_c;
+    let filter_e = third_filter(&mut s, &q, epsilon);
+    let wanted = request.convergence_time;
+    set_output(
+        &mut s,
+        epsilon,
+        2.0 * predicted.unwrap_or(wanted).clamp(wanted, 10.0 * wanted),
+    );
+    let limited_by = gains.limited_by.or_else(|| {
+        predicted
+            .is_some_and(|t| t > wanted * 1.05)
+            .then(|| "Theorem 1's ratio bound".to_string())
+    });
+    Ok(Proposal {
+        a: s.law.a,
+        c: s.law.c,
+        epsilon,
+        omega,
+        delay_compensation: tau_c,
+        filter_e,
+        rate,
+        predicted_time: predicted,
+        wanted_rate: gains.wanted_rate,
+        limited_by,
+        effective_delay: tau,
+        epsilon_min,
+        order: Order::Third,
+        bounded: None,
+        rest: None,
+        scenario: s,
+    })
+}
 
+/// k = 24 c a³ and a of the third-order design, and the best Ω/k.
+struct ThirdGains {
+    k: f64,
+    a: f64,
+    ratio: f64,
+    wanted_rate: f64,
+    limited_by: Option<String>,
+}
+
+/// The rate the wanted time needs, reduced where Ω, the peak speed or the speed quantum limit it.
+fn third_gains(s: &Scenario, q: &EvenPower<4>, epsilon: f64, time: f64) -> Result<ThirdGains, TuneError> {
+    let amplitude = 2.0 * (2.0 * PI / epsilon).powf(0.75);
     // Rates scale with k = 24 c a³: rate(k C1, k C2, Ω) = k · rate(C1, C2, Ω/k).
     let (ratio, unit_rate) = best_turn_ratio(q.c1, q.c2);
-    let d0 = initial_distance(&s);
-    let wanted_rate = (d0 / CONVERGENCE_TOLERANCE).ln().max(1.0) / request.convergence_time;
+    let wanted_rate = (initial_distance(s) / CONVERGENCE_TOLERANCE).ln().max(1.0) / time;
     let mut k = wanted_rate / unit_rate;
     let mut limited_by = None;
-
-    let omega_cap = s.robot.omega_max;
-    if ratio * k > omega_cap {
+    if ratio * k > s.robot.omega_max {
         // Ω at the robot's limit: the largest k with Ω/k still at the best ratio.
-        k = omega_cap / ratio;
+        k = s.robot.omega_max / ratio;
         limited_by = Some(format!("robot.omega_max = {} rad/s", s.robot.omega_max));
     }
-
     let j0 = {
         let mut start = s.clone();
         start.filter.enabled = false;
         initial_j_tilde(&start) - q.offset
     };
-    // The offset is removed by the filter, started at the first reading (J̃(0) = 0 from it).
-    let filter_e = (q.offset != 0.0).then_some(dither_frequency / 20.0);
     let v_budget = 0.95 * s.robot.v_max;
     let peak_speed = |a: f64, k: f64| amplitude * (a + j0 * k / (8.0 * a.powi(3)));
     let best_a = |k: f64| (3.0 * j0 * k / 8.0).powf(0.25);
@@ -179,26 +254,34 @@ fn tune_third(base: &Scenario, request: &TuneRequest) -> Result<Proposal, TuneEr
             s.robot.v_max
         )));
     }
-    let c = k / (24.0 * a.powi(3));
-    // Ω on the robot's quantum (else to 1 mrad/s), rounded up: away from Theorem 1's bound.
-    let omega_step = if s.robot.omega_quantum > 0.0 {
+    Ok(ThirdGains {
+        k,
+        a,
+        ratio,
+        wanted_rate,
+        limited_by,
+    })
+}
+
+/// `omega` on the robot's quantum (else to 1 mrad/s), rounded up: away from Theorem 1's bound.
+fn on_turn_quantum(s: &Scenario, omega: f64) -> f64 {
+    let step = if s.robot.omega_quantum > 0.0 {
         s.robot.omega_quantum
     } else {
         1e-3
     };
-    let mut omega = (ratio * k / omega_step).ceil() * omega_step;
-    if omega > s.robot.omega_max {
-        omega -= omega_step;
+    let rounded = (omega / step).ceil() * step;
+    if rounded > s.robot.omega_max {
+        rounded - step
+    } else {
+        rounded
     }
-    let (c1, c2) = (k * q.c1, k * q.c2);
-    let rate = floquet_rate(c1, c2, omega);
-    let predicted = predicted_time(rate, d0);
+}
 
-    s.law.a = a;
-    s.law.c = c;
-    s.law.epsilon = epsilon;
-    s.law.omega = omega;
-    s.law.delay_compensation = tau_c;
+/// The high-pass filter for a J with an offset, started at the first reading (J̃(0) = 0 from
+/// it): e = ω/20.
+fn third_filter(s: &mut Scenario, q: &EvenPower<4>, epsilon: f64) -> Option<f64> {
+    let filter_e = (q.offset != 0.0).then_some(2.0 * PI / epsilon / 20.0);
     match filter_e {
         Some(e) => {
             s.filter.enabled = true;
@@ -207,30 +290,12 @@ fn tune_third(base: &Scenario, request: &TuneRequest) -> Result<Proposal, TuneEr
         }
         None => s.filter.enabled = false,
     }
-    // Rows at whole dither periods see the average position, not the dither's excursion.
+    filter_e
+}
+
+/// Output rows at whole dither periods (they see the average position, not the dither's
+/// excursion), the last one too, up to `horizon`.
+pub(super) fn set_output(s: &mut Scenario, epsilon: f64, horizon: f64) {
     s.sim.output_interval = epsilon * (CONVERGENCE_TOLERANCE / epsilon).round().max(1.0);
-    let wanted = request.convergence_time;
-    let horizon = 2.0 * predicted.unwrap_or(wanted).clamp(wanted, 10.0 * wanted);
-    // So is the last row (at t_end).
     s.sim.t_end = s.sim.output_interval * (horizon / s.sim.output_interval).ceil();
-    if limited_by.is_none() && predicted.is_some_and(|t| t > request.convergence_time * 1.05) {
-        limited_by = Some("Theorem 1's ratio bound".to_string());
-    }
-    Ok(Proposal {
-        scenario: s,
-        a,
-        c,
-        epsilon,
-        omega,
-        delay_compensation: tau_c,
-        filter_e,
-        rate,
-        predicted_time: predicted,
-        wanted_rate,
-        limited_by,
-        effective_delay: tau,
-        epsilon_min,
-        order: Order::Third,
-        bounded: None,
-    })
 }

@@ -1,0 +1,233 @@
+//! `esc tune`'s rest settings (`law.rest = "auto"`) from the noise a robot measures standing
+//! still.
+//!
+//! The supervisor rests where the gradient is lost in the noise at full dither: about
+//! `σ / (|∇J| d √(f τ))` from the source per axis, the lock-in bound (d = A/ω the dither
+//! displacement, f the control rate, τ = `law.rest_window`). On `burger-lamp` and
+//! `burger-lamp-noisy` (100 seeds each) 95 % of the robots rested within 4.4 and 6.1 times
+//! that bound, so the design puts the bound at a sixth of the rest tolerance R:
+//!
+//! 1. The robot stands still for a while at its start; σ comes from its readings' second
+//!    differences, as the supervisor estimates it while it runs, and is at least the rounding
+//!    noise q/√12 of a reading in quanta q (a moving robot reads it).
+//! 2. τ is the shortest window with `|∇J(R/6)| d √(f τ) ≥ σ`, where |∇J(R/6)| is the least
+//!    gradient at R/6 from the source over 16 directions (the design tool knows the field; the
+//!    supervisor needs none of it), and at least four dither periods, so that the lock-in sum
+//!    averages whole dither turns.
+//! 3. `T_d = 4ε`: the speed decays over four dither periods.
+
+use super::TuneError;
+use crate::law::{noise_variance, Order, RestMode};
+use crate::objective::Field;
+use crate::scenario::Scenario;
+use crate::simulate::stand_still;
+use serde::Serialize;
+use std::f64::consts::TAU;
+
+/// Rest tolerance over the lock-in bound the design aims at.
+pub const LOCK_IN_MARGIN: f64 = 6.0;
+/// The shortest window and the decay, in dither periods.
+pub const WINDOW_PERIODS: f64 = 4.0;
+/// The longest window the design proposes, s.
+pub const MAX_WINDOW: f64 = 60.0;
+
+/// What the rest design is asked for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RestRequest {
+    /// How long the robot stands still to measure its noise, s.
+    pub stand: f64,
+    /// R: how far from the source the robot may rest, m.
+    pub tolerance: f64,
+}
+
+/// The rest settings and the numbers behind them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RestDesign {
+    /// How long the robot stood still, s, and the readings it took.
+    pub stood: f64,
+    /// The readings taken standing still.
+    pub readings: usize,
+    /// σ of the readings, from their second differences.
+    pub noise_sigma: f64,
+    /// d = A/ω, m.
+    pub dither_displacement: f64,
+    /// The least |∇J| at R/6 from the source, per m.
+    pub gradient: f64,
+    /// τ = `law.rest_window`, s.
+    pub window: f64,
+    /// T_d = `law.rest_decay`, s.
+    pub decay: f64,
+    /// The lock-in bound at τ, m: where `|∇J| d √(f τ) = σ`, for a locally quadratic field.
+    pub lock_in_bound: f64,
+    /// Why τ is longer than the noise needs, if it is.
+    pub limited_by: Option<String>,
+}
+
+/// The rest settings for the bounded design `s`, from the readings of `request.stand` seconds
+/// standing still at its start.
+pub fn propose_rest(s: &Scenario, request: &RestRequest) -> Result<RestDesign, TuneError> {
+    check_request(s, request)?;
+    let readings = stand_still(s, request.stand);
+    // Integer counts hide a small noise from a robot standing still; moving, it reads their
+    // rounding, q/√12.
+    let sigma = noise_variance(&readings)
+        .unwrap_or(0.0)
+        .sqrt()
+        .max(s.measurement.quantum / 12f64.sqrt());
+    if sigma == 0.0 {
+        return Err(TuneError::Request(format!(
+            "--rest auto: standing still {} s the robot read no noise ({} readings alike); the rest \
+             supervisor needs noisy readings (measurement.noise_variance > 0), which every real sensor \
+             gives",
+            request.stand,
+            readings.len()
+        )));
+    }
+    let law = &s.law;
+    let displacement = law.speed_amplitude / (TAU / law.epsilon);
+    let gradient = least_gradient(s, request.tolerance / LOCK_IN_MARGIN);
+    let rate = s.control.rate_hz;
+    let needed = (sigma / (gradient * displacement)).powi(2) / rate;
+    let shortest = WINDOW_PERIODS * law.epsilon;
+    let (window, limited_by) = if needed > MAX_WINDOW {
+        (
+            MAX_WINDOW,
+            Some(format!(
+                "σ = {sigma:.4e}: resting within {} m needs τ = {needed:.1} s; longer than {MAX_WINDOW} s \
+                 (raise law.speed_amplitude, the control rate, or the tolerance)",
+                request.tolerance
+            )),
+        )
+    } else if needed < shortest {
+        (shortest, Some(format!("{WINDOW_PERIODS} dither periods")))
+    } else {
+        (needed, None)
+    };
+    Ok(RestDesign {
+        stood: request.stand,
+        readings: readings.len(),
+        noise_sigma: sigma,
+        dither_displacement: displacement,
+        gradient,
+        window,
+        decay: WINDOW_PERIODS * law.epsilon,
+        lock_in_bound: sigma
+            / (gradient / (request.tolerance / LOCK_IN_MARGIN) * displacement * (rate * window).sqrt()),
+        limited_by,
+    })
+}
+
+/// `s` with the rest settings of `design`.
+pub fn with_rest(s: &Scenario, design: &RestDesign) -> Scenario {
+    let mut s = s.clone();
+    s.law.rest = RestMode::Auto;
+    s.law.rest_window = design.window;
+    s.law.rest_decay = design.decay;
+    s
+}
+
+fn check_request(s: &Scenario, request: &RestRequest) -> Result<(), TuneError> {
+    if s.law.order != Order::Bounded {
+        return Err(TuneError::Request(
+            "--rest auto: the rest supervisor rests only the bounded law (without --law third)".to_string(),
+        ));
+    }
+    for (name, value) in [
+        ("--stand", request.stand),
+        ("--rest-tolerance", request.tolerance),
+    ] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(TuneError::Request(format!(
+                "{name} = {value}: must be a finite number > 0"
+            )));
+        }
+    }
+    if request.stand * s.control.rate_hz < 3.0 {
+        return Err(TuneError::Request(format!(
+            "--stand = {} s: at control.rate_hz = {} Hz that is fewer than the three readings a second \
+             difference needs",
+            request.stand, s.control.rate_hz
+        )));
+    }
+    Ok(())
+}
+
+/// The least |∇J| at `distance` from the source over 16 directions.
+fn least_gradient(s: &Scenario, distance: f64) -> f64 {
+    let field = s.objective();
+    let (xd, yd) = field.target();
+    (0..16)
+        .map(|k| {
+            let angle = f64::from(k) * TAU / 16.0;
+            let (gx, gy) = field.gradient(xd + distance * angle.cos(), yd + distance * angle.sin());
+            gx.hypot(gy)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{propose_rest, RestRequest, LOCK_IN_MARGIN};
+    use crate::law::noise_variance;
+    use crate::measurement::NoiseSource;
+    use crate::preset;
+    use std::f64::consts::TAU;
+
+    #[test]
+    fn second_differences_give_the_variance_of_white_noise() {
+        assert_eq!(noise_variance(&[1.0, 2.0]), None);
+        // Second differences −2, 2, −2: mean square 4, over 6.
+        assert_eq!(noise_variance(&[0.0, 1.0, 0.0, 1.0, 0.0]), Some(4.0 / 6.0));
+        let mut noise = NoiseSource::new(7);
+        let readings: Vec<f64> = (0..40_000)
+            .map(|_| 1000.0 + 3.0 * noise.standard_normal())
+            .collect();
+        let variance = noise_variance(&readings).unwrap();
+        assert!((variance / 9.0 - 1.0).abs() < 0.05, "{variance}");
+    }
+
+    #[test]
+    fn the_window_puts_the_lock_in_bound_at_a_sixth_of_the_tolerance() {
+        let s = preset("burger-lamp-noisy").unwrap();
+        let request = RestRequest {
+            stand: 60.0,
+            tolerance: 0.05,
+        };
+        let design = propose_rest(&s, &request).unwrap();
+        // docs/rest.md: the lamp's reading has H = 14 575 counts/m² at the lamp; σ = 30 counts.
+        let d = s.law.speed_amplitude / (TAU / s.law.epsilon);
+        let gradient = 14_575.0 * request.tolerance / LOCK_IN_MARGIN;
+        let expected = (30.0 / (gradient * d)).powi(2) / s.control.rate_hz;
+        assert!(
+            (design.window / expected - 1.0).abs() < 0.1,
+            "{} vs {expected}",
+            design.window
+        );
+        assert!(
+            (design.noise_sigma / 30.0 - 1.0).abs() < 0.05,
+            "{}",
+            design.noise_sigma
+        );
+        assert_eq!(design.readings, 3000);
+    }
+
+    #[test]
+    fn readings_without_noise_are_refused_by_name() {
+        let mut s = preset("burger-lamp").unwrap();
+        s.measurement.noise_variance = 0.0;
+        s.measurement.quantum = 0.0;
+        let request = RestRequest {
+            stand: 5.0,
+            tolerance: 0.05,
+        };
+        let error = propose_rest(&s, &request).unwrap_err().to_string();
+        assert!(error.contains("read no noise"), "{error}");
+        s.measurement.quantum = 1.0;
+        let design = propose_rest(&s, &request).unwrap();
+        assert!(
+            (design.noise_sigma - 1.0 / 12f64.sqrt()).abs() < 1e-12,
+            "{}",
+            design.noise_sigma
+        );
+    }
+}
