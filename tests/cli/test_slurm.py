@@ -5,7 +5,6 @@ sweep as the Slurm script."""
 
 import os
 import re
-import shlex
 import shutil
 import socket
 import subprocess
@@ -32,7 +31,8 @@ def esc():
 
 
 def fake_esc(directory):
-    """An `esc` on the PATH that prints its arguments, one a line, instead of sweeping."""
+    """The environment less ESC*, with an `esc` on the PATH that prints its arguments, one a
+    line, instead of sweeping."""
     directory.mkdir(exist_ok=True)
     path = directory / "esc"
     path.write_text('#!/bin/sh\nprintf "%s\\n" "$@"\n')
@@ -42,10 +42,9 @@ def fake_esc(directory):
 
 
 def script_args(env, task):
-    """The esc arguments slurm-array.sh runs for array task `task` (SLURM_CPUS_PER_TASK=8, its
-    #SBATCH value), read by running the script itself with a fake esc."""
+    """The esc arguments slurm-array.sh runs as array task `task` with its own --cpus-per-task,
+    read by running the script with the fake esc of `env` on the PATH."""
     env = {**env, "SLURM_ARRAY_TASK_ID": str(task), "SLURM_CPUS_PER_TASK": sbatch_option("cpus-per-task")}
-    env.pop("ESC", None)
     out = subprocess.run(["bash", str(SCRIPT)], env=env, capture_output=True, text=True, check=True).stdout
     return out.splitlines()
 
@@ -157,7 +156,7 @@ SelectTypeParameters=CR_CPU
 SchedulerType=sched/builtin
 MpiDefault=none
 ReturnToService=2
-NodeName={host} NodeAddr=127.0.0.1 CPUs={os.cpu_count()} State=UNKNOWN
+NodeName={host} NodeAddr=127.0.0.1 CPUs={len(os.sched_getaffinity(0))} State=UNKNOWN
 PartitionName=esc Nodes={host} Default=YES MaxTime=INFINITE State=UP
 """
 
@@ -253,7 +252,6 @@ def test_slurm_array_with_a_requeued_task_merges_into_the_unsharded_sweep(slurm,
     done_before = rows(part[k])
     assert 0 < done_before < per_shard, "the task was not killed mid-run"
     # Slurm 22.05 requeues a cancelled batch job (an array task too): it runs again.
-    print("victim", task, done_before, flush=True)
     run("scontrol", "requeue", task, env=env)
 
     assert wait_for(lambda: all(s == "COMPLETED" for s in states(job, env).values()), 150, every=0.5), \
@@ -262,14 +260,13 @@ def test_slurm_array_with_a_requeued_task_merges_into_the_unsharded_sweep(slurm,
     log = (tmp_path / "sweep" / f"slurm-{job}_{k}.out").read_text()
     assert f"{done_before} already done, {per_shard - done_before} run" in log, log
 
-    esc_bin = str(esc())
     merged, full = tmp_path / "merged", tmp_path / "full"
-    run(esc_bin, "sweep", "merge", *(str(p.parent) for p in part.values()), "--out", str(merged), env=env)
+    run(env["ESC"], "sweep", "merge", *(str(p.parent) for p in part.values()), "--out", str(merged), env=env)
     # The unsharded sweep with the arguments the script ran, read from the script itself.
-    args = without(script_args(fake_esc(tmp_path / "bin") | {k: env[k] for k in env if k.startswith("ESC_")}, 1),
-                   "--shard", "--out", "--threads")
+    scaled = {name: value for name, value in env.items() if name.startswith("ESC_SWEEP_")}
+    args = without(script_args(fake_esc(tmp_path / "bin") | scaled, 1), "--shard", "--out", "--threads")
     assert args[:1] == ["sweep"] and option(args, "--seeds") == str(SEEDS)
-    run(esc_bin, *args, "--out", str(full), env=env)
+    run(env["ESC"], *args, "--out", str(full), env=env)
 
     lines = (merged / "sweep.csv").read_text().splitlines()
     assert [int(line.split(",")[0]) for line in lines[1:]] == list(range(SEEDS))
