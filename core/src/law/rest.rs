@@ -72,6 +72,8 @@ const RESTART_SIGMAS: f64 = 6.0;
 const RISE_SIGMAS: f64 = 3.0;
 /// Windows of rising readings in a row that make the source lost.
 const RISES_TO_LOSE: u32 = 3;
+/// Windows apart of the two means whose fall says the robot is still descending.
+const DESCENT_WINDOWS: usize = 3;
 
 /// The supervisor's settings (`law.rest_window`, `law.rest_decay`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,6 +136,11 @@ pub struct RestState {
     trend_previous: Option<Mean>,
     #[serde(default)]
     rises: u32,
+    /// The means of the last [`DESCENT_WINDOWS`] + 1 windows of a seeking robot, newest last.
+    #[serde(default)]
+    window_means: [f64; DESCENT_WINDOWS + 1],
+    #[serde(default)]
+    windows_seen: usize,
 }
 
 impl RestSupervisor {
@@ -237,7 +244,7 @@ impl RestSupervisor {
                 state.scale = 1.0;
                 if warm && state.z < SETTLE_BELOW {
                     let since = *state.quiet_since.get_or_insert(t);
-                    if t - since >= 0.5 * self.window {
+                    if t - since >= 0.5 * self.window && !self.descending(state) {
                         state.phase = RestPhase::Settling;
                         state.since = t;
                     }
@@ -270,6 +277,7 @@ impl RestSupervisor {
     fn track_trend(&self, state: &mut RestState, t: f64, j: f64) {
         if state.phase != RestPhase::Seeking {
             (state.lost, state.rises, state.trend_previous) = (false, 0, None);
+            state.windows_seen = 0;
             state.trend = Mean::default();
             return;
         }
@@ -281,6 +289,9 @@ impl RestSupervisor {
             return;
         }
         let window = std::mem::take(&mut state.trend);
+        state.window_means.rotate_left(1);
+        state.window_means[DESCENT_WINDOWS] = window.value();
+        state.windows_seen += 1;
         if let Some(previous) = state.trend_previous {
             let error = state.noise_variance.sqrt() * (1.0 / window.count + 1.0 / previous.count).sqrt();
             let change = window.value() - previous.value();
@@ -295,6 +306,19 @@ impl RestSupervisor {
             state.lost |= state.rises >= RISES_TO_LOSE;
         }
         state.trend_previous = Some(window);
+    }
+
+    /// Whether the readings still fall: the last window's mean below the one
+    /// [`DESCENT_WINDOWS`] windows before by more than [`RISE_SIGMAS`] standard errors (or too
+    /// few windows seen to tell). Far from the source a weak gradient can hide in the noise of
+    /// the gradient test while the readings keep falling; the robot must not rest there.
+    fn descending(&self, state: &RestState) -> bool {
+        if state.windows_seen <= DESCENT_WINDOWS {
+            return true;
+        }
+        let samples = state.trend_previous.map_or(1.0, |m| m.count);
+        let error = (state.noise_variance * 2.0 / samples).sqrt();
+        state.window_means[0] - state.window_means[DESCENT_WINDOWS] > RISE_SIGMAS * error
     }
 
     /// At rest: the baseline over the first τ, then each τ/2 window's mean against it.
@@ -348,7 +372,8 @@ mod tests {
             } else {
                 turn
             };
-            sent = (scale * a * (omega_d * t).sin(), omega);
+            // A cosine dither keeps the orbit centred on the start.
+            sent = (scale * a * (omega_d * t).cos(), omega);
             x += sent.0 * theta.cos() / f;
             y += sent.0 * theta.sin() / f;
             theta += omega / f;
