@@ -9,6 +9,7 @@
 //! functions, SetDebugLogging, Reset and FreeInstance are legal, and only Reset or restoring a
 //! state got before the error leave it; in the Fatal state only FreeInstance is.
 
+mod export;
 mod ffi;
 mod handle;
 mod instance;
@@ -17,6 +18,7 @@ mod machine;
 mod snapshot;
 mod state;
 
+pub(crate) use export::{fmu_state_functions, instance_calls};
 pub use ffi::{slice, slice_mut, text};
 pub use handle::{free_instance, into_handle, with_instance};
 pub use instance::Instance;
