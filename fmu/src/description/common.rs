@@ -156,3 +156,92 @@ pub(super) fn initial_attribute(v: &Variable) -> &'static str {
         None => "",
     }
 }
+
+/// What the opening of a version's modelDescription.xml says of the version and the model.
+pub(super) struct Header<'a> {
+    /// `fmiVersion`.
+    pub version: &'a str,
+    /// The identity attribute: `guid="…"` or `instantiationToken="…"`.
+    pub identity: String,
+    /// Attributes after `variableNamingConvention` (with their leading space).
+    pub more: &'a str,
+    /// The `CoSimulation` element's capability flags, after `modelIdentifier`.
+    pub capabilities: &'a str,
+}
+
+/// Everything before ModelVariables: the root and CoSimulation elements, the units, the
+/// enumeration types (each written by `enumeration`), the log categories and the experiment.
+pub(super) fn write_preamble(
+    w: &mut String,
+    info: &ModelInfo,
+    header: &Header,
+    enumeration: impl Fn(&mut String, &EnumType),
+) {
+    writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#).unwrap();
+    writeln!(
+        w,
+        r#"<fmiModelDescription fmiVersion="{}" modelName="{id}" {} description="{d}" generationTool="esc-fmu" variableNamingConvention="structured"{}>"#,
+        header.version,
+        header.identity,
+        header.more,
+        id = info.identifier,
+        d = escape(info.description),
+    )
+    .unwrap();
+    writeln!(
+        w,
+        r#"  <CoSimulation modelIdentifier="{}" {}/>"#,
+        info.identifier, header.capabilities
+    )
+    .unwrap();
+    write_units(w, info);
+    let enums = enumerations(info);
+    if !enums.is_empty() {
+        writeln!(w, "  <TypeDefinitions>").unwrap();
+        for e in enums {
+            enumeration(w, e);
+        }
+        writeln!(w, "  </TypeDefinitions>").unwrap();
+    }
+    write_log_categories(w);
+    write_experiment(w, info);
+}
+
+/// The attributes that name a variable and say what it is, as both versions order them:
+/// name, valueReference, causality, variability, initial, description.
+pub(super) fn variable_attributes(v: &Variable) -> String {
+    format!(
+        r#"name="{}" valueReference="{}" causality="{}" variability="{}"{} description="{}""#,
+        escape(v.name),
+        v.value_reference,
+        causality(v),
+        variability(v),
+        initial_attribute(v),
+        escape(&v.description)
+    )
+}
+
+/// The attributes of a variable's type, each with its leading space: declaredType, unit, start.
+pub(super) fn type_attributes(v: &Variable) -> String {
+    let mut attributes = String::new();
+    if let Kind::Enumeration(e) = v.kind {
+        write!(attributes, r#" declaredType="{}""#, e.name).unwrap();
+    }
+    if let Some(unit) = v.unit() {
+        write!(attributes, r#" unit="{}""#, escape(unit)).unwrap();
+    }
+    if let Some(start) = v.start {
+        write!(attributes, r#" start="{}""#, start_text(start)).unwrap();
+    }
+    attributes
+}
+
+/// The outputs of the table, with their 1-based indices.
+pub(super) fn outputs(info: &ModelInfo) -> Vec<(usize, &Variable)> {
+    info.variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, v)| (i + 1, v))
+        .collect()
+}

@@ -1,11 +1,12 @@
 //! The FMI 2.0 modelDescription.xml.
 
 use super::common::{
-    causality, enumerations, escape, index_of, initial_attribute, start_text, type_name, variability,
-    write_experiment, write_items, write_log_categories, write_units,
+    index_of, outputs, type_attributes, type_name, variable_attributes, write_items, write_preamble, Header,
 };
-use crate::model::{Causality, Initial, Kind, ModelInfo, Variable};
+use crate::model::{EnumType, Initial, ModelInfo};
 use std::fmt::Write;
+
+const CAPABILITIES: &str = r#"canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false""#;
 
 /// The model's modelDescription.xml.
 pub fn model_description(info: &ModelInfo) -> String {
@@ -16,72 +17,43 @@ pub fn model_description(info: &ModelInfo) -> String {
 /// of the model that [`ModelInfo::guid`] hashes.
 pub(crate) fn render(info: &ModelInfo, guid: &str) -> String {
     let mut x = String::new();
-    let w = &mut x;
-    writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#).unwrap();
-    writeln!(
-        w,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{id}" guid="{guid}" description="{d}" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
-        id = info.identifier,
-        d = escape(info.description),
-    )
-    .unwrap();
-    writeln!(
-        w,
-        r#"  <CoSimulation modelIdentifier="{}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>"#,
-        info.identifier
-    )
-    .unwrap();
-    write_units(w, info);
-    let enums = enumerations(info);
-    if !enums.is_empty() {
-        writeln!(w, "  <TypeDefinitions>").unwrap();
-        for e in enums {
-            writeln!(w, r#"    <SimpleType name="{}">"#, e.name).unwrap();
-            writeln!(w, "      <Enumeration>").unwrap();
-            write_items(w, e, "        ");
-            writeln!(w, "      </Enumeration>").unwrap();
-            writeln!(w, "    </SimpleType>").unwrap();
-        }
-        writeln!(w, "  </TypeDefinitions>").unwrap();
-    }
-    write_log_categories(w);
-    write_experiment(w, info);
+    let header = Header {
+        version: "2.0",
+        identity: format!(r#"guid="{guid}""#),
+        more: r#" numberOfEventIndicators="0""#,
+        capabilities: CAPABILITIES,
+    };
+    write_preamble(&mut x, info, &header, write_simple_type);
+    write_variables(&mut x, info);
+    write_structure(&mut x, info);
+    writeln!(x, "</fmiModelDescription>").unwrap();
+    x
+}
+
+fn write_simple_type(w: &mut String, e: &EnumType) {
+    writeln!(w, r#"    <SimpleType name="{}">"#, e.name).unwrap();
+    writeln!(w, "      <Enumeration>").unwrap();
+    write_items(w, e, "        ");
+    writeln!(w, "      </Enumeration>").unwrap();
+    writeln!(w, "    </SimpleType>").unwrap();
+}
+
+fn write_variables(w: &mut String, info: &ModelInfo) {
     writeln!(w, "  <ModelVariables>").unwrap();
     for (i, v) in info.variables.iter().enumerate() {
         writeln!(w, "    <!-- {} -->", i + 1).unwrap();
-        let initial = initial_attribute(v);
-        writeln!(
-            w,
-            r#"    <ScalarVariable name="{}" valueReference="{}" causality="{}" variability="{}"{initial} description="{}">"#,
-            escape(v.name),
-            v.value_reference,
-            causality(v),
-            variability(v),
-            escape(&v.description)
-        )
-        .unwrap();
-        let mut attributes = String::new();
-        if let Kind::Enumeration(e) = v.kind {
-            write!(attributes, r#" declaredType="{}""#, e.name).unwrap();
-        }
-        if let Some(unit) = v.unit() {
-            write!(attributes, r#" unit="{}""#, escape(unit)).unwrap();
-        }
-        if let Some(start) = v.start {
-            write!(attributes, r#" start="{}""#, start_text(start)).unwrap();
-        }
-        writeln!(w, "      <{}{attributes}/>", type_name(v.kind)).unwrap();
+        writeln!(w, "    <ScalarVariable {}>", variable_attributes(v)).unwrap();
+        writeln!(w, "      <{}{}/>", type_name(v.kind), type_attributes(v)).unwrap();
         writeln!(w, "    </ScalarVariable>").unwrap();
     }
     writeln!(w, "  </ModelVariables>").unwrap();
+}
+
+/// ModelStructure: each output with the indices of the inputs it depends on, then the outputs
+/// computed at initialisation.
+fn write_structure(w: &mut String, info: &ModelInfo) {
+    let outputs = outputs(info);
     writeln!(w, "  <ModelStructure>").unwrap();
-    let outputs: Vec<(usize, &Variable)> = info
-        .variables
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, v)| (i + 1, v))
-        .collect();
     writeln!(w, "    <Outputs>").unwrap();
     for (index, v) in &outputs {
         let deps: Vec<String> = v
@@ -105,6 +77,4 @@ pub(crate) fn render(info: &ModelInfo, guid: &str) -> String {
     }
     writeln!(w, "    </InitialUnknowns>").unwrap();
     writeln!(w, "  </ModelStructure>").unwrap();
-    writeln!(w, "</fmiModelDescription>").unwrap();
-    x
 }

@@ -1,10 +1,9 @@
 //! The FMI 3.0 modelDescription.xml and terminalsAndIcons.xml.
 
 use super::common::{
-    causality, enumerations, escape, index_of, initial_attribute, start_text, variability, write_experiment,
-    write_items, write_log_categories, write_units,
+    escape, index_of, outputs, type_attributes, variable_attributes, write_items, write_preamble, Header,
 };
-use crate::model::{Causality, Initial, Kind, ModelInfo, Variable};
+use crate::model::{Causality, ClockInfo, EnumType, Fmi3Type, Initial, ModelInfo, Variable};
 use std::fmt::Write;
 
 /// The terminals of FMI 3.0's terminalsAndIcons.xml: `(name, kind, description, members)`.
@@ -75,15 +74,7 @@ pub fn terminals_and_icons(info: &ModelInfo) -> String {
     x
 }
 
-/// FMI 3.0's name of a variable's type.
-fn fmi3_type_name(kind: Kind) -> &'static str {
-    match kind {
-        Kind::Real { .. } => "Float64",
-        Kind::Integer => "Int32",
-        Kind::Boolean => "Boolean",
-        Kind::Enumeration(_) => "Enumeration",
-    }
-}
+const CAPABILITIES: &str = r#"canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false""#;
 
 /// The model's FMI 3.0 modelDescription.xml.
 pub fn model_description3(info: &ModelInfo) -> String {
@@ -95,59 +86,47 @@ pub fn model_description3(info: &ModelInfo) -> String {
 /// table numbers them uniquely over all types, as FMI 3.0 requires.
 pub(crate) fn render3(info: &ModelInfo, token: &str) -> String {
     let mut x = String::new();
-    let w = &mut x;
-    writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#).unwrap();
-    writeln!(
-        w,
-        r#"<fmiModelDescription fmiVersion="3.0" modelName="{id}" instantiationToken="{token}" description="{d}" generationTool="esc-fmu" variableNamingConvention="structured">"#,
-        id = info.identifier,
-        d = escape(info.description),
-    )
-    .unwrap();
-    writeln!(
-        w,
-        r#"  <CoSimulation modelIdentifier="{}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>"#,
-        info.identifier
-    )
-    .unwrap();
-    write_units(w, info);
-    let enums = enumerations(info);
-    if !enums.is_empty() {
-        writeln!(w, "  <TypeDefinitions>").unwrap();
-        for e in enums {
-            writeln!(w, r#"    <EnumerationType name="{}">"#, e.name).unwrap();
-            write_items(w, e, "      ");
-            writeln!(w, "    </EnumerationType>").unwrap();
-        }
-        writeln!(w, "  </TypeDefinitions>").unwrap();
-    }
-    write_log_categories(w);
-    write_experiment(w, info);
-    writeln!(w, "  <ModelVariables>").unwrap();
+    let header = Header {
+        version: "3.0",
+        identity: format!(r#"instantiationToken="{token}""#),
+        more: "",
+        capabilities: CAPABILITIES,
+    };
+    write_preamble(&mut x, info, &header, write_enumeration_type);
+    writeln!(x, "  <ModelVariables>").unwrap();
+    write_scalars(&mut x, info);
+    write_clock_and_arrays(&mut x, info);
+    writeln!(x, "  </ModelVariables>").unwrap();
+    writeln!(x, "  <ModelStructure>").unwrap();
+    write_outputs(&mut x, info);
+    write_initial_unknowns(&mut x, info);
+    writeln!(x, "  </ModelStructure>").unwrap();
+    writeln!(x, "</fmiModelDescription>").unwrap();
+    x
+}
+
+fn write_enumeration_type(w: &mut String, e: &EnumType) {
+    writeln!(w, r#"    <EnumerationType name="{}">"#, e.name).unwrap();
+    write_items(w, e, "      ");
+    writeln!(w, "    </EnumerationType>").unwrap();
+}
+
+/// The clock that ticks `v`, if `v` is a clocked output.
+fn clock_of<'a>(info: &'a ModelInfo, v: &Variable) -> Option<&'a ClockInfo> {
+    info.clock.as_ref().filter(|c| c.clocked.contains(&v.name))
+}
+
+fn write_scalars(w: &mut String, info: &ModelInfo) {
     for v in &info.variables {
-        let mut attributes = format!(
-            r#"name="{}" valueReference="{}" causality="{}" variability="{}""#,
-            escape(v.name),
-            v.value_reference,
-            causality(v),
-            variability(v)
-        );
-        attributes += initial_attribute(v);
-        write!(attributes, r#" description="{}""#, escape(&v.description)).unwrap();
-        if let Kind::Enumeration(e) = v.kind {
-            write!(attributes, r#" declaredType="{}""#, e.name).unwrap();
-        }
-        if let Some(unit) = v.unit() {
-            write!(attributes, r#" unit="{}""#, escape(unit)).unwrap();
-        }
-        if let Some(start) = v.start {
-            write!(attributes, r#" start="{}""#, start_text(start)).unwrap();
-        }
-        if let Some(clock) = info.clock.as_ref().filter(|c| c.clocked.contains(&v.name)) {
+        let mut attributes = variable_attributes(v) + &type_attributes(v);
+        if let Some(clock) = clock_of(info, v) {
             write!(attributes, r#" clocks="{}""#, clock.value_reference).unwrap();
         }
-        writeln!(w, "    <{} {attributes}/>", fmi3_type_name(v.kind)).unwrap();
+        writeln!(w, "    <{} {attributes}/>", Fmi3Type::of(v.kind)).unwrap();
     }
+}
+
+fn write_clock_and_arrays(w: &mut String, info: &ModelInfo) {
     if let Some(clock) = &info.clock {
         writeln!(
             w,
@@ -170,20 +149,18 @@ pub(crate) fn render3(info: &ModelInfo, token: &str) -> String {
         writeln!(w, r#"      <Dimension start="{}"/>"#, a.elements.len()).unwrap();
         writeln!(w, "    </Float64>").unwrap();
     }
-    writeln!(w, "  </ModelVariables>").unwrap();
-    writeln!(w, "  <ModelStructure>").unwrap();
-    let outputs: Vec<&Variable> = info
-        .variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-        .collect();
-    for v in &outputs {
+}
+
+/// Each output with the value references of the inputs (and the clock) it depends on; the
+/// arrays last, with none.
+fn write_outputs(w: &mut String, info: &ModelInfo) {
+    for (_, v) in outputs(info) {
         let mut deps: Vec<String> = v
             .depends_on
             .iter()
             .map(|n| info.variables[index_of(info, n) - 1].value_reference.to_string())
             .collect();
-        if let Some(clock) = info.clock.as_ref().filter(|c| c.clocked.contains(&v.name)) {
+        if let Some(clock) = clock_of(info, v) {
             deps.push(clock.value_reference.to_string());
         }
         writeln!(
@@ -210,27 +187,16 @@ pub(crate) fn render3(info: &ModelInfo, token: &str) -> String {
         )
         .unwrap();
     }
-    let clocked = |v: &Variable| info.clock.as_ref().is_some_and(|c| c.clocked.contains(&v.name));
-    for v in &outputs {
+}
+
+fn write_initial_unknowns(w: &mut String, info: &ModelInfo) {
+    let initial_outputs = outputs(info)
+        .into_iter()
+        .map(|(_, v)| v)
         // Clocked outputs are computed at ticks, not at initialisation.
-        if v.initial == Some(Initial::Calculated) && !clocked(v) {
-            writeln!(
-                w,
-                r#"    <InitialUnknown valueReference="{}"/>"#,
-                v.value_reference
-            )
-            .unwrap();
-        }
+        .filter(|v| v.initial == Some(Initial::Calculated) && clock_of(info, v).is_none())
+        .map(|v| v.value_reference);
+    for vr in initial_outputs.chain(info.arrays.iter().map(|a| a.value_reference)) {
+        writeln!(w, r#"    <InitialUnknown valueReference="{vr}"/>"#).unwrap();
     }
-    for a in &info.arrays {
-        writeln!(
-            w,
-            r#"    <InitialUnknown valueReference="{}"/>"#,
-            a.value_reference
-        )
-        .unwrap();
-    }
-    writeln!(w, "  </ModelStructure>").unwrap();
-    writeln!(w, "</fmiModelDescription>").unwrap();
-    x
 }
