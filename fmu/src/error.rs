@@ -1,6 +1,7 @@
-//! Why a model cannot be built, stepped, tuned or restored: the message the FMI layer logs with
-//! fmi2Error.
+//! Why a model cannot be built, stepped, tuned or restored, and why a value reference names no
+//! variable a call can use: the messages the FMI layer logs with Error.
 
+use crate::model::{BaseType, Fmi3Type};
 use esc_core::scenario::ScenarioError;
 use esc_core::snapshot::SnapshotError;
 
@@ -33,5 +34,59 @@ pub enum ModelError {
         found: String,
         /// This FMU's GUID.
         expected: String,
+    },
+}
+
+/// Why a value reference names no variable the call can use: the FMI layer logs it and returns
+/// Error.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum LookupError {
+    /// FMI 2.0: no variable of the base type the function reads or writes has it.
+    #[error("no {base:?} variable has value reference {vr}")]
+    NoVariableOfBase {
+        /// The base type of the function.
+        base: BaseType,
+        /// The value reference asked for.
+        vr: u32,
+    },
+    /// FMI 2.0: these models have no String variable.
+    #[error("no String variable has value reference {vr}")]
+    NoString {
+        /// The value reference asked for.
+        vr: u32,
+    },
+    /// FMI 3.0: no variable of any type has it.
+    #[error("no variable has value reference {vr}")]
+    NoVariable {
+        /// The value reference asked for.
+        vr: u32,
+    },
+    /// FMI 3.0: no variable of the type the function reads or writes has it.
+    #[error("no {wanted} variable has value reference {vr}")]
+    NoVariableOfType {
+        /// The type of the function.
+        wanted: Fmi3Type,
+        /// The value reference asked for.
+        vr: u32,
+    },
+    /// FMI 3.0: it is a variable of another type than the function's.
+    #[error("value reference {vr} is `{name}`, a {found}, not a {wanted} variable")]
+    WrongType {
+        /// The value reference asked for.
+        vr: u32,
+        /// The variable's name.
+        name: &'static str,
+        /// The variable's type (the family that reads it).
+        found: Fmi3Type,
+        /// The type of the function.
+        wanted: Fmi3Type,
+    },
+    /// FMI 3.0 dependencies: only outputs have them.
+    #[error("`{name}` is not an output: only outputs have dependencies")]
+    NotAnOutput {
+        /// The value reference asked for.
+        vr: u32,
+        /// The variable's name.
+        name: &'static str,
     },
 }

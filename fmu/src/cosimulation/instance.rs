@@ -186,18 +186,6 @@ impl Instance {
         Ok(())
     }
 
-    /// The table indices of `vrs`, each found by `find` (which says why one is not valid).
-    pub fn lookup(
-        &self,
-        function: &str,
-        vrs: &[u32],
-        find: impl Fn(&ModelInfo, u32) -> Result<usize, String>,
-    ) -> Result<Vec<usize>, Status> {
-        vrs.iter()
-            .map(|&vr| find(&self.info, vr).map_err(|why| self.fail(function, &why)))
-            .collect()
-    }
-
     /// Writes the values of the variables at `indices` to `out`, each converted by `convert`;
     /// outputs are brought up to date first.
     pub fn get<T>(

@@ -14,6 +14,7 @@ mod ffi;
 mod handle;
 mod instance;
 mod logger;
+mod lookup;
 mod machine;
 mod snapshot;
 mod state;

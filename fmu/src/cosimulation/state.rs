@@ -32,6 +32,14 @@ impl Version {
             Version::Fmi3 => "fmi3",
         }
     }
+
+    /// What the version's headers call the value-reference and value arrays of a getter.
+    pub(super) fn array_names(self) -> (&'static str, &'static str) {
+        match self {
+            Version::Fmi2 => ("vr[]", "value[]"),
+            Version::Fmi3 => ("valueReferences[]", "values[]"),
+        }
+    }
 }
 
 /// The states of both versions' co-simulation state machines.

@@ -5,7 +5,6 @@ use super::types::{
     Fmi3Instance, Fmi3ValueReference, ANY_STATE, EVENT_MODE, MASK_GET, MASK_UPDATE_DISCRETE_STATES,
 };
 use crate::cosimulation::{slice, slice_mut, with_instance, Instance, Status};
-use crate::model::ClockInfo;
 use std::ffi::c_int;
 
 /// `fmi3IntervalQualifier`.
@@ -77,15 +76,6 @@ pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: Fmi3Instance) -> S
     unsafe { with_instance(instance, "fmi3EvaluateDiscreteStates", EVENT_MODE, body) }
 }
 
-/// The input clock with value reference `vr`, or why there is none.
-fn clock_of(i: &Instance, vr: Fmi3ValueReference) -> Result<&ClockInfo, String> {
-    i.info
-        .clock
-        .as_ref()
-        .filter(|c| c.value_reference == vr)
-        .ok_or_else(|| format!("no Clock variable has value reference {vr}"))
-}
-
 /// Runs `body` for each clock of `vrs` (with its position), after checking them all.
 ///
 /// # Safety
@@ -100,8 +90,8 @@ unsafe fn for_clocks(
     let Some(vrs) = (unsafe { slice(vrs.0, vrs.1) }) else {
         return i.fail(function, "valueReferences[] is NULL");
     };
-    if let Some(why) = vrs.iter().find_map(|&vr| clock_of(i, vr).err()) {
-        return i.fail(function, &why);
+    if let Some(why) = vrs.iter().find_map(|&vr| i.info.clock_of(vr).err()) {
+        return i.fail(function, &why.to_string());
     }
     for k in 0..vrs.len() {
         body(i, k);

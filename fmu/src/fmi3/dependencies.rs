@@ -2,14 +2,14 @@
 
 use super::types::{Fmi3Instance, Fmi3ValueReference, MASK_GET};
 use crate::cosimulation::{slice_mut, with_instance, Instance, Status};
-use crate::model::Causality;
+use crate::model::LookupError;
 use std::ffi::c_int;
 
 /// `fmi3DependencyKind` fmi3Dependent.
 const FMI3_DEPENDENT: c_int = 5;
 
 /// The inputs output `vr` depends on at the same instant, or why there are none to ask for.
-fn dependencies(i: &Instance, vr: Fmi3ValueReference) -> Result<Vec<u32>, String> {
+fn dependencies(i: &Instance, vr: Fmi3ValueReference) -> Result<Vec<u32>, LookupError> {
     let info = &i.info;
     if let Some(elements) = info.array_elements(vr) {
         let mut inputs = Vec::new();
@@ -22,16 +22,7 @@ fn dependencies(i: &Instance, vr: Fmi3ValueReference) -> Result<Vec<u32>, String
         }
         return Ok(inputs);
     }
-    let index = info
-        .variable_of(vr)
-        .ok_or_else(|| format!("no variable has value reference {vr}"))?;
-    let v = &info.variables[index];
-    if v.causality != Causality::Output {
-        return Err(format!(
-            "`{}` is not an output: only outputs have dependencies",
-            v.name
-        ));
-    }
+    let v = info.output_of(vr)?;
     let mut inputs: Vec<u32> = v
         .depends_on
         .iter()
@@ -67,7 +58,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
                 unsafe { *n_dependencies = d.len() };
                 Status::Ok
             }
-            Err(why) => i.fail(F, &why),
+            Err(why) => i.fail(F, &why.to_string()),
         }
     };
     // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
@@ -95,7 +86,7 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
     let body = |i: &mut Instance| {
         let deps = match dependencies(i, dependent) {
             Ok(d) => d,
-            Err(why) => return i.fail(F, &why),
+            Err(why) => return i.fail(F, &why.to_string()),
         };
         if deps.len() != n_dependencies {
             return i.fail(

@@ -1,8 +1,10 @@
 //! One FMU's model info: its identity, default experiment, clock and arrays, with the GUID
 //! and instantiation token hashed from its description.
 
+use super::fmi3_type::Fmi3Type;
 use super::running::Build;
-use super::table::{BaseType, Variable};
+use super::table::{BaseType, Causality, Variable};
+use crate::error::LookupError;
 
 /// A model's FMI `DefaultExperiment`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -82,10 +84,11 @@ pub struct ModelInfo {
 impl ModelInfo {
     /// The table index of the variable of base type `base` with value reference `vr` (FMI 2.0
     /// numbers each base type on its own).
-    pub fn variable(&self, base: BaseType, vr: u32) -> Option<usize> {
+    pub fn variable(&self, base: BaseType, vr: u32) -> Result<usize, LookupError> {
         self.variables
             .iter()
             .position(|v| v.kind.base() == base && v.value_reference == vr)
+            .ok_or(LookupError::NoVariableOfBase { base, vr })
     }
 
     /// The table indices of the elements of the array variable with value reference `vr`.
@@ -101,7 +104,47 @@ impl ModelInfo {
     }
 
     /// The variable with value reference `vr` of any type (FMI 3.0: they are unique).
-    pub fn variable_of(&self, vr: u32) -> Option<usize> {
-        self.variables.iter().position(|v| v.value_reference == vr)
+    pub fn variable_of(&self, vr: u32) -> Result<usize, LookupError> {
+        self.variables
+            .iter()
+            .position(|v| v.value_reference == vr)
+            .ok_or(LookupError::NoVariable { vr })
+    }
+
+    /// The variable with value reference `vr`, which FMI 3.0 functions of type `wanted` read
+    /// and write.
+    pub fn variable_of_type(&self, wanted: Fmi3Type, vr: u32) -> Result<usize, LookupError> {
+        let index = self.variable_of(vr)?;
+        let v = &self.variables[index];
+        let found = Fmi3Type::access(v.kind);
+        if found != wanted {
+            return Err(LookupError::WrongType {
+                vr,
+                name: v.name,
+                found,
+                wanted,
+            });
+        }
+        Ok(index)
+    }
+
+    /// The input clock with value reference `vr` (FMI 3.0).
+    pub fn clock_of(&self, vr: u32) -> Result<&ClockInfo, LookupError> {
+        self.clock
+            .as_ref()
+            .filter(|c| c.value_reference == vr)
+            .ok_or(LookupError::NoVariableOfType {
+                wanted: Fmi3Type::Clock,
+                vr,
+            })
+    }
+
+    /// The output with value reference `vr` (FMI 3.0 dependencies).
+    pub fn output_of(&self, vr: u32) -> Result<&Variable, LookupError> {
+        let v = &self.variables[self.variable_of(vr)?];
+        if v.causality != Causality::Output {
+            return Err(LookupError::NotAnOutput { vr, name: v.name });
+        }
+        Ok(v)
     }
 }
