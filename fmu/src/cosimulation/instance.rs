@@ -1,7 +1,7 @@
 //! One FMU instance and its state machine: creation, experiment setup, initialisation, getting
 //! and setting values, logging categories, the clock and the communication step.
 
-use super::ffi::text;
+use super::ffi::{slice, text};
 use super::logger::LOG_CATEGORIES;
 use super::logger::{Category, Logger};
 use super::machine::{Fmi3Mode, Machine};
@@ -275,11 +275,22 @@ impl Instance {
         Status::Ok
     }
 
-    /// Switches the categories `names` (none: all of them) on or off.
+    /// Switches the `n` categories `categories` (none: all of them) on or off.
     ///
     /// # Safety
-    /// Each of `names` must be null or point to a NUL-terminated string.
-    pub unsafe fn set_debug_logging(&mut self, function: &str, on: bool, names: &[*const c_char]) -> Status {
+    /// `categories` must be null or hold `n` pointers, each null or pointing to a
+    /// NUL-terminated string.
+    pub unsafe fn set_debug_logging(
+        &mut self,
+        function: &str,
+        on: bool,
+        categories: *const *const c_char,
+        n: usize,
+    ) -> Status {
+        // SAFETY: by this function's contract `categories` is null or holds `n` pointers.
+        let Some(names) = (unsafe { slice(categories, n) }) else {
+            return self.fail(function, "categories[] is NULL");
+        };
         if names.is_empty() {
             self.logger.enabled = [on; 4];
             return Status::Ok;

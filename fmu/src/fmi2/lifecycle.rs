@@ -2,12 +2,12 @@
 //! experiment, initialisation, termination and reset.
 
 use super::types::{
-    Fmi2Boolean, Fmi2CallbackFunctions, Fmi2Component, Fmi2Real, Fmi2Status, Fmi2String, ANY_STATE,
-    FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_MODEL_EXCHANGE, MASK_ENTER_INITIALIZATION, MASK_EXIT_INITIALIZATION,
+    Fmi2Boolean, Fmi2CallbackFunctions, Fmi2Component, Fmi2Real, Fmi2String, ANY_STATE, FMI2_CO_SIMULATION,
+    FMI2_FALSE, FMI2_MODEL_EXCHANGE, MASK_ENTER_INITIALIZATION, MASK_EXIT_INITIALIZATION,
     MASK_SETUP_EXPERIMENT, MASK_TERMINATE,
 };
 use crate::cosimulation::{
-    free_instance, into_handle, slice, text, with_instance, Instance, Logger, Sink, State, Version,
+    free_instance, instance_calls, into_handle, text, Instance, Logger, Sink, State, Version,
 };
 use crate::model::ModelInfo;
 use std::ffi::{c_char, c_int, CString};
@@ -91,112 +91,54 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
     unsafe { free_instance(c, "fmi2FreeInstance") };
 }
 
-/// FMI 2.0 fmi2SetDebugLogging: switches logging of the given categories (none: all) on or off.
-///
-/// # Safety
-/// `c` must be a live instance; `categories` must hold `n_categories` strings.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetDebugLogging(
-    c: Fmi2Component,
-    logging_on: Fmi2Boolean,
-    n_categories: usize,
-    categories: *const Fmi2String,
-) -> Fmi2Status {
-    const F: &str = "fmi2SetDebugLogging";
-    let body = |instance: &mut Instance| {
+instance_calls! { Fmi2Component;
+    /// FMI 2.0 fmi2SetDebugLogging: switches logging of the given categories (none: all) on or
+    /// off.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance; `categories` must hold `n_categories` strings.
+    fn fmi2SetDebugLogging(logging_on: Fmi2Boolean, n_categories: usize, categories: *const Fmi2String) in ANY_STATE, |i, function| {
         // SAFETY: by this function's contract `categories` is null or holds `n_categories`
-        // strings.
-        match unsafe { slice(categories, n_categories) } {
-            // SAFETY: by this function's contract each category is a NUL-terminated string.
-            Some(names) => unsafe { instance.set_debug_logging(F, logging_on != FMI2_FALSE, names) },
-            None => instance.fail(F, "categories[] is NULL"),
-        }
+        // NUL-terminated strings.
+        unsafe { i.set_debug_logging(function, logging_on != FMI2_FALSE, categories, n_categories) }
     };
-    // SAFETY: `c` is null or a live instance, as with_instance requires (it checks for null):
-    // by this function's contract the importer passes what fmi2Instantiate returned, not yet
-    // freed, one call at a time (FMI 2.0 §2.1.5).
-    unsafe { with_instance(c, F, ANY_STATE, body) }
-}
 
-/// FMI 2.0 fmi2SetupExperiment: sets the start and (optional) stop time.
-///
-/// # Safety
-/// `c` must be a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetupExperiment(
-    c: Fmi2Component,
-    _tolerance_defined: Fmi2Boolean,
-    _tolerance: Fmi2Real,
-    start_time: Fmi2Real,
-    stop_time_defined: Fmi2Boolean,
-    stop_time: Fmi2Real,
-) -> Fmi2Status {
-    const F: &str = "fmi2SetupExperiment";
-    let body = |instance: &mut Instance| {
-        instance.setup(
-            F,
-            start_time,
-            (stop_time_defined != FMI2_FALSE).then_some(stop_time),
-        )
+    /// FMI 2.0 fmi2SetupExperiment: sets the start and (optional) stop time.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance.
+    fn fmi2SetupExperiment(
+        _tolerance_defined: Fmi2Boolean,
+        _tolerance: Fmi2Real,
+        start_time: Fmi2Real,
+        stop_time_defined: Fmi2Boolean,
+        stop_time: Fmi2Real,
+    ) in MASK_SETUP_EXPERIMENT, |i, function| {
+        i.setup(function, start_time, (stop_time_defined != FMI2_FALSE).then_some(stop_time))
     };
-    // SAFETY: `c` is null or a live instance, as with_instance requires (it checks for null):
-    // by this function's contract the importer passes what fmi2Instantiate returned, not yet
-    // freed, one call at a time (FMI 2.0 §2.1.5).
-    unsafe { with_instance(c, F, MASK_SETUP_EXPERIMENT, body) }
-}
 
-/// FMI 2.0 fmi2EnterInitializationMode: enters Initialization Mode.
-///
-/// # Safety
-/// `c` must be a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    const F: &str = "fmi2EnterInitializationMode";
-    let body = |instance: &mut Instance| instance.enter_initialization(F);
-    // SAFETY: `c` is null or a live instance, as with_instance requires (it checks for null):
-    // by this function's contract the importer passes what fmi2Instantiate returned, not yet
-    // freed, one call at a time (FMI 2.0 §2.1.5).
-    unsafe { with_instance(c, F, MASK_ENTER_INITIALIZATION, body) }
-}
+    /// FMI 2.0 fmi2EnterInitializationMode: enters Initialization Mode.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance.
+    fn fmi2EnterInitializationMode() in MASK_ENTER_INITIALIZATION, |i, function| i.enter_initialization(function);
 
-/// FMI 2.0 fmi2ExitInitializationMode: builds the model from the values set and enters
-/// stepComplete.
-///
-/// # Safety
-/// `c` must be a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> Fmi2Status {
-    const F: &str = "fmi2ExitInitializationMode";
-    let body = |instance: &mut Instance| instance.exit_initialization(F, State::StepComplete);
-    // SAFETY: `c` is null or a live instance, as with_instance requires (it checks for null):
-    // by this function's contract the importer passes what fmi2Instantiate returned, not yet
-    // freed, one call at a time (FMI 2.0 §2.1.5).
-    unsafe { with_instance(c, F, MASK_EXIT_INITIALIZATION, body) }
-}
+    /// FMI 2.0 fmi2ExitInitializationMode: builds the model from the values set and enters
+    /// stepComplete.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance.
+    fn fmi2ExitInitializationMode() in MASK_EXIT_INITIALIZATION, |i, function| i.exit_initialization(function, State::StepComplete);
 
-/// FMI 2.0 fmi2Terminate: ends the simulation run.
-///
-/// # Safety
-/// `c` must be a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> Fmi2Status {
-    const F: &str = "fmi2Terminate";
-    let body = |instance: &mut Instance| instance.enter(F, State::Terminated);
-    // SAFETY: `c` is null or a live instance, as with_instance requires (it checks for null):
-    // by this function's contract the importer passes what fmi2Instantiate returned, not yet
-    // freed, one call at a time (FMI 2.0 §2.1.5).
-    unsafe { with_instance(c, F, MASK_TERMINATE, body) }
-}
+    /// FMI 2.0 fmi2Terminate: ends the simulation run.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance.
+    fn fmi2Terminate() in MASK_TERMINATE, |i, function| i.enter(function, State::Terminated);
 
-/// FMI 2.0 fmi2Reset: returns the instance to the state just after fmi2Instantiate.
-///
-/// # Safety
-/// `c` must be a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> Fmi2Status {
-    let body = |instance: &mut Instance| instance.reset("fmi2Reset");
-    // SAFETY: `c` is null or a live instance, as with_instance requires (it checks for null):
-    // by this function's contract the importer passes what fmi2Instantiate returned, not yet
-    // freed, one call at a time (FMI 2.0 §2.1.5).
-    unsafe { with_instance(c, "fmi2Reset", ANY_STATE, body) }
+    /// FMI 2.0 fmi2Reset: returns the instance to the state just after fmi2Instantiate.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance.
+    fn fmi2Reset() in ANY_STATE, |i, function| i.reset(function);
 }

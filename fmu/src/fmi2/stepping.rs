@@ -5,54 +5,23 @@ use super::types::{
     FMI2_LAST_SUCCESSFUL_TIME, FMI2_PENDING_STATUS, FMI2_TERMINATED, MASK_CANCEL_STEP, MASK_DO_STEP,
     MASK_STATUS,
 };
-use crate::cosimulation::{with_instance, Category, Instance};
+use crate::cosimulation::{instance_calls, Category, Instance};
 use std::ffi::c_int;
 
-/// FMI 2.0 fmi2DoStep: advances the instance by one communication step (fmi2Discard when the
-/// model stops inside it).
-///
-/// # Safety
-/// `c` must be a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DoStep(
-    c: Fmi2Component,
-    current_communication_point: Fmi2Real,
-    communication_step_size: Fmi2Real,
-    _no_set_fmu_state_prior_to_current_point: Fmi2Boolean,
-) -> Fmi2Status {
-    const F: &str = "fmi2DoStep";
-    let body = |instance: &mut Instance| {
-        let outcome = instance.do_step(F, current_communication_point, communication_step_size);
-        match outcome {
-            Ok(None) => Fmi2Status::Ok,
-            Ok(Some(reason)) => {
-                instance.logger.log(
-                    Fmi2Status::Discard,
-                    Category::StatusWarning,
-                    &format!("{F}: stopped at t = {}: {reason}", instance.machine.time),
-                );
-                Fmi2Status::Discard
-            }
-            Err(status) => status,
+/// One communication step; a model that stops inside it gives fmi2Discard, logged.
+fn do_step(i: &mut Instance, function: &str, current: Fmi2Real, step: Fmi2Real) -> Fmi2Status {
+    match i.do_step(function, current, step) {
+        Ok(None) => Fmi2Status::Ok,
+        Ok(Some(reason)) => {
+            i.logger.log(
+                Fmi2Status::Discard,
+                Category::StatusWarning,
+                &format!("{function}: stopped at t = {}: {reason}", i.machine.time),
+            );
+            Fmi2Status::Discard
         }
-    };
-    // SAFETY: `c` is null or a live instance, as with_instance requires (it checks for null):
-    // by this function's contract the importer passes what fmi2Instantiate returned, not yet
-    // freed, one call at a time (FMI 2.0 §2.1.5).
-    unsafe { with_instance(c, F, MASK_DO_STEP, body) }
-}
-
-/// FMI 2.0 fmi2CancelStep: never legal, as no step runs asynchronously.
-///
-/// # Safety
-/// `c` must be a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> Fmi2Status {
-    let body = |_: &mut Instance| Fmi2Status::Error;
-    // SAFETY: `c` is null or a live instance, as with_instance requires (it checks for null):
-    // by this function's contract the importer passes what fmi2Instantiate returned, not yet
-    // freed, one call at a time (FMI 2.0 §2.1.5).
-    unsafe { with_instance(c, "fmi2CancelStep", MASK_CANCEL_STEP, body) }
+        Err(status) => status,
+    }
 }
 
 fn no_such_status(instance: &Instance, function: &str, kind: c_int) -> Fmi2Status {
@@ -70,107 +39,81 @@ fn no_such_status(instance: &Instance, function: &str, kind: c_int) -> Fmi2Statu
     Fmi2Status::Discard
 }
 
-/// FMI 2.0 fmi2GetStatus: no status kind is an fmi2Status here, so always fmi2Discard.
+/// Writes `status(i)` to `value` when `kind` is the one status kind `known` of this type.
 ///
 /// # Safety
-/// `c` must be a live instance; `value` writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(c: Fmi2Component, kind: c_int, _value: *mut Fmi2Status) -> Fmi2Status {
-    let body = |instance: &mut Instance| no_such_status(instance, "fmi2GetStatus", kind);
-    // SAFETY: `c` is null or a live instance, as with_instance requires (it checks for null):
-    // by this function's contract the importer passes what fmi2Instantiate returned, not yet
-    // freed, one call at a time (FMI 2.0 §2.1.5).
-    unsafe { with_instance(c, "fmi2GetStatus", MASK_STATUS, body) }
+/// `value` must be null or writable.
+unsafe fn status_of<T>(
+    i: &Instance,
+    function: &str,
+    (kind, known): (c_int, c_int),
+    value: *mut T,
+    status: impl Fn(&Instance) -> T,
+) -> Fmi2Status {
+    if value.is_null() {
+        return i.fail(function, "value is NULL");
+    }
+    if kind != known {
+        return no_such_status(i, function, kind);
+    }
+    // SAFETY: `value` is not null (checked above) and, by this function's contract, writable.
+    unsafe { *value = status(i) };
+    Fmi2Status::Ok
 }
 
-/// FMI 2.0 fmi2GetRealStatus: fmi2LastSuccessfulTime, the current communication point.
-///
-/// # Safety
-/// `c` must be a live instance; `value` writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut Fmi2Real,
-) -> Fmi2Status {
-    const F: &str = "fmi2GetRealStatus";
-    let body = |instance: &mut Instance| {
-        if value.is_null() {
-            return instance.fail(F, "value is NULL");
-        }
-        if kind != FMI2_LAST_SUCCESSFUL_TIME {
-            return no_such_status(instance, F, kind);
-        }
-        // SAFETY: `value` is not null (checked above) and, by this function's contract,
-        // writable.
-        unsafe { *value = instance.machine.time };
-        Fmi2Status::Ok
+instance_calls! { Fmi2Component;
+    /// FMI 2.0 fmi2DoStep: advances the instance by one communication step (fmi2Discard when
+    /// the model stops inside it).
+    ///
+    /// # Safety
+    /// `instance` must be a live instance.
+    fn fmi2DoStep(
+        current_communication_point: Fmi2Real,
+        communication_step_size: Fmi2Real,
+        _no_set_fmu_state_prior_to_current_point: Fmi2Boolean,
+    ) in MASK_DO_STEP, |i, function| do_step(i, function, current_communication_point, communication_step_size);
+
+    /// FMI 2.0 fmi2CancelStep: never legal, as no step runs asynchronously.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance.
+    fn fmi2CancelStep() in MASK_CANCEL_STEP, |_, _| Fmi2Status::Error;
+
+    /// FMI 2.0 fmi2GetStatus: no status kind is an fmi2Status here, so always fmi2Discard.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance; `value` writable.
+    fn fmi2GetStatus(kind: c_int, _value: *mut Fmi2Status) in MASK_STATUS, |i, function| no_such_status(i, function, kind);
+
+    /// FMI 2.0 fmi2GetRealStatus: fmi2LastSuccessfulTime, the current communication point.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance; `value` writable.
+    fn fmi2GetRealStatus(kind: c_int, value: *mut Fmi2Real) in MASK_STATUS, |i, function| {
+        let known = (kind, FMI2_LAST_SUCCESSFUL_TIME);
+        // SAFETY: by this function's contract `value` is null or writable.
+        unsafe { status_of(i, function, known, value, |i| i.machine.time) }
     };
-    // SAFETY: `c` is null or a live instance, as with_instance requires (it checks for null):
-    // by this function's contract the importer passes what fmi2Instantiate returned, not yet
-    // freed, one call at a time (FMI 2.0 §2.1.5).
-    unsafe { with_instance(c, F, MASK_STATUS, body) }
-}
 
-/// FMI 2.0 fmi2GetIntegerStatus: no status kind is an Integer, so always fmi2Discard.
-///
-/// # Safety
-/// `c` must be a live instance; `value` writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(
-    c: Fmi2Component,
-    kind: c_int,
-    _value: *mut Fmi2Integer,
-) -> Fmi2Status {
-    let body = |instance: &mut Instance| no_such_status(instance, "fmi2GetIntegerStatus", kind);
-    // SAFETY: `c` is null or a live instance, as with_instance requires (it checks for null):
-    // by this function's contract the importer passes what fmi2Instantiate returned, not yet
-    // freed, one call at a time (FMI 2.0 §2.1.5).
-    unsafe { with_instance(c, "fmi2GetIntegerStatus", MASK_STATUS, body) }
-}
+    /// FMI 2.0 fmi2GetIntegerStatus: no status kind is an Integer, so always fmi2Discard.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance; `value` writable.
+    fn fmi2GetIntegerStatus(kind: c_int, _value: *mut Fmi2Integer) in MASK_STATUS, |i, function| no_such_status(i, function, kind);
 
-/// FMI 2.0 fmi2GetBooleanStatus: fmi2Terminated, whether the model ended the run.
-///
-/// # Safety
-/// `c` must be a live instance; `value` writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(
-    c: Fmi2Component,
-    kind: c_int,
-    value: *mut Fmi2Boolean,
-) -> Fmi2Status {
-    const F: &str = "fmi2GetBooleanStatus";
-    let body = |instance: &mut Instance| {
-        if value.is_null() {
-            return instance.fail(F, "value is NULL");
-        }
-        if kind != FMI2_TERMINATED {
-            return no_such_status(instance, F, kind);
-        }
-        // SAFETY: `value` is not null (checked above) and, by this function's contract,
-        // writable.
-        unsafe { *value = Fmi2Boolean::from(instance.machine.stopped_by_model) };
-        Fmi2Status::Ok
+    /// FMI 2.0 fmi2GetBooleanStatus: fmi2Terminated, whether the model ended the run.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance; `value` writable.
+    fn fmi2GetBooleanStatus(kind: c_int, value: *mut Fmi2Boolean) in MASK_STATUS, |i, function| {
+        let known = (kind, FMI2_TERMINATED);
+        // SAFETY: by this function's contract `value` is null or writable.
+        unsafe { status_of(i, function, known, value, |i| Fmi2Boolean::from(i.machine.stopped_by_model)) }
     };
-    // SAFETY: `c` is null or a live instance, as with_instance requires (it checks for null):
-    // by this function's contract the importer passes what fmi2Instantiate returned, not yet
-    // freed, one call at a time (FMI 2.0 §2.1.5).
-    unsafe { with_instance(c, F, MASK_STATUS, body) }
-}
 
-/// FMI 2.0 fmi2GetStringStatus: no status kind is a String, so always fmi2Discard.
-///
-/// # Safety
-/// `c` must be a live instance; `value` writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(
-    c: Fmi2Component,
-    kind: c_int,
-    _value: *mut Fmi2String,
-) -> Fmi2Status {
-    let body = |instance: &mut Instance| no_such_status(instance, "fmi2GetStringStatus", kind);
-    // SAFETY: `c` is null or a live instance, as with_instance requires (it checks for null):
-    // by this function's contract the importer passes what fmi2Instantiate returned, not yet
-    // freed, one call at a time (FMI 2.0 §2.1.5).
-    unsafe { with_instance(c, "fmi2GetStringStatus", MASK_STATUS, body) }
+    /// FMI 2.0 fmi2GetStringStatus: no status kind is a String, so always fmi2Discard.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance; `value` writable.
+    fn fmi2GetStringStatus(kind: c_int, _value: *mut Fmi2String) in MASK_STATUS, |i, function| no_such_status(i, function, kind);
 }

@@ -4,76 +4,46 @@
 use super::types::{
     Fmi3Instance, Fmi3ValueReference, ANY_STATE, EVENT_MODE, MASK_GET, MASK_UPDATE_DISCRETE_STATES,
 };
-use crate::cosimulation::{slice, slice_mut, with_instance, Instance, Status};
+use crate::cosimulation::{instance_calls, slice, slice_mut, Instance, Status};
 use std::ffi::c_int;
 
 /// `fmi3IntervalQualifier`.
 const FMI3_INTERVAL_UNCHANGED: c_int = 1;
 const FMI3_INTERVAL_CHANGED: c_int = 2;
 
-/// FMI 3.0 fmi3UpdateDiscreteStates: runs the tick of an active input clock; the discrete
-/// states then need no further update.
-///
-/// # Safety
-/// `instance` must be a live instance; every pointer must be writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
-    instance: Fmi3Instance,
-    discrete_states_need_update: *mut bool,
-    terminate_simulation: *mut bool,
-    nominals_of_continuous_states_changed: *mut bool,
-    values_of_continuous_states_changed: *mut bool,
-    next_event_time_defined: *mut bool,
+/// The output flags of fmi3UpdateDiscreteStates, in the standard's order, and the next event
+/// time.
+struct DiscreteStateFlags {
+    flags: [*mut bool; 5],
     next_event_time: *mut f64,
-) -> Status {
-    const F: &str = "fmi3UpdateDiscreteStates";
-    let body = |i: &mut Instance| {
-        let flags = [
-            discrete_states_need_update,
-            terminate_simulation,
-            nominals_of_continuous_states_changed,
-            values_of_continuous_states_changed,
-            next_event_time_defined,
-        ];
-        if flags.iter().any(|p| p.is_null()) || next_event_time.is_null() {
-            return i.fail(F, "an output argument is NULL");
-        }
-        if i.tick(F) != Status::Ok {
-            return Status::Error;
-        }
-        // A tick updates everything at once and there are no time events: the discrete states
-        // never need another iteration.
-        for p in flags {
-            // SAFETY: every flag pointer is not null (checked above) and, by this function's
-            // contract, writable.
-            unsafe { *p = false };
-        }
-        // SAFETY: `terminate_simulation` and `next_event_time` are not null (checked above) and,
-        // by this function's contract, writable.
-        unsafe {
-            *terminate_simulation = i.machine.stopped_by_model;
-            *next_event_time = 0.0;
-        }
-        Status::Ok
-    };
-    // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-    // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-    // returned, not yet freed, one call at a time.
-    unsafe { with_instance(instance, F, MASK_UPDATE_DISCRETE_STATES, body) }
 }
 
-/// FMI 3.0 fmi3EvaluateDiscreteStates: nothing to evaluate (the tick is in
-/// fmi3UpdateDiscreteStates), always fmi3OK in Event Mode.
+/// Runs the tick of an active input clock and writes the flags: the discrete states then need
+/// no further update.
 ///
 /// # Safety
-/// `instance` must be a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: Fmi3Instance) -> Status {
-    let body = |_: &mut Instance| Status::Ok;
-    // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-    // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-    // returned, not yet freed, one call at a time.
-    unsafe { with_instance(instance, "fmi3EvaluateDiscreteStates", EVENT_MODE, body) }
+/// Every pointer of `out` must be null or writable.
+unsafe fn update_discrete_states(i: &mut Instance, function: &str, out: DiscreteStateFlags) -> Status {
+    if out.flags.iter().any(|p| p.is_null()) || out.next_event_time.is_null() {
+        return i.fail(function, "an output argument is NULL");
+    }
+    if i.tick(function) != Status::Ok {
+        return Status::Error;
+    }
+    // A tick updates everything at once and there are no time events: the discrete states
+    // never need another iteration.
+    for p in out.flags {
+        // SAFETY: every flag pointer is not null (checked above) and, by this function's
+        // contract, writable.
+        unsafe { *p = false };
+    }
+    // SAFETY: the terminate flag (the second) and `next_event_time` are not null (checked
+    // above) and, by this function's contract, writable.
+    unsafe {
+        *out.flags[1] = i.machine.stopped_by_model;
+        *out.next_event_time = 0.0;
+    }
+    Status::Ok
 }
 
 /// Runs `body` for each clock of `vrs` (with its position), after checking them all.
@@ -99,172 +69,186 @@ unsafe fn for_clocks(
     Status::Ok
 }
 
-/// FMI 3.0 fmi3GetClock: whether the input clock is active.
+/// Writes `each(i, k)` to the `k`th element of `out` for each clock `vrs`.
 ///
 /// # Safety
-/// `instance` must be a live instance; `vr` and `values` must hold `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetClock(
-    instance: Fmi3Instance,
-    vr: *const Fmi3ValueReference,
-    nvr: usize,
-    values: *mut bool,
+/// `vrs.0` must be null or hold `vrs.1` elements, `out` null or hold `vrs.1` writable ones
+/// that nothing else accesses during the call; `name` is `out`'s, for the log.
+unsafe fn write_per_clock<T>(
+    i: &mut Instance,
+    function: &str,
+    vrs: (*const Fmi3ValueReference, usize),
+    (out, name): (*mut T, &str),
+    each: impl Fn(&Instance) -> T,
 ) -> Status {
-    const F: &str = "fmi3GetClock";
-    let body = |i: &mut Instance| {
-        // SAFETY: by this function's contract `values` is null or holds `nvr` writable
-        // elements, which nothing else accesses during the call.
-        let Some(out) = (unsafe { slice_mut(values, nvr) }) else {
-            return i.fail(F, "values[] is NULL");
-        };
-        // SAFETY: by this function's contract `vr` is null or holds `nvr` elements.
-        unsafe { for_clocks(i, F, (vr, nvr), |i, k| out[k] = i.machine.clock_active) }
+    // SAFETY: by this function's contract `out` is null or holds `vrs.1` writable elements,
+    // which nothing else accesses during the call.
+    let Some(out) = (unsafe { slice_mut(out, vrs.1) }) else {
+        return i.fail(function, &format!("{name} is NULL"));
     };
-    // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-    // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-    // returned, not yet freed, one call at a time.
-    unsafe { with_instance(instance, F, MASK_GET, body) }
+    // SAFETY: by this function's contract `vrs.0` is null or holds `vrs.1` elements.
+    unsafe { for_clocks(i, function, vrs, |i, k| out[k] = each(i)) }
 }
 
-/// FMI 3.0 fmi3SetClock: activates (or not) the input clock for this Event Mode;
-/// fmi3UpdateDiscreteStates ticks it.
+/// Sets the input clocks `vrs` active or not for this Event Mode.
 ///
 /// # Safety
-/// `instance` must be a live instance; `vr` and `values` must hold `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetClock(
-    instance: Fmi3Instance,
-    vr: *const Fmi3ValueReference,
-    nvr: usize,
+/// `vrs.0` and `values` must be null or hold `vrs.1` elements.
+unsafe fn set_clocks(
+    i: &mut Instance,
+    function: &str,
+    vrs: (*const Fmi3ValueReference, usize),
     values: *const bool,
 ) -> Status {
-    const F: &str = "fmi3SetClock";
-    let body = |i: &mut Instance| {
-        // SAFETY: by this function's contract `values` is null or holds `nvr` elements.
-        let Some(active) = (unsafe { slice(values, nvr) }) else {
-            return i.fail(F, "values[] is NULL");
-        };
-        if !i.fmi3.event_mode_used {
-            return i.fail(
-                F,
-                "the clock ticks only in Event Mode: instantiate with eventModeUsed = true",
-            );
-        }
-        // SAFETY: by this function's contract `vr` is null or holds `nvr` elements.
-        unsafe { for_clocks(i, F, (vr, nvr), |i, k| i.machine.clock_active = active[k]) }
+    // SAFETY: by this function's contract `values` is null or holds `vrs.1` elements.
+    let Some(active) = (unsafe { slice(values, vrs.1) }) else {
+        return i.fail(function, "values[] is NULL");
     };
-    // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-    // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-    // returned, not yet freed, one call at a time.
-    unsafe { with_instance(instance, F, EVENT_MODE, body) }
+    if !i.fmi3.event_mode_used {
+        return i.fail(
+            function,
+            "the clock ticks only in Event Mode: instantiate with eventModeUsed = true",
+        );
+    }
+    // SAFETY: by this function's contract `vrs.0` is null or holds `vrs.1` elements.
+    unsafe { for_clocks(i, function, vrs, |i, k| i.machine.clock_active = active[k]) }
 }
 
-/// FMI 3.0 fmi3GetIntervalDecimal: the clock's interval, 1/`rate`: fmi3IntervalChanged the
-/// first time after initialisation, fmi3IntervalUnchanged after.
+/// The clock's interval, 1/`rate`, and its qualifier: changed the first time after
+/// initialisation, unchanged after.
 ///
 /// # Safety
-/// `instance` must be a live instance; `vr`, `intervals` and `qualifiers` must hold `nvr`
-/// elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetIntervalDecimal(
-    instance: Fmi3Instance,
-    vr: *const Fmi3ValueReference,
-    nvr: usize,
+/// `vrs.0`, `intervals` and `qualifiers` must be null or hold `vrs.1` elements, the last two
+/// writable and used by nothing else during the call.
+unsafe fn intervals(
+    i: &mut Instance,
+    function: &str,
+    vrs: (*const Fmi3ValueReference, usize),
     intervals: *mut f64,
     qualifiers: *mut c_int,
 ) -> Status {
-    const F: &str = "fmi3GetIntervalDecimal";
-    let body = |i: &mut Instance| {
-        // SAFETY: by this function's contract `intervals` is null or holds `nvr` writable
-        // elements, which nothing else accesses during the call.
-        let intervals = unsafe { slice_mut(intervals, nvr) };
-        // SAFETY: by this function's contract `qualifiers` is null or holds `nvr` writable
-        // elements, which nothing else accesses during the call.
-        let qualifiers = unsafe { slice_mut(qualifiers, nvr) };
-        let (Some(intervals), Some(qualifiers)) = (intervals, qualifiers) else {
-            return i.fail(F, "intervals[] or qualifiers[] is NULL");
-        };
-        let reported = std::mem::replace(&mut i.machine.interval_reported, true);
-        let each = |i: &mut Instance, k: usize| {
-            let rate = i
-                .info
-                .clock
-                .as_ref()
-                .and_then(|c| i.real(c.rate))
-                .unwrap_or(f64::NAN);
-            intervals[k] = 1.0 / rate;
-            qualifiers[k] = if reported {
-                FMI3_INTERVAL_UNCHANGED
-            } else {
-                FMI3_INTERVAL_CHANGED
-            };
-        };
-        // SAFETY: by this function's contract `vr` is null or holds `nvr` elements.
-        unsafe { for_clocks(i, F, (vr, nvr), each) }
+    // SAFETY: by this function's contract `intervals` is null or holds `vrs.1` writable
+    // elements, which nothing else accesses during the call.
+    let intervals = unsafe { slice_mut(intervals, vrs.1) };
+    // SAFETY: as for `intervals`, for `qualifiers`.
+    let qualifiers = unsafe { slice_mut(qualifiers, vrs.1) };
+    let (Some(intervals), Some(qualifiers)) = (intervals, qualifiers) else {
+        return i.fail(function, "intervals[] or qualifiers[] is NULL");
     };
-    // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-    // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-    // returned, not yet freed, one call at a time.
-    unsafe { with_instance(instance, F, MASK_GET, body) }
+    let qualifier = if std::mem::replace(&mut i.machine.interval_reported, true) {
+        FMI3_INTERVAL_UNCHANGED
+    } else {
+        FMI3_INTERVAL_CHANGED
+    };
+    let each = |i: &mut Instance, k: usize| {
+        let rate = i.info.clock.as_ref().and_then(|c| i.real(c.rate));
+        intervals[k] = 1.0 / rate.unwrap_or(f64::NAN);
+        qualifiers[k] = qualifier;
+    };
+    // SAFETY: by this function's contract `vrs.0` is null or holds `vrs.1` elements.
+    unsafe { for_clocks(i, function, vrs, each) }
 }
 
-/// FMI 3.0 fmi3GetShiftDecimal: the clock's shift, 0 (the first tick is at the start time).
-///
-/// # Safety
-/// `instance` must be a live instance; `vr` and `shifts` must hold `nvr` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetShiftDecimal(
-    instance: Fmi3Instance,
-    vr: *const Fmi3ValueReference,
-    nvr: usize,
-    shifts: *mut f64,
-) -> Status {
-    const F: &str = "fmi3GetShiftDecimal";
-    let body = |i: &mut Instance| {
-        // SAFETY: by this function's contract `shifts` is null or holds `nvr` writable
-        // elements, which nothing else accesses during the call.
-        let Some(shifts) = (unsafe { slice_mut(shifts, nvr) }) else {
-            return i.fail(F, "shifts[] is NULL");
+instance_calls! { Fmi3Instance;
+    /// FMI 3.0 fmi3UpdateDiscreteStates: runs the tick of an active input clock; the discrete
+    /// states then need no further update.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance; every pointer must be writable.
+    fn fmi3UpdateDiscreteStates(
+        discrete_states_need_update: *mut bool,
+        terminate_simulation: *mut bool,
+        nominals_of_continuous_states_changed: *mut bool,
+        values_of_continuous_states_changed: *mut bool,
+        next_event_time_defined: *mut bool,
+        next_event_time: *mut f64,
+    ) in MASK_UPDATE_DISCRETE_STATES, |i, function| {
+        let out = DiscreteStateFlags {
+            flags: [
+                discrete_states_need_update,
+                terminate_simulation,
+                nominals_of_continuous_states_changed,
+                values_of_continuous_states_changed,
+                next_event_time_defined,
+            ],
+            next_event_time,
         };
-        // The first tick is at the start time.
-        // SAFETY: by this function's contract `vr` is null or holds `nvr` elements.
-        unsafe { for_clocks(i, F, (vr, nvr), |_, k| shifts[k] = 0.0) }
+        // SAFETY: by this function's contract every pointer is writable (or null).
+        unsafe { update_discrete_states(i, function, out) }
     };
-    // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-    // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-    // returned, not yet freed, one call at a time.
-    unsafe { with_instance(instance, F, MASK_GET, body) }
+
+    /// FMI 3.0 fmi3EvaluateDiscreteStates: nothing to evaluate (the tick is in
+    /// fmi3UpdateDiscreteStates), always fmi3OK in Event Mode.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance.
+    fn fmi3EvaluateDiscreteStates() in EVENT_MODE, |_, _| Status::Ok;
+
+    /// FMI 3.0 fmi3GetClock: whether the input clock is active.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance; `vr` and `values` must hold `nvr` elements.
+    fn fmi3GetClock(vr: *const Fmi3ValueReference, nvr: usize, values: *mut bool) in MASK_GET, |i, function| {
+        // SAFETY: by this function's contract `vr` and `values` are null or hold `nvr`
+        // elements, `values` writable and used by nothing else during the call.
+        unsafe { write_per_clock(i, function, (vr, nvr), (values, "values[]"), |i| i.machine.clock_active) }
+    };
+
+    /// FMI 3.0 fmi3SetClock: activates (or not) the input clock for this Event Mode;
+    /// fmi3UpdateDiscreteStates ticks it.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance; `vr` and `values` must hold `nvr` elements.
+    fn fmi3SetClock(vr: *const Fmi3ValueReference, nvr: usize, values: *const bool) in EVENT_MODE, |i, function| {
+        // SAFETY: by this function's contract `vr` and `values` are null or hold `nvr` elements.
+        unsafe { set_clocks(i, function, (vr, nvr), values) }
+    };
+
+    /// FMI 3.0 fmi3GetIntervalDecimal: the clock's interval, 1/`rate`: fmi3IntervalChanged the
+    /// first time after initialisation, fmi3IntervalUnchanged after.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance; `vr`, `intervals` and `qualifiers` must hold `nvr`
+    /// elements.
+    fn fmi3GetIntervalDecimal(
+        vr: *const Fmi3ValueReference,
+        nvr: usize,
+        intervals_out: *mut f64,
+        qualifiers: *mut c_int,
+    ) in MASK_GET, |i, function| {
+        // SAFETY: by this function's contract `vr`, `intervals_out` and `qualifiers` are null
+        // or hold `nvr` elements, the last two writable and used by nothing else.
+        unsafe { intervals(i, function, (vr, nvr), intervals_out, qualifiers) }
+    };
+
+    /// FMI 3.0 fmi3GetShiftDecimal: the clock's shift, 0 (the first tick is at the start time).
+    ///
+    /// # Safety
+    /// `instance` must be a live instance; `vr` and `shifts` must hold `nvr` elements.
+    fn fmi3GetShiftDecimal(vr: *const Fmi3ValueReference, nvr: usize, shifts: *mut f64) in MASK_GET, |i, function| {
+        // SAFETY: by this function's contract `vr` and `shifts` are null or hold `nvr`
+        // elements, `shifts` writable and used by nothing else during the call.
+        unsafe { write_per_clock(i, function, (vr, nvr), (shifts, "shifts[]"), |_| 0.0) }
+    };
 }
 
 /// What the clock does not offer: each names a clock and is refused with why.
 macro_rules! clock_refuses {
-    ($($name:ident($($arg:ident: $ty:ty),*) => $why:literal),* $(,)?) => {$(
-        #[doc = concat!("FMI 3.0 ", stringify!($name), ": not offered by the clock (fmi3Error).")]
-        ///
-        /// # Safety
-        /// `instance` must be a live instance; `vr` must hold `nvr` elements.
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(
-            instance: Fmi3Instance,
-            vr: *const Fmi3ValueReference,
-            nvr: usize,
-            $($arg: $ty),*
-        ) -> Status {
-            $(let _ = $arg;)*
-            const F: &str = stringify!($name);
-            let body = |i: &mut Instance| {
+    ($($name:ident($($arg:ident: $ty:ty),*) => $why:literal),* $(,)?) => {
+        instance_calls! { Fmi3Instance; $(
+            #[doc = concat!("FMI 3.0 ", stringify!($name), ": not offered by the clock (fmi3Error).")]
+            ///
+            /// # Safety
+            /// `instance` must be a live instance; `vr` must hold `nvr` elements.
+            fn $name(vr: *const Fmi3ValueReference, nvr: usize, $($arg: $ty),*) in ANY_STATE, |i, function| {
                 // SAFETY: by this function's contract `vr` is null or holds `nvr` elements.
-                match unsafe { for_clocks(i, F, (vr, nvr), |_, _| {}) } {
-                    Status::Ok if nvr > 0 => i.fail(F, $why),
+                match unsafe { for_clocks(i, function, (vr, nvr), |_, _| {}) } {
+                    Status::Ok if nvr > 0 => i.fail(function, $why),
                     status => status,
                 }
             };
-            // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-            // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-            // returned, not yet freed, one call at a time.
-            unsafe { with_instance(instance, F, ANY_STATE, body) }
-        }
-    )*};
+        )* }
+    };
 }
 
 clock_refuses!(

@@ -1,7 +1,7 @@
 //! FMI 3.0 variable dependencies: which inputs each output depends on at the same instant.
 
 use super::types::{Fmi3Instance, Fmi3ValueReference, MASK_GET};
-use crate::cosimulation::{slice_mut, with_instance, Instance, Status};
+use crate::cosimulation::{instance_calls, slice_mut, Instance, Status};
 use crate::model::LookupError;
 use std::ffi::c_int;
 
@@ -36,20 +36,62 @@ fn dependencies(i: &Instance, vr: Fmi3ValueReference) -> Result<Vec<u32>, Lookup
     Ok(inputs)
 }
 
-/// FMI 3.0 fmi3GetNumberOfVariableDependencies: how many inputs output `vr` depends on.
+/// Writes the dependencies of output `dependent` to the four arrays, which must each hold
+/// `n_dependencies` elements: every one is an fmi3Dependent dependency on a whole input.
 ///
 /// # Safety
-/// `instance` must be a live instance; `n_dependencies` writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
-    instance: Fmi3Instance,
-    vr: Fmi3ValueReference,
-    n_dependencies: *mut usize,
+/// Each array must be null or hold `n_dependencies` writable elements that nothing else
+/// accesses during the call.
+unsafe fn write_dependencies(
+    i: &mut Instance,
+    function: &str,
+    dependent: Fmi3ValueReference,
+    (own, inputs, their, kinds): (*mut usize, *mut Fmi3ValueReference, *mut usize, *mut c_int),
+    n_dependencies: usize,
 ) -> Status {
-    const F: &str = "fmi3GetNumberOfVariableDependencies";
-    let body = |i: &mut Instance| {
+    let deps = match dependencies(i, dependent) {
+        Ok(d) => d,
+        Err(why) => return i.fail(function, &why.to_string()),
+    };
+    if deps.len() != n_dependencies {
+        return i.fail(
+            function,
+            &format!(
+                "nDependencies = {n_dependencies}, but the output has {}",
+                deps.len()
+            ),
+        );
+    }
+    // SAFETY: by this function's contract each array is null or holds `n_dependencies`
+    // writable elements, which nothing else accesses during the call.
+    let arrays = unsafe {
+        (
+            slice_mut(own, n_dependencies),
+            slice_mut(inputs, n_dependencies),
+            slice_mut(their, n_dependencies),
+            slice_mut(kinds, n_dependencies),
+        )
+    };
+    let (Some(own), Some(inputs), Some(their), Some(kinds)) = arrays else {
+        return i.fail(function, "an output array is NULL");
+    };
+    for (k, vr) in deps.into_iter().enumerate() {
+        own[k] = 0;
+        inputs[k] = vr;
+        their[k] = 0;
+        kinds[k] = FMI3_DEPENDENT;
+    }
+    Status::Ok
+}
+
+instance_calls! { Fmi3Instance;
+    /// FMI 3.0 fmi3GetNumberOfVariableDependencies: how many inputs output `vr` depends on.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance; `n_dependencies` writable.
+    fn fmi3GetNumberOfVariableDependencies(vr: Fmi3ValueReference, n_dependencies: *mut usize) in MASK_GET, |i, function| {
         if n_dependencies.is_null() {
-            return i.fail(F, "nDependencies is NULL");
+            return i.fail(function, "nDependencies is NULL");
         }
         match dependencies(i, vr) {
             Ok(d) => {
@@ -58,68 +100,31 @@ pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
                 unsafe { *n_dependencies = d.len() };
                 Status::Ok
             }
-            Err(why) => i.fail(F, &why.to_string()),
+            Err(why) => i.fail(function, &why.to_string()),
         }
     };
-    // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-    // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-    // returned, not yet freed, one call at a time.
-    unsafe { with_instance(instance, F, MASK_GET, body) }
-}
 
-/// FMI 3.0 fmi3GetVariableDependencies: the inputs output `dependent` depends on, all of kind
-/// fmi3Dependent.
-///
-/// # Safety
-/// `instance` must be a live instance; the arrays must hold `n_dependencies` elements.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetVariableDependencies(
-    instance: Fmi3Instance,
-    dependent: Fmi3ValueReference,
-    element_indices_of_dependent: *mut usize,
-    independents: *mut Fmi3ValueReference,
-    element_indices_of_independents: *mut usize,
-    dependency_kinds: *mut c_int,
-    n_dependencies: usize,
-) -> Status {
-    const F: &str = "fmi3GetVariableDependencies";
-    let body = |i: &mut Instance| {
-        let deps = match dependencies(i, dependent) {
-            Ok(d) => d,
-            Err(why) => return i.fail(F, &why.to_string()),
-        };
-        if deps.len() != n_dependencies {
-            return i.fail(
-                F,
-                &format!(
-                    "nDependencies = {n_dependencies}, but the output has {}",
-                    deps.len()
-                ),
-            );
-        }
-        // SAFETY: by this function's contract `element_indices_of_dependent` is null or holds
-        // `n_dependencies` writable elements, which nothing else accesses during the call.
-        let own = unsafe { slice_mut(element_indices_of_dependent, n_dependencies) };
-        // SAFETY: as for the array above, by this function's contract, for `independents`.
-        let inputs = unsafe { slice_mut(independents, n_dependencies) };
-        // SAFETY: as for the arrays above, for `element_indices_of_independents`.
-        let their = unsafe { slice_mut(element_indices_of_independents, n_dependencies) };
-        // SAFETY: as for the arrays above, for `dependency_kinds`.
-        let kinds = unsafe { slice_mut(dependency_kinds, n_dependencies) };
-        let arrays = (own, inputs, their, kinds);
-        let (Some(own), Some(inputs), Some(their), Some(kinds)) = arrays else {
-            return i.fail(F, "an output array is NULL");
-        };
-        for (k, vr) in deps.into_iter().enumerate() {
-            own[k] = 0;
-            inputs[k] = vr;
-            their[k] = 0;
-            kinds[k] = FMI3_DEPENDENT;
-        }
-        Status::Ok
+    /// FMI 3.0 fmi3GetVariableDependencies: the inputs output `dependent` depends on, all of
+    /// kind fmi3Dependent.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance; the arrays must hold `n_dependencies` elements.
+    fn fmi3GetVariableDependencies(
+        dependent: Fmi3ValueReference,
+        element_indices_of_dependent: *mut usize,
+        independents: *mut Fmi3ValueReference,
+        element_indices_of_independents: *mut usize,
+        dependency_kinds: *mut c_int,
+        n_dependencies: usize,
+    ) in MASK_GET, |i, function| {
+        let arrays = (
+            element_indices_of_dependent,
+            independents,
+            element_indices_of_independents,
+            dependency_kinds,
+        );
+        // SAFETY: by this function's contract each array is null or holds `n_dependencies`
+        // writable elements, which nothing else accesses during the call.
+        unsafe { write_dependencies(i, function, dependent, arrays, n_dependencies) }
     };
-    // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-    // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-    // returned, not yet freed, one call at a time.
-    unsafe { with_instance(instance, F, MASK_GET, body) }
 }

@@ -6,8 +6,8 @@ use super::types::{
     MASK_ENTER_INITIALIZATION, MASK_ENTER_STEP_MODE, MASK_EXIT_INITIALIZATION, MASK_TERMINATE,
 };
 use crate::cosimulation::{
-    free_instance, into_handle, slice, text, with_instance, Fmi3Logger, Fmi3Mode, Instance, Logger, Sink,
-    State, Status, Version,
+    free_instance, instance_calls, into_handle, text, Fmi3Logger, Fmi3Mode, Instance, Logger, Sink, State,
+    Status, Version,
 };
 use crate::model::ModelInfo;
 use std::ffi::{c_char, c_void};
@@ -18,31 +18,17 @@ pub extern "C" fn fmi3GetVersion() -> *const c_char {
     c"3.0".as_ptr()
 }
 
-/// FMI 3.0 fmi3SetDebugLogging: switches logging of the given categories (none: all) on or off.
-///
-/// # Safety
-/// `instance` must be a live instance; `categories` must hold `n_categories` strings.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetDebugLogging(
-    instance: Fmi3Instance,
-    logging_on: bool,
-    n_categories: usize,
-    categories: *const Fmi3String,
-) -> Status {
-    const F: &str = "fmi3SetDebugLogging";
-    let body = |i: &mut Instance| {
+instance_calls! { Fmi3Instance;
+    /// FMI 3.0 fmi3SetDebugLogging: switches logging of the given categories (none: all) on or
+    /// off.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance; `categories` must hold `n_categories` strings.
+    fn fmi3SetDebugLogging(logging_on: bool, n_categories: usize, categories: *const Fmi3String) in ANY_STATE, |i, function| {
         // SAFETY: by this function's contract `categories` is null or holds `n_categories`
-        // strings.
-        match unsafe { slice(categories, n_categories) } {
-            // SAFETY: by this function's contract each category is a NUL-terminated string.
-            Some(names) => unsafe { i.set_debug_logging(F, logging_on, names) },
-            None => i.fail(F, "categories[] is NULL"),
-        }
+        // NUL-terminated strings.
+        unsafe { i.set_debug_logging(function, logging_on, categories, n_categories) }
     };
-    // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-    // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-    // returned, not yet freed, one call at a time.
-    unsafe { with_instance(instance, F, ANY_STATE, body) }
 }
 
 /// FMI 3.0 fmi3InstantiateCoSimulation: creates a co-simulation instance of the model with
@@ -122,53 +108,41 @@ unsafe fn not_co_simulation(
     std::ptr::null_mut()
 }
 
-/// FMI 3.0 fmi3InstantiateModelExchange: not supported, always null (and logs why).
-///
-/// # Safety
-/// `log_message`, when given, must be callable with `instance_environment`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-    _instance_name: Fmi3String,
-    _instantiation_token: Fmi3String,
-    _resource_path: Fmi3String,
-    _visible: bool,
-    _logging_on: bool,
-    instance_environment: *mut c_void,
-    log_message: Option<Fmi3Logger>,
-) -> Fmi3Instance {
-    // SAFETY: by this function's contract `log_message`, when given, is callable with
-    // `instance_environment`.
-    unsafe { not_co_simulation("fmi3InstantiateModelExchange", instance_environment, log_message) }
+/// The instantiation functions of the other interface types: each logs why not and returns
+/// null. Their arguments after the seven they share follow as the standard has them.
+macro_rules! not_co_simulation {
+    ($($name:ident($($arg:ident: $arg_type:ty),*)),* $(,)?) => {$(
+        #[doc = concat!("FMI 3.0 ", stringify!($name), ": not supported, always null (and logs why).")]
+        ///
+        /// # Safety
+        /// `log_message`, when given, must be callable with `instance_environment`.
+        #[no_mangle]
+        #[allow(clippy::too_many_arguments)]
+        pub unsafe extern "C" fn $name(
+            _instance_name: Fmi3String,
+            _instantiation_token: Fmi3String,
+            _resource_path: Fmi3String,
+            _visible: bool,
+            _logging_on: bool,
+            instance_environment: *mut c_void,
+            log_message: Option<Fmi3Logger>,
+            $($arg: $arg_type),*
+        ) -> Fmi3Instance {
+            // SAFETY: by this function's contract `log_message`, when given, is callable with
+            // `instance_environment`.
+            unsafe { not_co_simulation(stringify!($name), instance_environment, log_message) }
+        }
+    )*};
 }
 
-/// FMI 3.0 fmi3InstantiateScheduledExecution: not supported, always null (and logs why).
-///
-/// # Safety
-/// `log_message`, when given, must be callable with `instance_environment`.
-#[no_mangle]
-#[allow(clippy::too_many_arguments)]
-pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
-    _instance_name: Fmi3String,
-    _instantiation_token: Fmi3String,
-    _resource_path: Fmi3String,
-    _visible: bool,
-    _logging_on: bool,
-    instance_environment: *mut c_void,
-    log_message: Option<Fmi3Logger>,
-    _clock_update: Option<unsafe extern "C" fn(*mut c_void)>,
-    _lock_preemption: Option<unsafe extern "C" fn()>,
-    _unlock_preemption: Option<unsafe extern "C" fn()>,
-) -> Fmi3Instance {
-    // SAFETY: by this function's contract `log_message`, when given, is callable with
-    // `instance_environment`.
-    unsafe {
-        not_co_simulation(
-            "fmi3InstantiateScheduledExecution",
-            instance_environment,
-            log_message,
-        )
-    }
-}
+not_co_simulation!(
+    fmi3InstantiateModelExchange(),
+    fmi3InstantiateScheduledExecution(
+        _clock_update: Option<unsafe extern "C" fn(*mut c_void)>,
+        _lock_preemption: Option<unsafe extern "C" fn()>,
+        _unlock_preemption: Option<unsafe extern "C" fn()>
+    ),
+);
 
 /// FMI 3.0 fmi3FreeInstance: frees the instance (null: nothing); `instance` is dangling
 /// afterwards.
@@ -183,113 +157,73 @@ pub unsafe extern "C" fn fmi3FreeInstance(instance: Fmi3Instance) {
     unsafe { free_instance(instance, "fmi3FreeInstance") };
 }
 
-/// FMI 3.0 fmi3EnterInitializationMode: sets the start and (optional) stop time and enters
-/// Initialization Mode.
-///
-/// # Safety
-/// `instance` must be a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3EnterInitializationMode(
-    instance: Fmi3Instance,
-    _tolerance_defined: bool,
-    _tolerance: f64,
-    start_time: f64,
-    stop_time_defined: bool,
-    stop_time: f64,
-) -> Status {
-    const F: &str = "fmi3EnterInitializationMode";
-    let body = |i: &mut Instance| match i.setup(F, start_time, stop_time_defined.then_some(stop_time)) {
-        Status::Ok => i.enter_initialization(F),
-        status => status,
-    };
-    // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-    // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-    // returned, not yet freed, one call at a time.
-    unsafe { with_instance(instance, F, MASK_ENTER_INITIALIZATION, body) }
-}
-
-/// FMI 3.0 fmi3ExitInitializationMode: builds the model from the values set and enters Event
-/// Mode (with event mode) or Step Mode.
-///
-/// # Safety
-/// `instance` must be a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: Fmi3Instance) -> Status {
-    const F: &str = "fmi3ExitInitializationMode";
-    let body = |i: &mut Instance| {
-        let next = if i.fmi3.event_mode_used {
-            State::EventMode
-        } else {
-            State::StepComplete
-        };
-        let status = i.exit_initialization(F, next);
-        if status == Status::Ok && i.fmi3.event_mode_used && i.info.clock.is_some() {
-            i.use_clock();
+instance_calls! { Fmi3Instance;
+    /// FMI 3.0 fmi3EnterInitializationMode: sets the start and (optional) stop time and enters
+    /// Initialization Mode.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance.
+    fn fmi3EnterInitializationMode(
+        _tolerance_defined: bool,
+        _tolerance: f64,
+        start_time: f64,
+        stop_time_defined: bool,
+        stop_time: f64,
+    ) in MASK_ENTER_INITIALIZATION, |i, function| {
+        match i.setup(function, start_time, stop_time_defined.then_some(stop_time)) {
+            Status::Ok => i.enter_initialization(function),
+            status => status,
         }
-        status
     };
-    // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-    // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-    // returned, not yet freed, one call at a time.
-    unsafe { with_instance(instance, F, MASK_EXIT_INITIALIZATION, body) }
-}
 
-/// FMI 3.0 fmi3EnterEventMode: enters Event Mode from Step Mode (only with event mode).
-///
-/// # Safety
-/// `instance` must be a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3EnterEventMode(instance: Fmi3Instance) -> Status {
-    const F: &str = "fmi3EnterEventMode";
-    let body = |i: &mut Instance| {
+    /// FMI 3.0 fmi3ExitInitializationMode: builds the model from the values set and enters
+    /// Event Mode (with event mode) or Step Mode.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance.
+    fn fmi3ExitInitializationMode() in MASK_EXIT_INITIALIZATION, |i, function| exit_initialization(i, function);
+
+    /// FMI 3.0 fmi3EnterEventMode: enters Event Mode from Step Mode (only with event mode).
+    ///
+    /// # Safety
+    /// `instance` must be a live instance.
+    fn fmi3EnterEventMode() in MASK_ENTER_EVENT_MODE, |i, function| {
         if !i.fmi3.event_mode_used {
-            return i.fail(F, "the instance was created with eventModeUsed = false");
+            return i.fail(function, "the instance was created with eventModeUsed = false");
         }
-        i.enter(F, State::EventMode)
+        i.enter(function, State::EventMode)
     };
-    // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-    // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-    // returned, not yet freed, one call at a time.
-    unsafe { with_instance(instance, F, MASK_ENTER_EVENT_MODE, body) }
+
+    /// FMI 3.0 fmi3EnterStepMode: enters Step Mode from Event Mode.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance.
+    fn fmi3EnterStepMode() in MASK_ENTER_STEP_MODE, |i, function| i.enter(function, State::StepComplete);
+
+    /// FMI 3.0 fmi3Terminate: ends the simulation run.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance.
+    fn fmi3Terminate() in MASK_TERMINATE, |i, function| i.enter(function, State::Terminated);
+
+    /// FMI 3.0 fmi3Reset: returns the instance to the state just after instantiation.
+    ///
+    /// # Safety
+    /// `instance` must be a live instance.
+    fn fmi3Reset() in ANY_STATE, |i, function| i.reset(function);
 }
 
-/// FMI 3.0 fmi3EnterStepMode: enters Step Mode from Event Mode.
-///
-/// # Safety
-/// `instance` must be a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3EnterStepMode(instance: Fmi3Instance) -> Status {
-    const F: &str = "fmi3EnterStepMode";
-    let body = |i: &mut Instance| i.enter(F, State::StepComplete);
-    // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-    // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-    // returned, not yet freed, one call at a time.
-    unsafe { with_instance(instance, F, MASK_ENTER_STEP_MODE, body) }
-}
-
-/// FMI 3.0 fmi3Terminate: ends the simulation run.
-///
-/// # Safety
-/// `instance` must be a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3Terminate(instance: Fmi3Instance) -> Status {
-    const F: &str = "fmi3Terminate";
-    let body = |i: &mut Instance| i.enter(F, State::Terminated);
-    // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-    // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-    // returned, not yet freed, one call at a time.
-    unsafe { with_instance(instance, F, MASK_TERMINATE, body) }
-}
-
-/// FMI 3.0 fmi3Reset: returns the instance to the state just after instantiation.
-///
-/// # Safety
-/// `instance` must be a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3Reset(instance: Fmi3Instance) -> Status {
-    let body = |i: &mut Instance| i.reset("fmi3Reset");
-    // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-    // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-    // returned, not yet freed, one call at a time.
-    unsafe { with_instance(instance, "fmi3Reset", ANY_STATE, body) }
+/// Builds the model and enters Event Mode (with event mode, the clock then in use) or Step
+/// Mode.
+fn exit_initialization(i: &mut Instance, function: &str) -> Status {
+    let next = if i.fmi3.event_mode_used {
+        State::EventMode
+    } else {
+        State::StepComplete
+    };
+    let status = i.exit_initialization(function, next);
+    if status == Status::Ok && i.fmi3.event_mode_used && i.info.clock.is_some() {
+        i.use_clock();
+    }
+    status
 }

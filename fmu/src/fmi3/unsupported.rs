@@ -2,27 +2,21 @@
 //! model exchange and scheduled execution, each legal to call and answered with fmi3Error.
 
 use super::types::{Fmi3Instance, ANY_STATE};
-use crate::cosimulation::{with_instance, Instance, Status};
+use crate::cosimulation::instance_calls;
 
 const NOT_MODEL_EXCHANGE: &str = "model exchange is not supported: this is a co-simulation FMU";
 
 /// What these co-simulation FMUs do not provide: the call is legal, the answer fmi3Error.
 macro_rules! not_provided {
-    ($($name:ident($($arg:ident: $ty:ty),*) => $why:expr),* $(,)?) => {$(
-        #[doc = concat!("FMI 3.0 ", stringify!($name), ": not provided by these FMUs (fmi3Error).")]
-        ///
-        /// # Safety
-        /// `instance` must be a live instance.
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(instance: Fmi3Instance, $($arg: $ty),*) -> Status {
-            $(let _ = $arg;)*
-            let body = |i: &mut Instance| i.fail(stringify!($name), $why);
-            // SAFETY: `instance` is null or a live instance, as with_instance requires (it checks for
-            // null): by this function's contract the importer passes what fmi3InstantiateCoSimulation
-            // returned, not yet freed, one call at a time.
-            unsafe { with_instance(instance, stringify!($name), ANY_STATE, body) }
-        }
-    )*};
+    ($($name:ident($($arg:ident: $ty:ty),*) => $why:expr),* $(,)?) => {
+        instance_calls! { Fmi3Instance; $(
+            #[doc = concat!("FMI 3.0 ", stringify!($name), ": not provided by these FMUs (fmi3Error).")]
+            ///
+            /// # Safety
+            /// `instance` must be a live instance.
+            fn $name($($arg: $ty),*) in ANY_STATE, |i, function| i.fail(function, $why);
+        )* }
+    };
 }
 
 not_provided!(

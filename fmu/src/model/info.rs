@@ -17,6 +17,15 @@ pub struct DefaultExperiment {
     pub step: f64,
 }
 
+impl DefaultExperiment {
+    /// 10 s in communication steps of 0.02 s: the plant models' experiment.
+    pub const TEN_SECONDS_AT_50_HZ: DefaultExperiment = DefaultExperiment {
+        start: 0.0,
+        stop: 10.0,
+        step: 0.02,
+    };
+}
+
 /// An FMI 3.0 periodic input clock that ticks a sampled model (FMI 2.0 has none: there every
 /// communication point is a sample).
 #[derive(Debug, Clone, PartialEq)]

@@ -9,7 +9,8 @@
 
 use super::rest_outputs::{self, RestOutputs};
 use super::scenario_parameters::{
-    item_aliases, parameters, scenario, Gains, BOUNDED_LAW_KEYS, LATER_LAW_KEYS,
+    after_last, extend_with_aliases, extend_with_parameters, item_aliases, parameters, scenario, table_with,
+    Gains, BOUNDED_LAW_KEYS, LATER_LAW_KEYS, LAW_AND_FILTER_KEYS, ROBOT_LIMIT_KEYS,
 };
 use crate::model::{
     restore_state, save_state, ClockInfo, DefaultExperiment, ModelError, ModelInfo, RealVar, Running,
@@ -20,23 +21,10 @@ use esc_core::estimate::SourceLocator;
 use esc_core::unicycle::Command;
 use esc_core::{preset, Controller, Scenario};
 
-const SCENARIO_KEYS: &[&str] = &[
-    "law.order",
-    "law.a",
-    "law.c",
-    "law.epsilon",
-    "law.omega",
-    "law.kappa",
-    "law.delay_compensation",
-    "filter.enabled",
-    "filter.e",
-    "filter.h0",
-    "robot.v_max",
-    "robot.omega_max",
-    "robot.v_quantum",
-    "robot.omega_quantum",
-    "control.quantisation",
-];
+/// The scenario's keys first in the table, in value-reference order.
+fn scenario_keys() -> Vec<&'static str> {
+    [LAW_AND_FILTER_KEYS, ROBOT_LIMIT_KEYS, &["control.quantisation"]].concat()
+}
 
 /// The rate of the FMI 3.0 clock (FMI 2.0: the importer's communication step is the period).
 const CLOCK_KEYS: &[&str] = &["control.rate_hz"];
@@ -54,60 +42,7 @@ fn table2() -> Scenario {
 /// The `EscController` FMU: its identity, variable table, default experiment and builder.
 pub fn info() -> ModelInfo {
     let defaults = table2();
-    let mut variables = vec![Variable::independent_time()];
-    variables.extend(parameters(&defaults, SCENARIO_KEYS, 1));
-    let next = variables.len() as u32;
-    variables.extend([
-        Variable::input(
-            "J",
-            next,
-            None,
-            0.0,
-            "Measured objective, sampled at each communication point",
-        ),
-        Variable::output(
-            "v",
-            next + 1,
-            Some("m/s"),
-            "Speed command for J at this communication point",
-        )
-        .discrete()
-        .depending_on(&["J"]),
-        Variable::output("omega", next + 2, Some("rad/s"), "Turn-rate command")
-            .discrete()
-            .depending_on(&["J"]),
-        Variable::output(
-            "h",
-            next + 3,
-            None,
-            "State of the high-pass filter at this communication point",
-        )
-        .discrete(),
-    ]);
-    let next = variables.len() as u32;
-    variables.extend(parameters(&defaults, BOUNDED_LAW_KEYS, next));
-    let next = variables.len() as u32;
-    variables.extend(parameters(&defaults, LATER_LAW_KEYS, next));
-    let next = variables.len() as u32;
-    variables.extend(item_aliases(SCENARIO_KEYS, next));
-    let next = variables.len() as u32;
-    variables.extend(parameters(&defaults, CLOCK_KEYS, next));
-    let tick = variables.len() as u32;
-    variables.extend(parameters(&defaults, REST_KEYS, tick + 1));
-    let next = tick + 1 + REST_KEYS.len() as u32;
-    variables.extend([
-        Variable::input(
-            "x",
-            next,
-            Some("m"),
-            0.0,
-            "Robot x where J was read (only the source estimate uses it)",
-        ),
-        Variable::input("y", next + 1, Some("m"), 0.0, "Robot y where J was read"),
-    ]);
-    variables.extend(rest_outputs::variables(next + 2, REST_INPUTS));
-    let next = variables.iter().map(|v| v.value_reference).max().unwrap_or(0) + 1;
-    variables.extend(item_aliases(REST_KEYS, next));
+    let (variables, tick) = variables(&defaults);
     ModelInfo {
         identifier: "EscController",
         description: "Extremum-seeking controller: measured J to unicycle speed and turn-rate commands",
@@ -134,6 +69,68 @@ pub fn info() -> ModelInfo {
         }),
         arrays: Vec::new(),
     }
+}
+
+/// The table in value-reference order (each group after every earlier one, so that their
+/// value references stay) and the value reference of the FMI 3.0 clock, which it skips.
+fn variables(defaults: &Scenario) -> (Vec<Variable>, u32) {
+    let keys = scenario_keys();
+    let mut variables = table_with(defaults, &keys);
+    let next = variables.len() as u32;
+    variables.extend(measurement_and_commands(next));
+    for group in [BOUNDED_LAW_KEYS, LATER_LAW_KEYS] {
+        extend_with_parameters(&mut variables, defaults, group);
+    }
+    extend_with_aliases(&mut variables, &keys);
+    extend_with_parameters(&mut variables, defaults, CLOCK_KEYS);
+    let tick = variables.len() as u32;
+    variables.extend(parameters(defaults, REST_KEYS, tick + 1));
+    let next = tick + 1 + REST_KEYS.len() as u32;
+    variables.extend([
+        Variable::input(
+            "x",
+            next,
+            Some("m"),
+            0.0,
+            "Robot x where J was read (only the source estimate uses it)",
+        ),
+        Variable::input("y", next + 1, Some("m"), 0.0, "Robot y where J was read"),
+    ]);
+    variables.extend(rest_outputs::variables(next + 2, REST_INPUTS));
+    let next = after_last(&variables);
+    variables.extend(item_aliases(REST_KEYS, next));
+    (variables, tick)
+}
+
+/// The measured input and the commands it gives, from `next`.
+fn measurement_and_commands(next: u32) -> [Variable; 4] {
+    [
+        Variable::input(
+            "J",
+            next,
+            None,
+            0.0,
+            "Measured objective, sampled at each communication point",
+        ),
+        Variable::output(
+            "v",
+            next + 1,
+            Some("m/s"),
+            "Speed command for J at this communication point",
+        )
+        .discrete()
+        .depending_on(&["J"]),
+        Variable::output("omega", next + 2, Some("rad/s"), "Turn-rate command")
+            .discrete()
+            .depending_on(&["J"]),
+        Variable::output(
+            "h",
+            next + 3,
+            None,
+            "State of the high-pass filter at this communication point",
+        )
+        .discrete(),
+    ]
 }
 
 fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {

@@ -7,7 +7,9 @@
 use super::esc_controller::SavedController;
 use super::rest_outputs::{self, RestOutputs};
 use super::scenario_parameters::{
-    item_aliases, parameters, scenario, Gains, BOUNDED_LAW_KEYS, LATER_LAW_KEYS,
+    after_last, extend_with_aliases, extend_with_parameters, item_aliases, scenario, table_with, Gains,
+    BOUNDED_LAW_KEYS, LATER_LAW_KEYS, LAW_AND_FILTER_KEYS, OBJECTIVE_KEYS, ROBOT_LIMIT_KEYS,
+    ROBOT_START_KEYS,
 };
 use crate::model::{
     restore_state, save_state, ArrayVariable, DefaultExperiment, Kind, ModelError, ModelInfo, RealVar,
@@ -19,40 +21,17 @@ use esc_core::scenario::ControlMode;
 use esc_core::unicycle::{Command, Limits, Pose};
 use esc_core::{Controller, Scenario, Simulation};
 
-const SCENARIO_KEYS: &[&str] = &[
-    "law.order",
-    "law.a",
-    "law.c",
-    "law.epsilon",
-    "law.omega",
-    "law.kappa",
-    "law.delay_compensation",
-    "filter.enabled",
-    "filter.e",
-    "filter.h0",
-    "objective.kind",
-    "objective.c1",
-    "objective.c2",
-    "objective.xd",
-    "objective.yd",
-    "objective.power",
-    "objective.offset",
-    "objective.ambient",
-    "objective.peak",
-    "objective.width",
-    "objective.profile",
+/// The measurement's keys, after the objective's.
+const MEASUREMENT_KEYS: &[&str] = &[
     "measurement.noise_variance",
     "measurement.noise_sample_time",
     "measurement.seed",
     "measurement.delay",
     "measurement.quantum",
-    "robot.x0",
-    "robot.y0",
-    "robot.theta0",
-    "robot.v_max",
-    "robot.omega_max",
-    "robot.v_quantum",
-    "robot.omega_quantum",
+];
+
+/// The control mode and the integration, after the robot's keys.
+const CONTROL_AND_SIM_KEYS: &[&str] = &[
     "control.mode",
     "control.rate_hz",
     "control.quantisation",
@@ -60,6 +39,19 @@ const SCENARIO_KEYS: &[&str] = &[
     "sim.divergence_distance",
     "sim.divergence_factor",
 ];
+
+/// The scenario's keys first in the table, in value-reference order.
+fn scenario_keys() -> Vec<&'static str> {
+    [
+        LAW_AND_FILTER_KEYS,
+        OBJECTIVE_KEYS,
+        MEASUREMENT_KEYS,
+        ROBOT_START_KEYS,
+        ROBOT_LIMIT_KEYS,
+        CONTROL_AND_SIM_KEYS,
+    ]
+    .concat()
+}
 
 /// The sensor's rate and jitter, after the bounded law's keys.
 const SENSOR_KEYS: &[&str] = &["measurement.sample_rate_hz", "measurement.delay_jitter"];
@@ -88,10 +80,55 @@ const REST_AND_LAMP_KEYS: &[&str] = &[
 /// The `EscUnicycle` FMU: its identity, variable table, default experiment and builder.
 pub fn info() -> ModelInfo {
     let table1 = Scenario::default();
-    let mut variables = vec![Variable::independent_time()];
-    variables.extend(parameters(&table1, SCENARIO_KEYS, 1));
+    let (variables, pose) = variables(&table1);
+    ModelInfo {
+        identifier: "EscUnicycle",
+        description: "Extremum-seeking source seeking by a unicycle: the closed loop of a scenario",
+        documentation: "<p>The whole closed loop of an <code>esc</code> scenario: objective, measurement, \
+            optional high-pass filter, velocity law, robot limits and control mode. Parameters carry the \
+            scenario's key names; the defaults are the paper's Table 1, and simulating it with a \
+            communication step of 0.01 s reproduces <code>esc simulate --preset table1</code> row by row.</p>\
+            <p>With <code>use_external_objective</code> the input <code>J_external</code> (held over the \
+            communication step) is the measurement; the controller samples it every control period.</p>\
+            <p>A run that leaves the finite numbers or <code>sim.divergence_distance</code> ends its step \
+            with fmi2Discard; <code>fmi2LastSuccessfulTime</code> tells where.</p>",
+        variables,
+        experiment: DefaultExperiment {
+            start: 0.0,
+            stop: table1.sim.t_end,
+            step: table1.sim.output_interval,
+        },
+        build,
+        clock: None,
+        arrays: vec![pose],
+    }
+}
+
+/// The table in value-reference order (each group after every earlier one, so that their
+/// value references stay) and the FMI 3.0 pose array over it.
+fn variables(table1: &Scenario) -> (Vec<Variable>, ArrayVariable) {
+    let keys = scenario_keys();
+    let mut variables = table_with(table1, &keys);
     let next = variables.len() as u32;
-    variables.extend([
+    variables.extend(external_objective_and_outputs(next));
+    for group in [BOUNDED_LAW_KEYS, SENSOR_KEYS, LATER_LAW_KEYS] {
+        extend_with_parameters(&mut variables, table1, group);
+    }
+    extend_with_aliases(&mut variables, &keys);
+    let next = variables.len() as u32;
+    variables.push(arrival_parameter(next));
+    extend_with_parameters(&mut variables, table1, REST_AND_LAMP_KEYS);
+    let pose = ArrayVariable::pose(&variables);
+    // After the FMI 3.0 pose array, whose value reference stays.
+    variables.extend(rest_outputs::variables(pose.value_reference + 1, &[]));
+    let next = after_last(&variables);
+    variables.extend(item_aliases(REST_AND_LAMP_KEYS, next));
+    (variables, pose)
+}
+
+/// The switch to the importer's objective, its input, and the loop's outputs, from `next`.
+fn external_objective_and_outputs(next: u32) -> [Variable; 11] {
+    [
         Variable::parameter(
             "use_external_objective",
             next,
@@ -130,53 +167,19 @@ pub fn info() -> ModelInfo {
             Some("m"),
             "Distance to the target (objective.xd, objective.yd)",
         ),
-    ]);
-    let next = variables.len() as u32;
-    variables.extend(parameters(&table1, BOUNDED_LAW_KEYS, next));
-    let next = variables.len() as u32;
-    variables.extend(parameters(&table1, SENSOR_KEYS, next));
-    let next = variables.len() as u32;
-    variables.extend(parameters(&table1, LATER_LAW_KEYS, next));
-    let next = variables.len() as u32;
-    variables.extend(item_aliases(SCENARIO_KEYS, next));
-    let next = variables.len() as u32;
-    variables.push(Variable::parameter(
+    ]
+}
+
+fn arrival_parameter(vr: u32) -> Variable {
+    Variable::parameter(
         "arrival_distance",
-        next,
+        vr,
         Kind::Real { unit: Some("m") },
         Value::Real(0.0),
         "End the run at the first integration step (external objective: control period) within this \
          distance of the target: FMI 3.0 returns early with terminateSimulation, FMI 2.0 gives \
          fmi2Discard with fmi2Terminated; 0: never",
-    ));
-    let next = variables.len() as u32;
-    variables.extend(parameters(&table1, REST_AND_LAMP_KEYS, next));
-    let pose = ArrayVariable::pose(&variables);
-    // After the FMI 3.0 pose array, whose value reference stays.
-    variables.extend(rest_outputs::variables(pose.value_reference + 1, &[]));
-    let next = variables.iter().map(|v| v.value_reference).max().unwrap_or(0) + 1;
-    variables.extend(item_aliases(REST_AND_LAMP_KEYS, next));
-    ModelInfo {
-        identifier: "EscUnicycle",
-        description: "Extremum-seeking source seeking by a unicycle: the closed loop of a scenario",
-        documentation: "<p>The whole closed loop of an <code>esc</code> scenario: objective, measurement, \
-            optional high-pass filter, velocity law, robot limits and control mode. Parameters carry the \
-            scenario's key names; the defaults are the paper's Table 1, and simulating it with a \
-            communication step of 0.01 s reproduces <code>esc simulate --preset table1</code> row by row.</p>\
-            <p>With <code>use_external_objective</code> the input <code>J_external</code> (held over the \
-            communication step) is the measurement; the controller samples it every control period.</p>\
-            <p>A run that leaves the finite numbers or <code>sim.divergence_distance</code> ends its step \
-            with fmi2Discard; <code>fmi2LastSuccessfulTime</code> tells where.</p>",
-        variables,
-        experiment: DefaultExperiment {
-            start: 0.0,
-            stop: table1.sim.t_end,
-            step: table1.sim.output_interval,
-        },
-        build,
-        clock: None,
-        arrays: vec![pose],
-    }
+    )
 }
 
 fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {

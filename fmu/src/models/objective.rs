@@ -1,7 +1,7 @@
 //! `Objective`: the field J(x, y) the robot minimises (the paper's quartic, a quadratic, an even
 //! power or a light sensor's reading), evaluated at the inputs of the same instant.
 
-use super::scenario_parameters::{item_aliases, parameters, scenario};
+use super::scenario_parameters::{extend_with_aliases, scenario, table_with, OBJECTIVE_KEYS};
 use crate::model::{
     restore_state, save_state, DefaultExperiment, ModelError, ModelInfo, RealVar, Running, StepEnd, Values,
     Variable,
@@ -9,33 +9,17 @@ use crate::model::{
 use esc_core::objective::{Field, Objective};
 use esc_core::Scenario;
 
-const SCENARIO_KEYS: &[&str] = &[
-    "objective.kind",
-    "objective.c1",
-    "objective.c2",
-    "objective.xd",
-    "objective.yd",
-    "objective.power",
-    "objective.offset",
-    "objective.ambient",
-    "objective.peak",
-    "objective.width",
-    "objective.profile",
-];
-
 /// The `Objective` FMU: its identity, variable table, default experiment and builder.
 pub fn info() -> ModelInfo {
     let defaults = Scenario::default();
-    let mut variables = vec![Variable::independent_time()];
-    variables.extend(parameters(&defaults, SCENARIO_KEYS, 1));
+    let mut variables = table_with(&defaults, OBJECTIVE_KEYS);
     let next = variables.len() as u32;
     variables.extend([
         Variable::input("x", next, Some("m"), defaults.robot.x0, "Position x"),
         Variable::input("y", next + 1, Some("m"), defaults.robot.y0, "Position y"),
         Variable::output("J", next + 2, None, "Objective J(x, y)").depending_on(&["x", "y"]),
     ]);
-    let next = variables.len() as u32;
-    variables.extend(item_aliases(SCENARIO_KEYS, next));
+    extend_with_aliases(&mut variables, OBJECTIVE_KEYS);
     ModelInfo {
         identifier: "Objective",
         description: "Objective field J(x, y) for source seeking: quartic, quadratic, even power or light",
@@ -45,11 +29,7 @@ pub fn info() -> ModelInfo {
             the lamp; its <code>flat-top</code> profile suits the third-order law, the \
             <code>gaussian</code> one the first-order law.</p>",
         variables,
-        experiment: DefaultExperiment {
-            start: 0.0,
-            stop: 10.0,
-            step: 0.02,
-        },
+        experiment: DefaultExperiment::TEN_SECONDS_AT_50_HZ,
         build,
         clock: None,
         arrays: Vec::new(),

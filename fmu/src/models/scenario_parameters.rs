@@ -32,6 +32,72 @@ fn scenario_value(doc: &toml::Table, key: &str) -> Option<toml::Value> {
     doc.get(section)?.as_table()?.get(field).cloned()
 }
 
+/// The law's and the filter's keys, first in both controller FMUs.
+pub const LAW_AND_FILTER_KEYS: &[&str] = &[
+    "law.order",
+    "law.a",
+    "law.c",
+    "law.epsilon",
+    "law.omega",
+    "law.kappa",
+    "law.delay_compensation",
+    "filter.enabled",
+    "filter.e",
+    "filter.h0",
+];
+
+/// The objective's keys: the `Objective` FMU's, and `EscUnicycle`'s after the law's.
+pub const OBJECTIVE_KEYS: &[&str] = &[
+    "objective.kind",
+    "objective.c1",
+    "objective.c2",
+    "objective.xd",
+    "objective.yd",
+    "objective.power",
+    "objective.offset",
+    "objective.ambient",
+    "objective.peak",
+    "objective.width",
+    "objective.profile",
+];
+
+/// The robot's start pose.
+pub const ROBOT_START_KEYS: &[&str] = &["robot.x0", "robot.y0", "robot.theta0"];
+
+/// The robot's limits, which the controllers apply to their commands and the robot to its
+/// inputs.
+pub const ROBOT_LIMIT_KEYS: &[&str] = &[
+    "robot.v_max",
+    "robot.omega_max",
+    "robot.v_quantum",
+    "robot.omega_quantum",
+];
+
+/// A table's start: the independent time, then the parameters for `keys` from value reference 1.
+pub fn table_with(defaults: &Scenario, keys: &[&'static str]) -> Vec<Variable> {
+    let mut variables = vec![Variable::independent_time()];
+    variables.extend(parameters(defaults, keys, 1));
+    variables
+}
+
+/// Appends the parameters for `keys`, numbered on from the table's length.
+pub fn extend_with_parameters(variables: &mut Vec<Variable>, defaults: &Scenario, keys: &[&'static str]) {
+    let next = variables.len() as u32;
+    variables.extend(parameters(defaults, keys, next));
+}
+
+/// Appends the item-number aliases of `keys`, numbered on from the table's length.
+pub fn extend_with_aliases(variables: &mut Vec<Variable>, keys: &[&str]) {
+    let next = variables.len() as u32;
+    variables.extend(item_aliases(keys, next));
+}
+
+/// The value reference after the table's highest (after an FMI 3.0 array or clock, which
+/// the table does not hold, it is not the table's length).
+pub fn after_last(variables: &[Variable]) -> u32 {
+    variables.iter().map(|v| v.value_reference).max().unwrap_or(0) + 1
+}
+
 /// The bounded law's keys, after every other variable so that earlier value references stay.
 pub const BOUNDED_LAW_KEYS: &[&str] = &[
     "law.speed_amplitude",

@@ -2,7 +2,7 @@
 //! `omega` are held over the communication step, saturated and truncated by the robot's limits,
 //! and the pose moves along the exact arc.
 
-use super::scenario_parameters::{parameters, scenario};
+use super::scenario_parameters::{scenario, table_with, ROBOT_LIMIT_KEYS, ROBOT_START_KEYS};
 use crate::model::{
     restore_state, save_state, ArrayVariable, DefaultExperiment, ModelError, ModelInfo, RealVar, Running,
     StepEnd, Values, Variable,
@@ -10,21 +10,10 @@ use crate::model::{
 use esc_core::unicycle::{Command, Limits, Pose};
 use esc_core::Scenario;
 
-const SCENARIO_KEYS: &[&str] = &[
-    "robot.x0",
-    "robot.y0",
-    "robot.theta0",
-    "robot.v_max",
-    "robot.omega_max",
-    "robot.v_quantum",
-    "robot.omega_quantum",
-];
-
 /// The `Unicycle` FMU: its identity, variable table, default experiment and builder.
 pub fn info() -> ModelInfo {
     let defaults = Scenario::default();
-    let mut variables = vec![Variable::independent_time()];
-    variables.extend(parameters(&defaults, SCENARIO_KEYS, 1));
+    let mut variables = table_with(&defaults, &[ROBOT_START_KEYS, ROBOT_LIMIT_KEYS].concat());
     let next = variables.len() as u32;
     variables.extend([
         Variable::input(
@@ -53,11 +42,7 @@ pub fn info() -> ModelInfo {
             the communication step, limited and truncated as the robot's limits say (0: none), and the \
             pose follows the exact arc. The outputs do not depend on the inputs at the same instant.</p>",
         variables,
-        experiment: DefaultExperiment {
-            start: 0.0,
-            stop: 10.0,
-            step: 0.02,
-        },
+        experiment: DefaultExperiment::TEN_SECONDS_AT_50_HZ,
         build,
         clock: None,
         arrays: vec![pose],
