@@ -296,6 +296,15 @@ mod tests {
         )
     }
 
+    /// Why merging the Linux build with an `other.fmu` of `files` is refused.
+    fn refusal_with_linux_build(name: &str, files: &[(&str, &str)]) -> String {
+        let dir = Dir::new(name);
+        let other = dir.fmu("other.fmu", files);
+        merge(&[linux_build(&dir), other], &dir.0.join("Model.fmu"))
+            .unwrap_err()
+            .to_string()
+    }
+
     #[test]
     fn merge_joins_the_platform_folders() {
         let dir = Dir::new("joins");
@@ -353,34 +362,26 @@ mod tests {
 
     #[test]
     fn merge_refuses_a_different_documentation_and_names_the_file() {
-        let dir = Dir::new("documentation");
-        let other = dir.fmu(
-            "other.fmu",
+        let err = refusal_with_linux_build(
+            "documentation",
             &[
                 ("modelDescription.xml", DESCRIPTION),
                 ("binaries/win64/Model.dll", "pe"),
                 ("documentation/index.html", "<html>changed</html>"),
             ],
         );
-        let err = merge(&[linux_build(&dir), other], &dir.0.join("Model.fmu"))
-            .unwrap_err()
-            .to_string();
         assert!(err.contains("documentation/index.html"), "{err}");
     }
 
     #[test]
     fn merge_refuses_a_file_only_one_input_has() {
-        let dir = Dir::new("missing");
-        let other = dir.fmu(
-            "other.fmu",
+        let err = refusal_with_linux_build(
+            "missing",
             &[
                 ("modelDescription.xml", DESCRIPTION),
                 ("binaries/win64/Model.dll", "pe"),
             ],
         );
-        let err = merge(&[linux_build(&dir), other], &dir.0.join("Model.fmu"))
-            .unwrap_err()
-            .to_string();
         assert!(err.contains("documentation/index.html"), "{err}");
     }
 

@@ -262,17 +262,25 @@ impl Instance {
         }
         self.outputs_fresh = false;
         if tuned {
-            let running = self.running.as_mut().expect("a model runs after initialisation");
-            let result = running.tune(&Values {
-                variables: &self.info.variables,
-                data: &mut self.machine.data,
-            });
+            let result = self.on_running(|running, values| running.tune(values));
             if let Err(reason) = result {
                 self.machine.data = before;
                 return self.fail(function, &format!("{reason}; nothing was set"));
             }
         }
         Status::Ok
+    }
+
+    /// Runs `call` on the running model with the table's values; the outputs are stale after.
+    fn on_running<R>(&mut self, call: impl FnOnce(&mut dyn Running, &Values) -> R) -> R {
+        let running = self.running.as_mut().expect("a model runs after initialisation");
+        let values = Values {
+            variables: &self.info.variables,
+            data: &mut self.machine.data,
+        };
+        let result = call(running.as_mut(), &values);
+        self.outputs_fresh = false;
+        result
     }
 
     /// Switches the `n` categories `categories` (none: all of them) on or off.
@@ -338,15 +346,7 @@ impl Instance {
             return Status::Ok;
         }
         let now = self.model_time();
-        let running = self.running.as_mut().expect("a model runs after initialisation");
-        let result = running.tick(
-            &Values {
-                variables: &self.info.variables,
-                data: &mut self.machine.data,
-            },
-            now,
-        );
-        self.outputs_fresh = false;
+        let result = self.on_running(|running, values| running.tick(values, now));
         match result {
             Ok(()) => Status::Ok,
             Err(reason) => self.fail(function, &reason.to_string()),
@@ -392,16 +392,7 @@ impl Instance {
             }
         }
         let (from, to) = (current - m.start_time, end - m.start_time);
-        let running = self.running.as_mut().expect("a model runs after initialisation");
-        let result = running.step(
-            &Values {
-                variables: &self.info.variables,
-                data: &mut self.machine.data,
-            },
-            from,
-            to,
-        );
-        self.outputs_fresh = false;
+        let result = self.on_running(|running, values| running.step(values, from, to));
         match result {
             Ok(StepEnd::Completed) => {
                 self.machine.time = end;

@@ -26,4 +26,4 @@ pub use instance::Instance;
 pub use logger::{Category, Fmi2Logger, Fmi3Logger, Logger, Sink, LOG_CATEGORIES};
 pub use machine::{Fmi3Mode, Machine};
 pub use snapshot::Snapshot;
-pub use state::{State, Status, Version};
+pub use state::{bits, State, Status, Version};

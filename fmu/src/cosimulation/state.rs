@@ -72,3 +72,25 @@ impl State {
         1 << self as u32
     }
 }
+
+/// The bit of each state, for the masks of the states a function is legal in.
+pub mod bits {
+    use super::State;
+
+    /// [`State::Instantiated`].
+    pub const INSTANTIATED: u32 = State::Instantiated.bit();
+    /// [`State::InitializationMode`].
+    pub const INITIALIZATION_MODE: u32 = State::InitializationMode.bit();
+    /// [`State::StepComplete`] (FMI 3.0 Step Mode).
+    pub const STEP_COMPLETE: u32 = State::StepComplete.bit();
+    /// [`State::StepFailed`].
+    pub const STEP_FAILED: u32 = State::StepFailed.bit();
+    /// [`State::StepCanceled`].
+    pub const STEP_CANCELED: u32 = State::StepCanceled.bit();
+    /// [`State::EventMode`].
+    pub const EVENT_MODE: u32 = State::EventMode.bit();
+    /// [`State::Terminated`].
+    pub const TERMINATED: u32 = State::Terminated.bit();
+    /// [`State::Error`].
+    pub const ERROR: u32 = State::Error.bit();
+}

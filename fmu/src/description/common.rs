@@ -1,7 +1,7 @@
 //! What the FMI 2.0 and FMI 3.0 descriptions and the tables share: the log categories, units,
 //! escaping, numbers, attribute names and the common XML sections.
 
-use crate::cosimulation::LOG_CATEGORIES;
+use crate::cosimulation::{Version, LOG_CATEGORIES};
 use crate::model::{Causality, EnumType, Initial, Kind, ModelInfo, Value, Variability, Variable};
 use std::fmt::Write;
 
@@ -157,16 +157,23 @@ pub(super) fn initial_attribute(v: &Variable) -> &'static str {
     }
 }
 
-/// What the opening of a version's modelDescription.xml says of the version and the model.
-pub(super) struct Header<'a> {
-    /// `fmiVersion`.
-    pub version: &'a str,
-    /// The identity attribute: `guid="…"` or `instantiationToken="…"`.
-    pub identity: String,
-    /// Attributes after `variableNamingConvention` (with their leading space).
-    pub more: &'a str,
-    /// The `CoSimulation` element's capability flags, after `modelIdentifier`.
-    pub capabilities: &'a str,
+const FMI2_CAPABILITIES: &str = r#"canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false""#;
+
+const FMI3_CAPABILITIES: &str = r#"canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false""#;
+
+/// What the opening of `version`'s modelDescription.xml says of it: `fmiVersion`, the name of
+/// the identity attribute, the attributes after `variableNamingConvention` and the
+/// `CoSimulation` element's capability flags.
+fn header(version: Version) -> (&'static str, &'static str, &'static str, &'static str) {
+    match version {
+        Version::Fmi2 => (
+            "2.0",
+            "guid",
+            r#" numberOfEventIndicators="0""#,
+            FMI2_CAPABILITIES,
+        ),
+        Version::Fmi3 => ("3.0", "instantiationToken", "", FMI3_CAPABILITIES),
+    }
 }
 
 /// Everything before ModelVariables: the root and CoSimulation elements, the units, the
@@ -174,24 +181,22 @@ pub(super) struct Header<'a> {
 pub(super) fn write_preamble(
     w: &mut String,
     info: &ModelInfo,
-    header: &Header,
+    (version, identity): (Version, &str),
     enumeration: impl Fn(&mut String, &EnumType),
 ) {
+    let (fmi_version, identity_name, more, capabilities) = header(version);
     writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#).unwrap();
     writeln!(
         w,
-        r#"<fmiModelDescription fmiVersion="{}" modelName="{id}" {} description="{d}" generationTool="esc-fmu" variableNamingConvention="structured"{}>"#,
-        header.version,
-        header.identity,
-        header.more,
+        r#"<fmiModelDescription fmiVersion="{fmi_version}" modelName="{id}" {identity_name}="{identity}" description="{d}" generationTool="esc-fmu" variableNamingConvention="structured"{more}>"#,
         id = info.identifier,
         d = escape(info.description),
     )
     .unwrap();
     writeln!(
         w,
-        r#"  <CoSimulation modelIdentifier="{}" {}/>"#,
-        info.identifier, header.capabilities
+        r#"  <CoSimulation modelIdentifier="{}" {capabilities}/>"#,
+        info.identifier
     )
     .unwrap();
     write_units(w, info);

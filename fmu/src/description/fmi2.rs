@@ -1,12 +1,11 @@
 //! The FMI 2.0 modelDescription.xml.
 
 use super::common::{
-    index_of, outputs, type_attributes, type_name, variable_attributes, write_items, write_preamble, Header,
+    index_of, outputs, type_attributes, type_name, variable_attributes, write_items, write_preamble,
 };
+use crate::cosimulation::Version;
 use crate::model::{EnumType, Initial, ModelInfo};
 use std::fmt::Write;
-
-const CAPABILITIES: &str = r#"canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false""#;
 
 /// The model's modelDescription.xml.
 pub fn model_description(info: &ModelInfo) -> String {
@@ -17,13 +16,7 @@ pub fn model_description(info: &ModelInfo) -> String {
 /// of the model that [`ModelInfo::guid`] hashes.
 pub(crate) fn render(info: &ModelInfo, guid: &str) -> String {
     let mut x = String::new();
-    let header = Header {
-        version: "2.0",
-        identity: format!(r#"guid="{guid}""#),
-        more: r#" numberOfEventIndicators="0""#,
-        capabilities: CAPABILITIES,
-    };
-    write_preamble(&mut x, info, &header, write_simple_type);
+    write_preamble(&mut x, info, (Version::Fmi2, guid), write_simple_type);
     write_variables(&mut x, info);
     write_structure(&mut x, info);
     writeln!(x, "</fmiModelDescription>").unwrap();

@@ -1,8 +1,9 @@
 //! The FMI 3.0 modelDescription.xml and terminalsAndIcons.xml.
 
 use super::common::{
-    escape, index_of, outputs, type_attributes, variable_attributes, write_items, write_preamble, Header,
+    escape, index_of, outputs, type_attributes, variable_attributes, write_items, write_preamble,
 };
+use crate::cosimulation::Version;
 use crate::model::{Causality, ClockInfo, EnumType, Fmi3Type, Initial, ModelInfo, Variable};
 use std::fmt::Write;
 
@@ -74,8 +75,6 @@ pub fn terminals_and_icons(info: &ModelInfo) -> String {
     x
 }
 
-const CAPABILITIES: &str = r#"canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false""#;
-
 /// The model's FMI 3.0 modelDescription.xml.
 pub fn model_description3(info: &ModelInfo) -> String {
     render3(info, &info.instantiation_token())
@@ -86,13 +85,7 @@ pub fn model_description3(info: &ModelInfo) -> String {
 /// table numbers them uniquely over all types, as FMI 3.0 requires.
 pub(crate) fn render3(info: &ModelInfo, token: &str) -> String {
     let mut x = String::new();
-    let header = Header {
-        version: "3.0",
-        identity: format!(r#"instantiationToken="{token}""#),
-        more: "",
-        capabilities: CAPABILITIES,
-    };
-    write_preamble(&mut x, info, &header, write_enumeration_type);
+    write_preamble(&mut x, info, (Version::Fmi3, token), write_enumeration_type);
     writeln!(x, "  <ModelVariables>").unwrap();
     write_scalars(&mut x, info);
     write_clock_and_arrays(&mut x, info);

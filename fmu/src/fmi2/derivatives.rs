@@ -24,12 +24,7 @@ instance_calls! { Fmi2Component;
     ///
     /// # Safety
     /// `instance` must be a live instance.
-    fn fmi2SetRealInputDerivatives(
-        _vr: *const Fmi2ValueReference,
-        _nvr: usize,
-        _order: *const Fmi2Integer,
-        _value: *const Fmi2Real,
-    ) in MASK_SET_INPUT_DERIVATIVES, |i, function| {
+    fn fmi2SetRealInputDerivatives(_vr: *const Fmi2ValueReference, _nvr: usize, _order: *const Fmi2Integer, _value: *const Fmi2Real) in MASK_SET_INPUT_DERIVATIVES, |i, function| {
         i.fail(function, "inputs are held over the step (canInterpolateInputs=\"false\")")
     };
 
@@ -37,12 +32,7 @@ instance_calls! { Fmi2Component;
     ///
     /// # Safety
     /// `instance` must be a live instance.
-    fn fmi2GetRealOutputDerivatives(
-        _vr: *const Fmi2ValueReference,
-        _nvr: usize,
-        _order: *const Fmi2Integer,
-        _value: *mut Fmi2Real,
-    ) in MASK_GET_OUTPUT_DERIVATIVES, |i, function| {
+    fn fmi2GetRealOutputDerivatives(_vr: *const Fmi2ValueReference, _nvr: usize, _order: *const Fmi2Integer, _value: *mut Fmi2Real) in MASK_GET_OUTPUT_DERIVATIVES, |i, function| {
         i.fail(function, "output derivatives are not provided (MaxOutputDerivativeOrder=\"0\")")
     };
 }

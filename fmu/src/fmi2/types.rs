@@ -1,6 +1,9 @@
 //! The FMI 2.0 C types and constants, and the states each group of functions is legal in.
 
-use crate::cosimulation::{Fmi2Logger, State, Status};
+use crate::cosimulation::bits::{
+    ERROR, INITIALIZATION_MODE, INSTANTIATED, STEP_CANCELED, STEP_COMPLETE, STEP_FAILED, TERMINATED,
+};
+use crate::cosimulation::{Fmi2Logger, Status};
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
 /// `fmi2Component`: the handle of an instance.
@@ -64,14 +67,6 @@ pub struct Fmi2CallbackFunctions {
     /// `componentEnvironment`: passed back to `logger`.
     pub component_environment: Fmi2ComponentEnvironment,
 }
-
-const INSTANTIATED: u32 = State::Instantiated.bit();
-const INITIALIZATION_MODE: u32 = State::InitializationMode.bit();
-const STEP_COMPLETE: u32 = State::StepComplete.bit();
-const STEP_FAILED: u32 = State::StepFailed.bit();
-const STEP_CANCELED: u32 = State::StepCanceled.bit();
-const TERMINATED: u32 = State::Terminated.bit();
-const ERROR: u32 = State::Error.bit();
 
 pub(super) const ANY_STATE: u32 =
     INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | STEP_CANCELED | TERMINATED | ERROR;

@@ -8,54 +8,20 @@ use super::types::{
 use crate::cosimulation::{instance_calls, slice, slice_mut, Instance, Status};
 use crate::model::{BaseType, LookupError, Value};
 
-/// Reads the `base` variables `vr` into `value`, each converted by `convert`.
-///
-/// # Safety
-/// `vr` must be null or hold `nvr` elements, `value` null or hold `nvr` writable ones that
-/// nothing else accesses during the call.
-unsafe fn get_values<T>(
+/// Runs `then` with the table indices of the `base` variables `vrs` and the value array, once
+/// neither is NULL and every reference names a variable.
+fn with_indices<S>(
     i: &mut Instance,
     function: &str,
     base: BaseType,
-    (vr, nvr): (*const Fmi2ValueReference, usize),
-    value: *mut T,
-    convert: impl Fn(Value) -> T,
+    (vrs, values): (Option<&[Fmi2ValueReference]>, Option<S>),
+    then: impl FnOnce(&mut Instance, Vec<usize>, S) -> Status,
 ) -> Status {
-    // SAFETY: by this function's contract `vr` is null or holds `nvr` elements.
-    let vrs = unsafe { slice(vr, nvr) };
-    // SAFETY: by this function's contract `value` is null or holds `nvr` writable elements,
-    // which nothing else accesses during the call.
-    let out = unsafe { slice_mut(value, nvr) };
-    let (Some(vrs), Some(out)) = (vrs, out) else {
-        return i.arrays_missing(function);
-    };
-    match i.lookup(function, vrs, |info, vr| info.variable(base, vr)) {
-        Ok(indices) => i.get(function, &indices, out, convert),
-        Err(status) => status,
-    }
-}
-
-/// Sets the `base` variables `vr` to `value`, each converted by `convert` (all or none).
-///
-/// # Safety
-/// `vr` and `value` must be null or hold `nvr` elements.
-unsafe fn set_values<T: Copy>(
-    i: &mut Instance,
-    function: &str,
-    base: BaseType,
-    (vr, nvr): (*const Fmi2ValueReference, usize),
-    value: *const T,
-    convert: impl Fn(T) -> Value,
-) -> Status {
-    // SAFETY: by this function's contract `vr` is null or holds `nvr` elements.
-    let vrs = unsafe { slice(vr, nvr) };
-    // SAFETY: by this function's contract `value` is null or holds `nvr` elements.
-    let values = unsafe { slice(value, nvr) };
     let (Some(vrs), Some(values)) = (vrs, values) else {
         return i.arrays_missing(function);
     };
     match i.lookup(function, vrs, |info, vr| info.variable(base, vr)) {
-        Ok(indices) => i.set(function, &indices, values.iter().map(|&x| convert(x)).collect()),
+        Ok(indices) => then(i, indices, values),
         Err(status) => status,
     }
 }
@@ -71,7 +37,8 @@ macro_rules! typed_access {
             fn $get(vr: *const Fmi2ValueReference, nvr: usize, value: *mut $c_type) in MASK_GET, |i, function| {
                 // SAFETY: by this function's contract `vr` and `value` are null or hold `nvr`
                 // elements, `value` writable and used by nothing else during the call.
-                unsafe { get_values(i, function, $base, (vr, nvr), value, $to_c) }
+                let arrays = unsafe { (slice(vr, nvr), slice_mut(value, nvr)) };
+                with_indices(i, function, $base, arrays, |i, indices, out| i.get(function, &indices, out, $to_c))
             };
 
             #[doc = concat!("FMI 2.0 ", stringify!($set), ": sets the variables `vr` to `value` (all or none).")]
@@ -81,7 +48,9 @@ macro_rules! typed_access {
             fn $set(vr: *const Fmi2ValueReference, nvr: usize, value: *const $c_type) in MASK_SET, |i, function| {
                 // SAFETY: by this function's contract `vr` and `value` are null or hold `nvr`
                 // elements.
-                unsafe { set_values(i, function, $base, (vr, nvr), value, $from_c) }
+                let arrays = unsafe { (slice(vr, nvr), slice(value, nvr)) };
+                let values = |values: &[$c_type]| values.iter().map(|&x| ($from_c)(x)).collect();
+                with_indices(i, function, $base, arrays, |i, indices, v| i.set(function, &indices, values(v)))
             };
         }
     };

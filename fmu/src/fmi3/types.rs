@@ -1,6 +1,9 @@
 //! The FMI 3.0 C types, and the states each group of functions is legal in.
 
-use crate::cosimulation::State;
+pub(super) use crate::cosimulation::bits::EVENT_MODE;
+use crate::cosimulation::bits::{
+    ERROR, INITIALIZATION_MODE, INSTANTIATED, STEP_COMPLETE as STEP_MODE, STEP_FAILED, TERMINATED,
+};
 use std::ffi::{c_char, c_void};
 
 /// `fmi3Instance`: the handle of an instance.
@@ -14,14 +17,6 @@ pub type Fmi3String = *const c_char;
 /// `fmi3IntermediateUpdateCallback` (unused: no intermediate update is provided).
 pub type Fmi3IntermediateUpdate =
     Option<unsafe extern "C" fn(*mut c_void, f64, bool, bool, bool, bool, *mut bool, *mut f64)>;
-
-const INSTANTIATED: u32 = State::Instantiated.bit();
-const INITIALIZATION_MODE: u32 = State::InitializationMode.bit();
-pub(super) const EVENT_MODE: u32 = State::EventMode.bit();
-const STEP_MODE: u32 = State::StepComplete.bit();
-const STEP_FAILED: u32 = State::StepFailed.bit();
-const TERMINATED: u32 = State::Terminated.bit();
-const ERROR: u32 = State::Error.bit();
 
 pub(super) const ANY_STATE: u32 =
     INSTANTIATED | INITIALIZATION_MODE | EVENT_MODE | STEP_MODE | STEP_FAILED | TERMINATED | ERROR;

@@ -123,12 +123,7 @@ macro_rules! typed_access {
             /// # Safety
             /// `instance` must be a live instance; `vr` must hold `nvr` and `values` `n_values`
             /// elements.
-            fn $get(
-                vr: *const Fmi3ValueReference,
-                nvr: usize,
-                values: *mut $c_type,
-                n_values: usize,
-            ) in MASK_GET, |i, function| {
+            fn $get(vr: *const Fmi3ValueReference, nvr: usize, values: *mut $c_type, n_values: usize) in MASK_GET, |i, function| {
                 // SAFETY: by this function's contract `vr` holds `nvr` elements and `values`
                 // `n_values` writable ones (or they are null), as get_values requires.
                 unsafe { get_values(i, function, $type, (vr, nvr), (values, n_values), $to_c) }
@@ -139,12 +134,7 @@ macro_rules! typed_access {
             /// # Safety
             /// `instance` must be a live instance; `vr` must hold `nvr` and `values` `n_values`
             /// elements.
-            fn $set(
-                vr: *const Fmi3ValueReference,
-                nvr: usize,
-                values: *const $c_type,
-                n_values: usize,
-            ) in MASK_SET, |i, function| {
+            fn $set(vr: *const Fmi3ValueReference, nvr: usize, values: *const $c_type, n_values: usize) in MASK_SET, |i, function| {
                 // SAFETY: by this function's contract `vr` holds `nvr` elements and `values`
                 // `n_values` (or they are null), as set_values requires.
                 unsafe { set_values(i, function, $type, (vr, nvr), (values, n_values), $from_c) }

@@ -9,8 +9,8 @@
 
 use super::rest_outputs::{self, RestOutputs};
 use super::scenario_parameters::{
-    after_last, extend_with_aliases, extend_with_parameters, item_aliases, parameters, scenario, table_with,
-    Gains, BOUNDED_LAW_KEYS, LATER_LAW_KEYS, LAW_AND_FILTER_KEYS, ROBOT_LIMIT_KEYS,
+    controller_table, extend_with_parameters, parameters, scenario, Gains, BOUNDED_LAW_KEYS, LATER_LAW_KEYS,
+    LAW_AND_FILTER_KEYS, ROBOT_LIMIT_KEYS,
 };
 use crate::model::{
     restore_state, save_state, ClockInfo, DefaultExperiment, ModelError, ModelInfo, RealVar, Running,
@@ -74,14 +74,8 @@ pub fn info() -> ModelInfo {
 /// The table in value-reference order (each group after every earlier one, so that their
 /// value references stay) and the value reference of the FMI 3.0 clock, which it skips.
 fn variables(defaults: &Scenario) -> (Vec<Variable>, u32) {
-    let keys = scenario_keys();
-    let mut variables = table_with(defaults, &keys);
-    let next = variables.len() as u32;
-    variables.extend(measurement_and_commands(next));
-    for group in [BOUNDED_LAW_KEYS, LATER_LAW_KEYS] {
-        extend_with_parameters(&mut variables, defaults, group);
-    }
-    extend_with_aliases(&mut variables, &keys);
+    let later = [BOUNDED_LAW_KEYS, LATER_LAW_KEYS];
+    let mut variables = controller_table(defaults, &scenario_keys(), measurement_and_commands, &later);
     extend_with_parameters(&mut variables, defaults, CLOCK_KEYS);
     let tick = variables.len() as u32;
     variables.extend(parameters(defaults, REST_KEYS, tick + 1));
@@ -96,9 +90,7 @@ fn variables(defaults: &Scenario) -> (Vec<Variable>, u32) {
         ),
         Variable::input("y", next + 1, Some("m"), 0.0, "Robot y where J was read"),
     ]);
-    variables.extend(rest_outputs::variables(next + 2, REST_INPUTS));
-    let next = after_last(&variables);
-    variables.extend(item_aliases(REST_KEYS, next));
+    rest_outputs::extend_with_rest_and_aliases(&mut variables, next + 2, REST_INPUTS, REST_KEYS);
     (variables, tick)
 }
 
@@ -237,10 +229,7 @@ impl Running for EscController {
     }
 
     fn tune(&mut self, values: &Values) -> Result<(), ModelError> {
-        let (a, c) = self.gains.read(values)?;
-        self.controller.law.a = a;
-        self.controller.law.c = c;
-        Ok(())
+        self.gains.tune(values, &mut self.controller)
     }
 
     fn save(&self) -> Vec<u8> {

@@ -7,9 +7,8 @@
 use super::esc_controller::SavedController;
 use super::rest_outputs::{self, RestOutputs};
 use super::scenario_parameters::{
-    after_last, extend_with_aliases, extend_with_parameters, item_aliases, scenario, table_with, Gains,
-    BOUNDED_LAW_KEYS, LATER_LAW_KEYS, LAW_AND_FILTER_KEYS, OBJECTIVE_KEYS, ROBOT_LIMIT_KEYS,
-    ROBOT_START_KEYS,
+    controller_table, extend_with_parameters, scenario, Gains, BOUNDED_LAW_KEYS, LATER_LAW_KEYS,
+    LAW_AND_FILTER_KEYS, OBJECTIVE_KEYS, ROBOT_LIMIT_KEYS, ROBOT_START_KEYS,
 };
 use crate::model::{
     restore_state, save_state, ArrayVariable, DefaultExperiment, Kind, ModelError, ModelInfo, RealVar,
@@ -107,22 +106,19 @@ pub fn info() -> ModelInfo {
 /// The table in value-reference order (each group after every earlier one, so that their
 /// value references stay) and the FMI 3.0 pose array over it.
 fn variables(table1: &Scenario) -> (Vec<Variable>, ArrayVariable) {
-    let keys = scenario_keys();
-    let mut variables = table_with(table1, &keys);
-    let next = variables.len() as u32;
-    variables.extend(external_objective_and_outputs(next));
-    for group in [BOUNDED_LAW_KEYS, SENSOR_KEYS, LATER_LAW_KEYS] {
-        extend_with_parameters(&mut variables, table1, group);
-    }
-    extend_with_aliases(&mut variables, &keys);
+    let later = [BOUNDED_LAW_KEYS, SENSOR_KEYS, LATER_LAW_KEYS];
+    let mut variables = controller_table(table1, &scenario_keys(), external_objective_and_outputs, &later);
     let next = variables.len() as u32;
     variables.push(arrival_parameter(next));
     extend_with_parameters(&mut variables, table1, REST_AND_LAMP_KEYS);
     let pose = ArrayVariable::pose(&variables);
     // After the FMI 3.0 pose array, whose value reference stays.
-    variables.extend(rest_outputs::variables(pose.value_reference + 1, &[]));
-    let next = after_last(&variables);
-    variables.extend(item_aliases(REST_AND_LAMP_KEYS, next));
+    rest_outputs::extend_with_rest_and_aliases(
+        &mut variables,
+        pose.value_reference + 1,
+        &[],
+        REST_AND_LAMP_KEYS,
+    );
     (variables, pose)
 }
 
@@ -491,10 +487,7 @@ impl Running for ExternalLoop {
     }
 
     fn tune(&mut self, values: &Values) -> Result<(), ModelError> {
-        let (a, c) = self.gains.read(values)?;
-        self.controller.law.a = a;
-        self.controller.law.c = c;
-        Ok(())
+        self.gains.tune(values, &mut self.controller)
     }
 
     fn save(&self) -> Vec<u8> {

@@ -2,6 +2,7 @@
 //! whether it has lost the source, and where it says the source is. Both controller FMUs
 //! declare and write them the same way.
 
+use super::scenario_parameters::{after_last, item_aliases};
 use crate::model::{BoolVar, RealVar, Values, Variable};
 use esc_core::estimate::SourceEstimate;
 use esc_core::law::RestPhase;
@@ -38,6 +39,20 @@ pub fn variables(first: u32, inputs: &'static [&'static str]) -> Vec<Variable> {
             "The readings keep rising while the law seeks: the source gets away faster than it follows",
         ),
     ]
+}
+
+/// Appends the rest outputs, value references from `first` on, then the item aliases of
+/// `later_keys` after every value reference so far: the last variables of both controller
+/// FMUs.
+pub fn extend_with_rest_and_aliases(
+    variables: &mut Vec<Variable>,
+    first: u32,
+    inputs: &'static [&'static str],
+    later_keys: &[&str],
+) {
+    variables.extend(self::variables(first, inputs));
+    let next = after_last(variables);
+    variables.extend(item_aliases(later_keys, next));
 }
 
 /// The six outputs, resolved once.

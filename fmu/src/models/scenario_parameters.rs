@@ -6,7 +6,7 @@
 
 use crate::model::{EnumType, Kind, ModelError, RealVar, Value, Values, Variable};
 use esc_core::scenario::keys::{self, Key, KeyType};
-use esc_core::Scenario;
+use esc_core::{Controller, Scenario};
 
 pub use esc_core::scenario::keys::{CONTROL_MODE, LAW_ORDER, LIGHT_PROFILE, OBJECTIVE_KIND, QUANTISATION};
 
@@ -77,6 +77,25 @@ pub const ROBOT_LIMIT_KEYS: &[&str] = &[
 pub fn table_with(defaults: &Scenario, keys: &[&'static str]) -> Vec<Variable> {
     let mut variables = vec![Variable::independent_time()];
     variables.extend(parameters(defaults, keys, 1));
+    variables
+}
+
+/// The start both controller FMUs share: the independent time, the parameters for `keys`, the
+/// model's own inputs and outputs (`own`, given the next value reference), the parameters of
+/// the keys added later (`later`, group after group), then the item aliases of `keys`.
+pub fn controller_table<Own: IntoIterator<Item = Variable>>(
+    defaults: &Scenario,
+    keys: &[&'static str],
+    own: impl FnOnce(u32) -> Own,
+    later: &[&[&'static str]],
+) -> Vec<Variable> {
+    let mut variables = table_with(defaults, keys);
+    let next = variables.len() as u32;
+    variables.extend(own(next));
+    for group in later {
+        extend_with_parameters(&mut variables, defaults, group);
+    }
+    extend_with_aliases(&mut variables, keys);
     variables
 }
 
@@ -297,6 +316,14 @@ impl Gains {
             }
         }
         Ok((a, c))
+    }
+
+    /// Tunes `controller`'s law to the gains of `values` (unchanged when they are refused).
+    pub fn tune(&self, values: &Values, controller: &mut Controller) -> Result<(), ModelError> {
+        let (a, c) = self.read(values)?;
+        controller.law.a = a;
+        controller.law.c = c;
+        Ok(())
     }
 }
 
