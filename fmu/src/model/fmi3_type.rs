@@ -85,3 +85,25 @@ impl std::fmt::Display for Fmi3Type {
         f.write_str(self.name())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::models::scenario_parameters::LAW_ORDER;
+
+    /// An enumeration is an Enumeration in the XML but read with fmi3GetInt64; the other kinds
+    /// are read by the family of their own type.
+    #[test]
+    fn enumerations_are_read_as_int64_and_the_rest_as_themselves() {
+        let cases = [
+            (Kind::Real { unit: None }, "Float64", "Float64"),
+            (Kind::Integer, "Int32", "Int32"),
+            (Kind::Boolean, "Boolean", "Boolean"),
+            (Kind::Enumeration(&LAW_ORDER), "Enumeration", "Int64"),
+        ];
+        for (kind, element, family) in cases {
+            assert_eq!(Fmi3Type::of(kind).name(), element);
+            assert_eq!(Fmi3Type::access(kind).to_string(), family);
+        }
+    }
+}

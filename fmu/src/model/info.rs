@@ -157,3 +157,62 @@ impl ModelInfo {
         Ok(v)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::models::esc_controller;
+
+    fn vr_of(info: &ModelInfo, name: &str) -> u32 {
+        info.variables
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap()
+            .value_reference
+    }
+
+    /// Each lookup by value reference names the reference and the types in its error, and
+    /// finds the variable the name says when the reference is right.
+    #[test]
+    fn lookups_return_typed_errors_naming_the_reference() {
+        let info = esc_controller::info();
+        let order = vr_of(&info, "law.order");
+        let found = info.variable_of_type(Fmi3Type::Int64, order).unwrap();
+        assert_eq!(info.variables[found].name, "law.order");
+        let wrong = info.variable_of_type(Fmi3Type::Int32, order).unwrap_err();
+        assert_eq!(
+            wrong,
+            LookupError::WrongType {
+                vr: order,
+                name: "law.order",
+                found: Fmi3Type::Int64,
+                wanted: Fmi3Type::Int32
+            }
+        );
+        assert_eq!(
+            wrong.to_string(),
+            format!("value reference {order} is `law.order`, a Int64, not a Int32 variable")
+        );
+        assert_eq!(
+            info.variable_of(99_999),
+            Err(LookupError::NoVariable { vr: 99_999 })
+        );
+        let base = info.variable(BaseType::Real, order).unwrap_err();
+        assert_eq!(
+            base.to_string(),
+            format!("no Real variable has value reference {order}")
+        );
+        let tick = info.clock.as_ref().unwrap().value_reference;
+        assert_eq!(info.clock_of(tick).unwrap().name, "tick");
+        let j = vr_of(&info, "J");
+        assert_eq!(
+            info.clock_of(j).unwrap_err().to_string(),
+            format!("no Clock variable has value reference {j}")
+        );
+        assert_eq!(info.output_of(vr_of(&info, "v")).unwrap().name, "v");
+        assert_eq!(
+            info.output_of(j),
+            Err(LookupError::NotAnOutput { vr: j, name: "J" })
+        );
+    }
+}
