@@ -1,7 +1,7 @@
 //! One FMU instance and its state machine: creation, experiment setup, initialisation, getting
 //! and setting values, logging categories, the clock and the communication step.
 
-use super::ffi::text;
+use super::ffi::{slice, text};
 use super::logger::LOG_CATEGORIES;
 use super::logger::{Category, Logger};
 use super::machine::{Fmi3Mode, Machine};
@@ -186,18 +186,6 @@ impl Instance {
         Ok(())
     }
 
-    /// The table indices of `vrs`, each found by `find` (which says why one is not valid).
-    pub fn lookup(
-        &self,
-        function: &str,
-        vrs: &[u32],
-        find: impl Fn(&ModelInfo, u32) -> Result<usize, String>,
-    ) -> Result<Vec<usize>, Status> {
-        vrs.iter()
-            .map(|&vr| find(&self.info, vr).map_err(|why| self.fail(function, &why)))
-            .collect()
-    }
-
     /// Writes the values of the variables at `indices` to `out`, each converted by `convert`;
     /// outputs are brought up to date first.
     pub fn get<T>(
@@ -274,11 +262,7 @@ impl Instance {
         }
         self.outputs_fresh = false;
         if tuned {
-            let running = self.running.as_mut().expect("a model runs after initialisation");
-            let result = running.tune(&Values {
-                variables: &self.info.variables,
-                data: &mut self.machine.data,
-            });
+            let result = self.on_running(|running, values| running.tune(values));
             if let Err(reason) = result {
                 self.machine.data = before;
                 return self.fail(function, &format!("{reason}; nothing was set"));
@@ -287,11 +271,34 @@ impl Instance {
         Status::Ok
     }
 
-    /// Switches the categories `names` (none: all of them) on or off.
+    /// Runs `call` on the running model with the table's values; the outputs are stale after.
+    fn on_running<R>(&mut self, call: impl FnOnce(&mut dyn Running, &Values) -> R) -> R {
+        let running = self.running.as_mut().expect("a model runs after initialisation");
+        let values = Values {
+            variables: &self.info.variables,
+            data: &mut self.machine.data,
+        };
+        let result = call(running.as_mut(), &values);
+        self.outputs_fresh = false;
+        result
+    }
+
+    /// Switches the `n` categories `categories` (none: all of them) on or off.
     ///
     /// # Safety
-    /// Each of `names` must be null or point to a NUL-terminated string.
-    pub unsafe fn set_debug_logging(&mut self, function: &str, on: bool, names: &[*const c_char]) -> Status {
+    /// `categories` must be null or hold `n` pointers, each null or pointing to a
+    /// NUL-terminated string.
+    pub unsafe fn set_debug_logging(
+        &mut self,
+        function: &str,
+        on: bool,
+        categories: *const *const c_char,
+        n: usize,
+    ) -> Status {
+        // SAFETY: by this function's contract `categories` is null or holds `n` pointers.
+        let Some(names) = (unsafe { slice(categories, n) }) else {
+            return self.fail(function, "categories[] is NULL");
+        };
         if names.is_empty() {
             self.logger.enabled = [on; 4];
             return Status::Ok;
@@ -339,15 +346,7 @@ impl Instance {
             return Status::Ok;
         }
         let now = self.model_time();
-        let running = self.running.as_mut().expect("a model runs after initialisation");
-        let result = running.tick(
-            &Values {
-                variables: &self.info.variables,
-                data: &mut self.machine.data,
-            },
-            now,
-        );
-        self.outputs_fresh = false;
+        let result = self.on_running(|running, values| running.tick(values, now));
         match result {
             Ok(()) => Status::Ok,
             Err(reason) => self.fail(function, &reason.to_string()),
@@ -393,16 +392,7 @@ impl Instance {
             }
         }
         let (from, to) = (current - m.start_time, end - m.start_time);
-        let running = self.running.as_mut().expect("a model runs after initialisation");
-        let result = running.step(
-            &Values {
-                variables: &self.info.variables,
-                data: &mut self.machine.data,
-            },
-            from,
-            to,
-        );
-        self.outputs_fresh = false;
+        let result = self.on_running(|running, values| running.step(values, from, to));
         match result {
             Ok(StepEnd::Completed) => {
                 self.machine.time = end;

@@ -9,18 +9,21 @@
 //! functions, SetDebugLogging, Reset and FreeInstance are legal, and only Reset or restoring a
 //! state got before the error leave it; in the Fatal state only FreeInstance is.
 
+mod export;
 mod ffi;
 mod handle;
 mod instance;
 mod logger;
+mod lookup;
 mod machine;
 mod snapshot;
 mod state;
 
+pub(crate) use export::{fmu_state_functions, instance_calls};
 pub use ffi::{slice, slice_mut, text};
 pub use handle::{free_instance, into_handle, with_instance};
 pub use instance::Instance;
 pub use logger::{Category, Fmi2Logger, Fmi3Logger, Logger, Sink, LOG_CATEGORIES};
 pub use machine::{Fmi3Mode, Machine};
 pub use snapshot::Snapshot;
-pub use state::{State, Status, Version};
+pub use state::{bits, State, Status, Version};

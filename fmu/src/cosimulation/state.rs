@@ -32,6 +32,14 @@ impl Version {
             Version::Fmi3 => "fmi3",
         }
     }
+
+    /// What the version's headers call the value-reference and value arrays of a getter.
+    pub(super) fn array_names(self) -> (&'static str, &'static str) {
+        match self {
+            Version::Fmi2 => ("vr[]", "value[]"),
+            Version::Fmi3 => ("valueReferences[]", "values[]"),
+        }
+    }
 }
 
 /// The states of both versions' co-simulation state machines.
@@ -63,4 +71,26 @@ impl State {
     pub const fn bit(self) -> u32 {
         1 << self as u32
     }
+}
+
+/// The bit of each state, for the masks of the states a function is legal in.
+pub mod bits {
+    use super::State;
+
+    /// [`State::Instantiated`].
+    pub const INSTANTIATED: u32 = State::Instantiated.bit();
+    /// [`State::InitializationMode`].
+    pub const INITIALIZATION_MODE: u32 = State::InitializationMode.bit();
+    /// [`State::StepComplete`] (FMI 3.0 Step Mode).
+    pub const STEP_COMPLETE: u32 = State::StepComplete.bit();
+    /// [`State::StepFailed`].
+    pub const STEP_FAILED: u32 = State::StepFailed.bit();
+    /// [`State::StepCanceled`].
+    pub const STEP_CANCELED: u32 = State::StepCanceled.bit();
+    /// [`State::EventMode`].
+    pub const EVENT_MODE: u32 = State::EventMode.bit();
+    /// [`State::Terminated`].
+    pub const TERMINATED: u32 = State::Terminated.bit();
+    /// [`State::Error`].
+    pub const ERROR: u32 = State::Error.bit();
 }

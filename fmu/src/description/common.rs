@@ -1,7 +1,7 @@
 //! What the FMI 2.0 and FMI 3.0 descriptions and the tables share: the log categories, units,
 //! escaping, numbers, attribute names and the common XML sections.
 
-use crate::cosimulation::LOG_CATEGORIES;
+use crate::cosimulation::{Version, LOG_CATEGORIES};
 use crate::model::{Causality, EnumType, Initial, Kind, ModelInfo, Value, Variability, Variable};
 use std::fmt::Write;
 
@@ -155,4 +155,98 @@ pub(super) fn initial_attribute(v: &Variable) -> &'static str {
         Some(Initial::Calculated) => r#" initial="calculated""#,
         None => "",
     }
+}
+
+const FMI2_CAPABILITIES: &str = r#"canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false""#;
+
+const FMI3_CAPABILITIES: &str = r#"canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false""#;
+
+/// What the opening of `version`'s modelDescription.xml says of it: `fmiVersion`, the name of
+/// the identity attribute, the attributes after `variableNamingConvention` and the
+/// `CoSimulation` element's capability flags.
+fn header(version: Version) -> (&'static str, &'static str, &'static str, &'static str) {
+    match version {
+        Version::Fmi2 => (
+            "2.0",
+            "guid",
+            r#" numberOfEventIndicators="0""#,
+            FMI2_CAPABILITIES,
+        ),
+        Version::Fmi3 => ("3.0", "instantiationToken", "", FMI3_CAPABILITIES),
+    }
+}
+
+/// Everything before ModelVariables: the root and CoSimulation elements, the units, the
+/// enumeration types (each written by `enumeration`), the log categories and the experiment.
+pub(super) fn write_preamble(
+    w: &mut String,
+    info: &ModelInfo,
+    (version, identity): (Version, &str),
+    enumeration: impl Fn(&mut String, &EnumType),
+) {
+    let (fmi_version, identity_name, more, capabilities) = header(version);
+    writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#).unwrap();
+    writeln!(
+        w,
+        r#"<fmiModelDescription fmiVersion="{fmi_version}" modelName="{id}" {identity_name}="{identity}" description="{d}" generationTool="esc-fmu" variableNamingConvention="structured"{more}>"#,
+        id = info.identifier,
+        d = escape(info.description),
+    )
+    .unwrap();
+    writeln!(
+        w,
+        r#"  <CoSimulation modelIdentifier="{}" {capabilities}/>"#,
+        info.identifier
+    )
+    .unwrap();
+    write_units(w, info);
+    let enums = enumerations(info);
+    if !enums.is_empty() {
+        writeln!(w, "  <TypeDefinitions>").unwrap();
+        for e in enums {
+            enumeration(w, e);
+        }
+        writeln!(w, "  </TypeDefinitions>").unwrap();
+    }
+    write_log_categories(w);
+    write_experiment(w, info);
+}
+
+/// The attributes that name a variable and say what it is, as both versions order them:
+/// name, valueReference, causality, variability, initial, description.
+pub(super) fn variable_attributes(v: &Variable) -> String {
+    format!(
+        r#"name="{}" valueReference="{}" causality="{}" variability="{}"{} description="{}""#,
+        escape(v.name),
+        v.value_reference,
+        causality(v),
+        variability(v),
+        initial_attribute(v),
+        escape(&v.description)
+    )
+}
+
+/// The attributes of a variable's type, each with its leading space: declaredType, unit, start.
+pub(super) fn type_attributes(v: &Variable) -> String {
+    let mut attributes = String::new();
+    if let Kind::Enumeration(e) = v.kind {
+        write!(attributes, r#" declaredType="{}""#, e.name).unwrap();
+    }
+    if let Some(unit) = v.unit() {
+        write!(attributes, r#" unit="{}""#, escape(unit)).unwrap();
+    }
+    if let Some(start) = v.start {
+        write!(attributes, r#" start="{}""#, start_text(start)).unwrap();
+    }
+    attributes
+}
+
+/// The outputs of the table, with their 1-based indices.
+pub(super) fn outputs(info: &ModelInfo) -> Vec<(usize, &Variable)> {
+    info.variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, v)| (i + 1, v))
+        .collect()
 }

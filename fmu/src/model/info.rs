@@ -1,8 +1,10 @@
 //! One FMU's model info: its identity, default experiment, clock and arrays, with the GUID
 //! and instantiation token hashed from its description.
 
+use super::fmi3_type::Fmi3Type;
 use super::running::Build;
-use super::table::{BaseType, Variable};
+use super::table::{BaseType, Causality, Variable};
+use crate::error::LookupError;
 
 /// A model's FMI `DefaultExperiment`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -13,6 +15,15 @@ pub struct DefaultExperiment {
     pub stop: f64,
     /// `stepSize`: the communication step (s).
     pub step: f64,
+}
+
+impl DefaultExperiment {
+    /// 10 s in communication steps of 0.02 s: the plant models' experiment.
+    pub const TEN_SECONDS_AT_50_HZ: DefaultExperiment = DefaultExperiment {
+        start: 0.0,
+        stop: 10.0,
+        step: 0.02,
+    };
 }
 
 /// An FMI 3.0 periodic input clock that ticks a sampled model (FMI 2.0 has none: there every
@@ -82,10 +93,11 @@ pub struct ModelInfo {
 impl ModelInfo {
     /// The table index of the variable of base type `base` with value reference `vr` (FMI 2.0
     /// numbers each base type on its own).
-    pub fn variable(&self, base: BaseType, vr: u32) -> Option<usize> {
+    pub fn variable(&self, base: BaseType, vr: u32) -> Result<usize, LookupError> {
         self.variables
             .iter()
             .position(|v| v.kind.base() == base && v.value_reference == vr)
+            .ok_or(LookupError::NoVariableOfBase { base, vr })
     }
 
     /// The table indices of the elements of the array variable with value reference `vr`.
@@ -101,7 +113,106 @@ impl ModelInfo {
     }
 
     /// The variable with value reference `vr` of any type (FMI 3.0: they are unique).
-    pub fn variable_of(&self, vr: u32) -> Option<usize> {
-        self.variables.iter().position(|v| v.value_reference == vr)
+    pub fn variable_of(&self, vr: u32) -> Result<usize, LookupError> {
+        self.variables
+            .iter()
+            .position(|v| v.value_reference == vr)
+            .ok_or(LookupError::NoVariable { vr })
+    }
+
+    /// The variable with value reference `vr`, which FMI 3.0 functions of type `wanted` read
+    /// and write.
+    pub fn variable_of_type(&self, wanted: Fmi3Type, vr: u32) -> Result<usize, LookupError> {
+        let index = self.variable_of(vr)?;
+        let v = &self.variables[index];
+        let found = Fmi3Type::access(v.kind);
+        if found != wanted {
+            return Err(LookupError::WrongType {
+                vr,
+                name: v.name,
+                found,
+                wanted,
+            });
+        }
+        Ok(index)
+    }
+
+    /// The input clock with value reference `vr` (FMI 3.0).
+    pub fn clock_of(&self, vr: u32) -> Result<&ClockInfo, LookupError> {
+        self.clock
+            .as_ref()
+            .filter(|c| c.value_reference == vr)
+            .ok_or(LookupError::NoVariableOfType {
+                wanted: Fmi3Type::Clock,
+                vr,
+            })
+    }
+
+    /// The output with value reference `vr` (FMI 3.0 dependencies).
+    pub fn output_of(&self, vr: u32) -> Result<&Variable, LookupError> {
+        let v = &self.variables[self.variable_of(vr)?];
+        if v.causality != Causality::Output {
+            return Err(LookupError::NotAnOutput { vr, name: v.name });
+        }
+        Ok(v)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::models::esc_controller;
+
+    fn vr_of(info: &ModelInfo, name: &str) -> u32 {
+        info.variables
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap()
+            .value_reference
+    }
+
+    /// Each lookup by value reference names the reference and the types in its error, and
+    /// finds the variable the name says when the reference is right.
+    #[test]
+    fn lookups_return_typed_errors_naming_the_reference() {
+        let info = esc_controller::info();
+        let order = vr_of(&info, "law.order");
+        let found = info.variable_of_type(Fmi3Type::Int64, order).unwrap();
+        assert_eq!(info.variables[found].name, "law.order");
+        let wrong = info.variable_of_type(Fmi3Type::Int32, order).unwrap_err();
+        assert_eq!(
+            wrong,
+            LookupError::WrongType {
+                vr: order,
+                name: "law.order",
+                found: Fmi3Type::Int64,
+                wanted: Fmi3Type::Int32
+            }
+        );
+        assert_eq!(
+            wrong.to_string(),
+            format!("value reference {order} is `law.order`, a Int64, not a Int32 variable")
+        );
+        assert_eq!(
+            info.variable_of(99_999),
+            Err(LookupError::NoVariable { vr: 99_999 })
+        );
+        let base = info.variable(BaseType::Real, order).unwrap_err();
+        assert_eq!(
+            base.to_string(),
+            format!("no Real variable has value reference {order}")
+        );
+        let tick = info.clock.as_ref().unwrap().value_reference;
+        assert_eq!(info.clock_of(tick).unwrap().name, "tick");
+        let j = vr_of(&info, "J");
+        assert_eq!(
+            info.clock_of(j).unwrap_err().to_string(),
+            format!("no Clock variable has value reference {j}")
+        );
+        assert_eq!(info.output_of(vr_of(&info, "v")).unwrap().name, "v");
+        assert_eq!(
+            info.output_of(j),
+            Err(LookupError::NotAnOutput { vr: j, name: "J" })
+        );
     }
 }
