@@ -2,19 +2,23 @@
 //! 1.0 package, so that an SSP master runs it from the archive alone.
 //!
 //! * `SystemStructure.ssd`: the three FMUs (under `resources/`), their connections, the default
-//!   experiment (with the fixed step in an OSP annotation, which libcosim reads) and one
-//!   parameter binding, `resources/table1.ssv`: the set every master applies.
-//! * `resources/<set>.ssv` for each preset of [`PARAMETER_SETS`] (`table2-burger` as
-//!   `table2_burger`): every component's parameters at the preset's values, through the same
-//!   key → variable mapping as the FMUs' start values (an infinite limit as 0).
+//!   experiment (with the fixed step in an OSP annotation, which libcosim reads) and, per
+//!   component, one parameter binding, `resources/table1/<component>.ssv`: that component's own
+//!   parameters at the preset's values, in a set named `table1`.
+//! * `resources/<set>/<component>.ssv` for each preset of [`PARAMETER_SETS`] (`table2-burger` as
+//!   `table2_burger`), through the same key → variable mapping as the FMUs' start values (an
+//!   infinite limit as 0).
 //! * `<set>.ssd` for every other set: the same system bound to that set, with that preset's
 //!   experiment (SSP's variant SSDs; libcosim loads one when given its path in an extracted copy).
+//! * `resources/<set>.ssv`: every parameter of the three by its FMU name, bound by none (the
+//!   binding of earlier packages, kept for their readers).
 //!
-//! SSP applies *every* binding of a component, later ones over earlier ones, so each SSD binds
-//! exactly one set. libcosim takes a component's first binding as its default set and aborts on
-//! `ssv:Enumeration`, and ignores FMI 2.0 Enumeration variables: enumeration-valued parameters are
-//! written as `ssv:Integer` (the item's number, as FMI 2.0 sets them), which fmpy applies and
-//! libcosim skips with a warning.
+//! SSP 1.0 applies *every* binding of a component, later ones over earlier ones, and ignores a
+//! name the component lacks; libcosim and Ecos warn on each such name, so a binding holds only
+//! its component's parameters and each SSD binds exactly one set. libcosim takes a component's
+//! first binding as its default set, Ecos applies the set `init` names; both abort or warn on
+//! `ssv:Enumeration` and register no FMI 2.0 Enumeration variable, so a binding gives an
+//! enumeration by its Integer item alias (`law.order_item`, ...), which every master sets.
 
 use crate::description::{escape, number};
 use crate::model::{Causality, Kind, ModelInfo, Value, Variable};
@@ -91,39 +95,66 @@ fn components() -> Vec<ModelInfo> {
         .collect()
 }
 
-/// One parameter of a set: its name, the FMU variable's kind and the preset's value.
+/// One parameter of a set: its name, the FMU variable's kind, the preset's value and, for an
+/// enumeration's item alias, the enumeration and the item it names.
 struct Parameter {
     name: &'static str,
     kind: Kind,
     value: Value,
+    alias_of: Option<(&'static str, &'static str)>,
 }
 
-/// The parameters of every component at the values of `s`, each name once, in component order.
-fn parameter_values(s: &Scenario) -> Vec<Parameter> {
-    let mut out: Vec<Parameter> = Vec::new();
-    for info in components() {
-        for v in info
-            .variables
-            .iter()
-            .filter(|v| v.causality == Causality::Parameter)
-        {
-            if out.iter().any(|p| p.name == v.name) {
-                continue;
-            }
-            // An item alias carries its enumeration's item number: libcosim sets it.
+/// The parameters of component `info` at the values of `s`, in its table's order.
+fn component_parameters(info: &ModelInfo, s: &Scenario) -> Vec<Parameter> {
+    info.variables
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter)
+        .map(|v| {
+            // An item alias carries its enumeration's item number.
             let key = ITEM_ALIASES
                 .iter()
                 .find(|(_, alias)| *alias == v.name)
-                .map_or(v.name, |(key, _)| key);
-            let at_preset = &parameters(s, &[key], v.value_reference)[0];
-            out.push(Parameter {
+                .map(|(key, _)| *key);
+            let at_preset = &parameters(s, &[key.unwrap_or(v.name)], v.value_reference)[0];
+            let value = at_preset.start.expect("a parameter has a start value");
+            let alias_of = match (key, at_preset.kind, value) {
+                (Some(key), Kind::Enumeration(e), Value::Integer(i)) => {
+                    Some((key, e.item(i).unwrap_or("?")))
+                }
+                _ => None,
+            };
+            Parameter {
                 name: v.name,
                 kind: v.kind,
-                value: at_preset.start.expect("a parameter has a start value"),
-            });
+                value,
+                alias_of,
+            }
+        })
+        .collect()
+}
+
+/// The parameters of every component at the values of `s`, each name once, in component order:
+/// the unbound `resources/<set>.ssv` of earlier packages.
+fn parameter_values(s: &Scenario) -> Vec<Parameter> {
+    let mut out: Vec<Parameter> = Vec::new();
+    for info in components() {
+        for p in component_parameters(&info, s) {
+            if !out.iter().any(|q| q.name == p.name) {
+                out.push(p);
+            }
         }
     }
     out
+}
+
+/// What a component's binding holds: its own parameters but the Enumerations, whose item alias
+/// carries the item. libcosim and Ecos register no FMI 2.0 Enumeration variable and warn on a
+/// value for one; every master sets the alias.
+fn bound_parameters(info: &ModelInfo, s: &Scenario) -> Vec<Parameter> {
+    component_parameters(info, s)
+        .into_iter()
+        .filter(|p| !matches!(p.kind, Kind::Enumeration(_)))
+        .collect()
 }
 
 fn ssv_value(p: &Parameter) -> String {
@@ -135,32 +166,69 @@ fn ssv_value(p: &Parameter) -> String {
             e.name
         ),
         (_, Value::Real(x)) => format!(r#"<ssv:Real value="{}"/>"#, number(x)),
-        (_, Value::Integer(i)) => format!(r#"<ssv:Integer value="{i}"/>"#),
+        (_, Value::Integer(i)) => match p.alias_of {
+            Some((key, item)) => {
+                format!("<!-- {key} = \"{item}\" -->\n      <ssv:Integer value=\"{i}\"/>")
+            }
+            None => format!(r#"<ssv:Integer value="{i}"/>"#),
+        },
         (_, Value::Boolean(b)) => format!(r#"<ssv:Boolean value="{b}"/>"#),
     }
 }
 
-/// `resources/<set>.ssv` for a preset.
-pub fn parameter_set(preset_name: &str) -> String {
-    let s = scenario_of(preset_name);
+/// An `ssv:ParameterSet` document named `name`.
+fn ssv_document(name: &str, description: &str, parameters: &[Parameter]) -> String {
     let mut x = String::new();
     writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#).unwrap();
     writeln!(
         x,
-        r#"<ssv:ParameterSet xmlns:ssv="{SSV}" version="1.0" name="{}" description="esc preset `{}`: every parameter of EscController, Unicycle and Objective">"#,
-        set_name(preset_name),
-        escape(preset_name)
+        r#"<ssv:ParameterSet xmlns:ssv="{SSV}" version="1.0" name="{}" description="{}">"#,
+        escape(name),
+        escape(description)
     )
     .unwrap();
     writeln!(x, "  <ssv:Parameters>").unwrap();
-    for p in parameter_values(&s) {
+    for p in parameters {
         writeln!(x, r#"    <ssv:Parameter name="{}">"#, escape(p.name)).unwrap();
-        writeln!(x, "      {}", ssv_value(&p)).unwrap();
+        writeln!(x, "      {}", ssv_value(p)).unwrap();
         writeln!(x, "    </ssv:Parameter>").unwrap();
     }
     writeln!(x, "  </ssv:Parameters>").unwrap();
     writeln!(x, "</ssv:ParameterSet>").unwrap();
     x
+}
+
+/// `resources/<set>.ssv` for a preset: every parameter of the three FMUs, bound by no SSD (each
+/// component binds its own [`component_parameter_set`]); kept for readers of earlier packages.
+pub fn parameter_set(preset_name: &str) -> String {
+    let description = format!(
+        "esc preset `{preset_name}`: every parameter of EscController, Unicycle and Objective (not bound: each component binds resources/{}/<component>.ssv)",
+        set_name(preset_name)
+    );
+    ssv_document(
+        &set_name(preset_name),
+        &description,
+        &parameter_values(&scenario_of(preset_name)),
+    )
+}
+
+/// Where component `id`'s binding for a preset points, relative to the SSD.
+pub fn binding_source(preset_name: &str, id: &str) -> String {
+    format!("resources/{}/{id}.ssv", set_name(preset_name))
+}
+
+/// [`binding_source`]'s file: the preset's values of component `id`'s own parameters, in a set
+/// named as the preset (Ecos selects a set by that name across the components).
+pub fn component_parameter_set(preset_name: &str, info: &ModelInfo) -> String {
+    let description = format!(
+        "esc preset `{preset_name}`: the parameters of {} (enumerations by their _item alias)",
+        info.identifier
+    );
+    ssv_document(
+        &set_name(preset_name),
+        &description,
+        &bound_parameters(info, &scenario_of(preset_name)),
+    )
 }
 
 fn connector_type(v: &Variable) -> &'static str {
@@ -171,7 +239,7 @@ fn connector_type(v: &Variable) -> &'static str {
     }
 }
 
-fn write_component(x: &mut String, info: &ModelInfo, set: &str) {
+fn write_component(x: &mut String, info: &ModelInfo, preset_name: &str) {
     writeln!(
         x,
         r#"      <ssd:Component name="{id}" type="application/x-fmu-sharedlibrary" source="resources/{id}.fmu">"#,
@@ -197,7 +265,8 @@ fn write_component(x: &mut String, info: &ModelInfo, set: &str) {
     writeln!(x, "        <ssd:ParameterBindings>").unwrap();
     writeln!(
         x,
-        r#"          <ssd:ParameterBinding source="resources/{set}.ssv"/>"#
+        r#"          <ssd:ParameterBinding source="{}"/>"#,
+        binding_source(preset_name, info.identifier)
     )
     .unwrap();
     writeln!(x, "        </ssd:ParameterBindings>").unwrap();
@@ -245,7 +314,7 @@ pub fn system_structure(preset_name: &str) -> String {
     .unwrap();
     writeln!(x, "    <ssd:Elements>").unwrap();
     for info in components() {
-        write_component(&mut x, &info, &set);
+        write_component(&mut x, &info, preset_name);
     }
     writeln!(x, "    </ssd:Elements>").unwrap();
     writeln!(x, "    <ssd:Connections>").unwrap();
@@ -274,6 +343,12 @@ pub fn descriptions() -> Vec<(String, String)> {
     }
     for name in PARAMETER_SETS {
         files.push((format!("resources/{}.ssv", set_name(name)), parameter_set(name)));
+        for info in components() {
+            files.push((
+                binding_source(name, info.identifier),
+                component_parameter_set(name, &info),
+            ));
+        }
     }
     files
 }
@@ -386,17 +461,49 @@ mod tests {
     }
 
     #[test]
-    fn each_ssd_binds_one_set_and_the_default_is_table1() {
+    fn each_ssd_binds_each_component_to_its_own_file_of_one_set() {
         let files = descriptions();
-        let ssd = &files.iter().find(|(n, _)| n == "SystemStructure.ssd").unwrap().1;
-        assert_eq!(ssd.matches("<ssd:ParameterBinding ").count(), COMPONENTS.len());
-        assert_eq!(
-            ssd.matches(r#"source="resources/table1.ssv""#).count(),
-            COMPONENTS.len()
-        );
-        for name in ["table2.ssd", "table2_burger.ssd", "resources/table2_burger.ssv"] {
-            assert!(files.iter().any(|(n, _)| n == name), "{name}");
+        let file = |name: &str| &files.iter().find(|(n, _)| n == name).unwrap().1;
+        for (ssd, set) in [
+            ("SystemStructure.ssd", "table1"),
+            ("table2.ssd", "table2"),
+            ("table2_burger.ssd", "table2_burger"),
+        ] {
+            let text = file(ssd);
+            assert_eq!(text.matches("<ssd:ParameterBinding ").count(), COMPONENTS.len());
+            for id in COMPONENTS {
+                let source = format!(r#"source="resources/{set}/{id}.ssv""#);
+                assert_eq!(text.matches(&source).count(), 1, "{ssd}: {source}");
+                assert!(file(&format!("resources/{set}/{id}.ssv")).contains(&format!(r#"name="{set}""#)));
+            }
         }
+    }
+
+    #[test]
+    fn a_components_set_holds_its_own_parameters_enumerations_by_their_alias() {
+        for info in components() {
+            let set = component_parameter_set("table2-burger", &info);
+            let names: Vec<&str> = set
+                .lines()
+                .filter_map(|l| l.trim().strip_prefix(r#"<ssv:Parameter name=""#))
+                .map(|l| l.trim_end_matches("\">"))
+                .collect();
+            let own: Vec<&str> = info
+                .variables
+                .iter()
+                .filter(|v| v.causality == Causality::Parameter)
+                .filter(|v| !matches!(v.kind, Kind::Enumeration(_)))
+                .map(|v| v.name)
+                .collect();
+            assert_eq!(names, own, "{}", info.identifier);
+            assert!(!set.contains("ssv:Enumeration"));
+        }
+        let controller = &components()[0];
+        let set = component_parameter_set("table2-burger", controller);
+        assert!(set.contains(
+            "<ssv:Parameter name=\"control.quantisation_item\">\n      <!-- control.quantisation = \"error-feedback\" -->\n      <ssv:Integer value=\"2\"/>"
+        ));
+        assert!(set.contains("<ssv:Parameter name=\"law.c\">\n      <ssv:Real value=\"55.0\"/>"));
     }
 
     #[test]
