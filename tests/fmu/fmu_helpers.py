@@ -16,6 +16,16 @@ MODELS = ("EscUnicycle", "EscController", "Unicycle", "Objective")
 ESC = ROOT / "target" / "release" / "esc"
 
 
+def load_generate():
+    """docs/compatibility/generate.py as a module (its masters, runs and tolerances)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("generate", ROOT / "docs" / "compatibility" / "generate.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def cargo(*args):
     subprocess.run(["cargo", *args], cwd=ROOT, check=True)
 

@@ -1,19 +1,23 @@
 """docs/compatibility/ is current: regenerated from the FMUs this build packs, every file is
-there and equal (CSV values within the stated tolerances), and a changed reference is caught."""
+there and equal (CSV values within the stated tolerances), and a changed reference is caught.
+Beyond the single FMUs: the FMI 3.0 loop in Ecos against fmpy, Ecos's FMI 3.0 teardown bug
+(docs/fmu.md), and `fmutool -check` on every FMU."""
 
-import importlib.util
+import signal
+import subprocess
+import sys
+from pathlib import Path
 
+import numpy as np
 import pytest
 
-from fmu_helpers import ROOT
+from fmu_helpers import ROOT, load_generate
+from importers import COMPONENTS, bound_parameters, fmpy_loop, run_child
 
 
 @pytest.fixture(scope="module")
 def generate(fmus):
-    spec = importlib.util.spec_from_file_location("generate", ROOT / "docs" / "compatibility" / "generate.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_generate()
 
 
 def test_the_compatibility_information_is_current(generate):
@@ -51,3 +55,46 @@ def test_libcosim_reproduces_each_fmi2_reference_and_a_changed_one_does_not(gene
     assert generate.reproduces(rows, result, outputs)
     rows[-1, 0] *= 1 + 1e-6
     assert not generate.reproduces(rows, result, outputs)
+
+
+FMI3_DIR = ROOT / "target" / "fmu" / "fmi3"
+
+
+def test_ecos_runs_the_fmi3_loop_as_fmpy_does(fmus, ecos):
+    """The FMI 3.0 FMUs coupled by hand in Ecos, with EscLoop.ssp's table1 set, and in fmpy's
+    FMU3Slave stepped as Ecos steps: the same poses within the cross-check tolerances."""
+    generate = load_generate()
+    parameters = bound_parameters(ROOT / "target" / "fmu" / "EscLoop.ssp")
+    probes = {"real": ["EscController.law.c", "Unicycle.robot.x0"], "integer": ["EscController.law.order_item"]}
+    ecos_run, log, code = run_child("ecos_loop", str(FMI3_DIR), 2e-5, [0.1, 0.2], parameters, probes)
+    assert code == 0 and ecos_run is not None, log[-3000:]
+    assert ecos_run["real"] == [parameters["EscController.law.c"], parameters["Unicycle.robot.x0"]]
+    assert ecos_run["integer"] == [parameters["EscController.law.order_item"]]
+    fmpy_run = fmpy_loop({c: FMI3_DIR / f"{c}.fmu" for c in COMPONENTS}, 2e-5, [0.1, 0.2], parameters)
+    assert np.allclose(ecos_run["poses"], fmpy_run["poses"], rtol=generate.RTOL, atol=generate.ATOL)
+    # The loop moved: 0.2 s of Table 1 take the robot 0.6 m towards the source.
+    assert abs(fmpy_run["poses"][-1][0] - parameters["Unicycle.robot.x0"]) > 0.3
+
+
+def test_ecos_aborts_the_process_that_unloads_the_clocked_fmi3_controller(fmus, ecos):
+    """Ecos 0.7.2's fmi4c frees the `clocks` attribute of a clocked FMI 3.0 variable twice when it
+    unloads the FMU (docs/fmu.md). When this fails, Ecos has fixed it: update docs/fmu.md."""
+    _, log, code = run_child("ecos_unload", str(FMI3_DIR / "EscController.fmu"))
+    assert code == -signal.SIGABRT and "double free or corruption" in log, (code, log[-2000:])
+    # The workarounds: FMUs without clocks, and the FMI 2.0 controller, unload cleanly.
+    for fmu in (FMI3_DIR / "Unicycle.fmu", fmus["EscController"]):
+        result, log, code = run_child("ecos_unload", str(fmu))
+        assert (result, code) == ("unloaded", 0), log[-2000:]
+
+
+@pytest.mark.parametrize("fmi", ["2", "3"])
+def test_fmutool_check_finds_no_error_in_any_fmu(fmus, fmi):
+    """FMU Manipulation Toolbox's `fmutool -check`: the description against the standard's schema
+    and its semantic rules, for each FMU of the suite (EscLoop.ssp packs the FMI 2.0 three)."""
+    fmutool = Path(sys.executable).parent / "fmutool"
+    for model in fmus:
+        path = fmus[model] if fmi == "2" else FMI3_DIR / f"{model}.fmu"
+        run = subprocess.run([str(fmutool), "-input", str(path), "-check"], capture_output=True, text=True)
+        out = run.stdout + run.stderr
+        assert run.returncode == 0, out
+        assert f"compliant with FMI-{fmi}.0" in out and f"No semantic error against the FMI-{fmi} standard" in out, out
