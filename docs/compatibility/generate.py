@@ -6,9 +6,14 @@ with the build command and the masters that reproduced the reference.
     .venv/bin/python docs/compatibility/generate.py            # rewrite docs/compatibility/
     .venv/bin/python docs/compatibility/generate.py --check    # exit 1 when it is stale
 
-Needs the FMUs of `esc fmu build` in target/fmu/ (FMI 2.0) and target/fmu/fmi3/ (FMI 3.0)."""
+Needs the FMUs of `esc fmu build` in target/fmu/ (FMI 2.0) and target/fmu/fmi3/ (FMI 3.0), and
+for Ecos Debian's libtbb12."""
 
 import argparse
+import functools
+import json
+import os
+import subprocess
 import sys
 from importlib.metadata import version
 from pathlib import Path
@@ -101,6 +106,46 @@ def libcosim_rows(fmu_path, model):
     return np.array(rows)
 
 
+_ECOS_KEEP = []
+
+
+def _ecos_rows_here(fmu_path, model):
+    from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure
+
+    EcosLib.set_log_level("err")
+    stop, step, outputs, _ = EXPERIMENTS[model]
+    times = np.round(np.arange(0.0, stop + step / 2, step), 12)
+    signals = inputs(model, times) or {}
+    structure = EcosSimulationStructure()
+    structure.add_model(model, str(fmu_path))
+    sim = EcosSimulation(structure=structure, step_size=step)
+    # Kept to the end of the process: destroying the structure unloads the FMU.
+    _ECOS_KEEP.extend([structure, sim])
+    assert sim.init()
+    rows = []
+    for k in range(len(times) - 1):
+        for name, x in signals.items():
+            sim.set_real(f"{model}::{name}", float(x[k]))
+        sim.step(1)
+        rows.append([sim.get_real(f"{model}::{name}") for name in outputs])
+    return rows
+
+
+@functools.lru_cache(maxsize=None)
+def _ecos_rows(fmu_path, model):
+    # A child process: Ecos aborts the process that unloads a clocked FMI 3.0 FMU (docs/fmu.md).
+    run = subprocess.run([sys.executable, __file__, "--ecos-rows", str(fmu_path), model],
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    return json.loads(run.stdout.splitlines()[-1])
+
+
+def ecos_rows(fmu_path, model):
+    """The FMU run by Ecos (fixed step, the inputs of each communication point set before the
+    step): the outputs after each step, as libcosim_rows."""
+    return np.array(_ecos_rows(str(fmu_path), model))
+
+
 def reproduces(rows, result, outputs):
     """`rows` equal `result`'s output columns after the first row, within the tolerances."""
     wanted = np.column_stack([result[n] for n in outputs])[1:]
@@ -114,6 +159,9 @@ def masters(fmi, fmu_path, model, result):
     if fmi == "fmi2" and reproduces(libcosim_rows(fmu_path, model), result, outputs):
         lines.append(f"  libcosim of libcosimpy {version('libcosimpy')} (fixed step, inputs by an override "
                      "manipulator; every row after the start time)")
+    if reproduces(ecos_rows(fmu_path, model), result, outputs):
+        lines.append(f"  Ecos of ecospy {version('ecospy')} (fixed step, inputs set before each step; every row "
+                     "after the start time)")
     return "".join(line + "\n" for line in lines)
 
 
@@ -169,7 +217,12 @@ def stale_files(wanted):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="compare instead of writing; exit 1 when stale")
+    parser.add_argument("--ecos-rows", nargs=2, metavar=("FMU", "MODEL"), help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.ecos_rows:
+        print(json.dumps(_ecos_rows_here(*args.ecos_rows)), flush=True)
+        # Leave without unloading the FMU: the rows are out.
+        os._exit(0)
     wanted = generate()
     if args.check:
         stale = stale_files(wanted)

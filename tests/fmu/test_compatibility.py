@@ -20,7 +20,7 @@ def generate(fmus):
     return load_generate()
 
 
-def test_the_compatibility_information_is_current(generate):
+def test_the_compatibility_information_is_current(generate, ecos):
     wanted = generate.generate()
     assert len(wanted) == 2 * 4 * 3 + 2 * 3  # per version: 4 FMUs x (ref, opt, ReadMe) + 3 inputs
     stale = generate.stale_files(wanted)
@@ -53,6 +53,24 @@ def test_libcosim_reproduces_each_fmi2_reference_and_a_changed_one_does_not(gene
     rows = generate.libcosim_rows(fmu, model)
     assert len(rows) == len(result) - 1
     assert generate.reproduces(rows, result, outputs)
+    rows[-1, 0] *= 1 + 1e-6
+    assert not generate.reproduces(rows, result, outputs)
+
+
+@pytest.mark.parametrize("fmi", ["fmi2", "fmi3"])
+@pytest.mark.parametrize("model", ["EscUnicycle", "EscController", "Unicycle", "Objective"])
+def test_ecos_reproduces_each_reference_but_the_controllers_and_a_changed_one_does_not(generate, ecos, fmi, model):
+    """Ecos's communication points are running sums of the step, off the reference's k * 0.01 s
+    by 1e-14 s within 10 s; the Table 2 controller's unsaturated command turns that into 2e-9
+    of v: outside rtol 1e-9, inside 1e-8 (fmpy stepped on the same sums gives Ecos's v)."""
+    fmu = generate.FMUS[fmi] / f"{model}.fmu"
+    outputs = generate.EXPERIMENTS[model][2]
+    result = generate.run(fmu, model)[2]
+    rows = generate.ecos_rows(fmu, model)
+    assert len(rows) == len(result) - 1
+    assert generate.reproduces(rows, result, outputs) == (model != "EscController")
+    wanted = np.column_stack([result[n] for n in outputs])[1:]
+    assert np.allclose(rows, wanted, rtol=1e-8, atol=generate.ATOL)
     rows[-1, 0] *= 1 + 1e-6
     assert not generate.reproduces(rows, result, outputs)
 
