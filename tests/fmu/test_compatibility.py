@@ -61,7 +61,7 @@ def test_libcosim_reproduces_each_fmi2_reference_and_a_changed_one_does_not(gene
 @pytest.mark.parametrize("model", ["EscUnicycle", "EscController", "Unicycle", "Objective"])
 def test_ecos_reproduces_each_reference_but_the_controllers_and_a_changed_one_does_not(generate, ecos, fmi, model):
     """Ecos's communication points are running sums of the step, off the reference's k * 0.01 s
-    by 1e-14 s within 10 s; the Table 2 controller's unsaturated command turns that into 2e-9
+    by up to 2e-13 s within 10 s; the Table 2 controller's unsaturated command turns that into 2e-9
     of v: outside rtol 1e-9, inside 1e-8 (fmpy stepped on the same sums gives Ecos's v)."""
     fmu = generate.FMUS[fmi] / f"{model}.fmu"
     outputs = generate.EXPERIMENTS[model][2]

@@ -288,8 +288,9 @@ def test_fmpy_simulate_ssp_runs_the_bound_set_from_inputs_at_zero(ssp, ecos_tabl
     """fmpy's simulate_ssp applies neither the SSD's bindings nor its default experiment: it takes
     the bound set with component-qualified, typed names (it would set a Boolean from the text
     "false" as true), the stop time and the step. It starts every input at 0 instead of the
-    outputs after initialisation, so Objective first sees (0, 0) and the loop J = 17 for one
-    step: the same master from zero inputs gives its pose, which is 5 mm from the others'."""
+    outputs after initialisation, so Objective first sees (0, 0) and the controller J = 17 for
+    one step: the same master from zero inputs gives its pose, 2 cm from the others' at 0.2 s.
+    (Its accumulated time takes one step past the stop time: 10001 rows.)"""
     from fmpy.ssp.simulation import simulate_ssp
     from fmpy.ssp.ssd import Parameter, ParameterSet
 
