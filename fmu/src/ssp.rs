@@ -118,9 +118,7 @@ fn component_parameters(info: &ModelInfo, s: &Scenario) -> Vec<Parameter> {
             let at_preset = &parameters(s, &[key.unwrap_or(v.name)], v.value_reference)[0];
             let value = at_preset.start.expect("a parameter has a start value");
             let alias_of = match (key, at_preset.kind, value) {
-                (Some(key), Kind::Enumeration(e), Value::Integer(i)) => {
-                    Some((key, e.item(i).unwrap_or("?")))
-                }
+                (Some(key), Kind::Enumeration(e), Value::Integer(i)) => Some((key, e.item(i).unwrap_or("?"))),
                 _ => None,
             };
             Parameter {

@@ -11,19 +11,12 @@ import json
 import os
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
+import zipfile
 from pathlib import Path
 
 COMPONENTS = ("EscController", "Unicycle", "Objective")
-# (start component, output, end component, input), as EscLoop.ssp connects them.
-CONNECTIONS = (
-    ("Unicycle", "x", "Objective", "x"),
-    ("Unicycle", "y", "Objective", "y"),
-    ("Unicycle", "x", "EscController", "x"),
-    ("Unicycle", "y", "EscController", "y"),
-    ("Objective", "J", "EscController", "J"),
-    ("EscController", "v", "Unicycle", "v"),
-    ("EscController", "omega", "Unicycle", "omega"),
-)
+SSD = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription"}
 POSE = ("x", "y", "theta")
 RESULT = "importers.py result: "
 # Ecos's identifier of a component's variable.
@@ -31,6 +24,14 @@ ECOS = "{}::{}"
 # Ecos objects kept until the process ends: destroying a structure unloads its FMUs (see
 # ecos_unload).
 _KEEP = []
+
+
+def loop_connections(ssp_path):
+    """(start component, output, end component, input) of each connection EscLoop.ssp makes."""
+    with zipfile.ZipFile(ssp_path) as z:
+        root = ET.fromstring(z.read("SystemStructure.ssd"))
+    ends = ("startElement", "startConnector", "endElement", "endConnector")
+    return [[c.get(e) for e in ends] for c in root.findall("ssd:System/ssd:Connections/ssd:Connection", SSD)]
 
 
 def run_child(function, *args, timeout=600):
@@ -98,16 +99,17 @@ def ecos_ssp(path, step, times, parameter_set, probes):
     return _ecos_run(sim, step, times, probes)
 
 
-def ecos_loop(fmu_dir, step, times, parameters, probes):
-    """Ecos runs the loop of the FMUs in `fmu_dir` coupled by hand, `parameters`
-    ({"Component.variable": value}) as a parameter set, as libcosim_ssp."""
+def ecos_loop(fmu_dir, connections, step, times, parameters, probes):
+    """Ecos runs the loop of the FMUs in `fmu_dir` coupled by hand (`connections` as
+    loop_connections gives them), `parameters` ({"Component.variable": value}) as a parameter
+    set, as libcosim_ssp."""
     from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure
 
     EcosLib.set_log_level("warn")
     structure = EcosSimulationStructure()
     for c in COMPONENTS:
         structure.add_model(c, str(Path(fmu_dir) / f"{c}.fmu"))
-    for start, output, end, input_ in CONNECTIONS:
+    for start, output, end, input_ in connections:
         structure.make_real_connection(ECOS.format(start, output), ECOS.format(end, input_))
     structure.add_parameter_set("set", {ECOS.format(*n.split(".", 1)): x for n, x in parameters.items()})
     sim = EcosSimulation(structure=structure, step_size=step)
@@ -162,30 +164,31 @@ class _Slave:
             self.fmu.enterInitializationMode()
 
 
-def _exchange(slaves, inputs):
-    for start, output, end, input_ in CONNECTIONS:
+def _exchange(slaves, connections, inputs):
+    for start, output, end, input_ in connections:
         inputs[(end, input_)] = slaves[start].real(output)
     for (end, input_), x in inputs.items():
         slaves[end].set(input_, x)
 
 
-def fmpy_loop(fmus, step, times, parameters, exchange_at_start=True):
-    """The loop of `fmus` ({component: .fmu path}) through fmpy, `parameters` as ecos_loop's,
-    stepped as Ecos does (the time a running sum of the step): the pose at each of `times`."""
+def fmpy_loop(fmus, connections, step, times, parameters, exchange_at_start=True):
+    """The loop of `fmus` ({component: .fmu path}) through fmpy, `connections` and `parameters`
+    as ecos_loop's, stepped as Ecos does (the time a running sum of the step): the pose at each
+    of `times`."""
     slaves = {c: _Slave(c, fmus[c]) for c in COMPONENTS}
     for s in slaves.values():
         s.enter_initialization()
     for name, x in parameters.items():
         component, variable = name.split(".", 1)
         slaves[component].set(variable, x)
-    inputs = {(end, input_): 0.0 for _, _, end, input_ in CONNECTIONS}
+    inputs = {(end, input_): 0.0 for _, _, end, input_ in connections}
     # With direct feedthrough Unicycle -> Objective -> EscController, three rounds settle.
     for _ in range(3 if exchange_at_start else 0):
-        _exchange(slaves, inputs)
+        _exchange(slaves, connections, inputs)
     for s in slaves.values():
         s.fmu.exitInitializationMode()
     if exchange_at_start:
-        _exchange(slaves, inputs)
+        _exchange(slaves, connections, inputs)
     else:
         for (end, input_), x in inputs.items():
             slaves[end].set(input_, x)
@@ -194,7 +197,7 @@ def fmpy_loop(fmus, step, times, parameters, exchange_at_start=True):
         for _ in range(n):
             for s in slaves.values():
                 s.fmu.doStep(t, step)
-            _exchange(slaves, inputs)
+            _exchange(slaves, connections, inputs)
             t += step
         poses.append([slaves["Unicycle"].real(v) for v in POSE])
     for s in slaves.values():

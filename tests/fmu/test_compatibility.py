@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from fmu_helpers import ROOT, load_generate
-from importers import COMPONENTS, bound_parameters, fmpy_loop, run_child
+from importers import COMPONENTS, bound_parameters, fmpy_loop, loop_connections, run_child
 
 
 @pytest.fixture(scope="module")
@@ -82,13 +82,14 @@ def test_ecos_runs_the_fmi3_loop_as_fmpy_does(fmus, ecos):
     """The FMI 3.0 FMUs coupled by hand in Ecos, with EscLoop.ssp's table1 set, and in fmpy's
     FMU3Slave stepped as Ecos steps: the same poses within the cross-check tolerances."""
     generate = load_generate()
-    parameters = bound_parameters(ROOT / "target" / "fmu" / "EscLoop.ssp")
+    ssp = ROOT / "target" / "fmu" / "EscLoop.ssp"
+    parameters, connections = bound_parameters(ssp), loop_connections(ssp)
     probes = {"real": ["EscController.law.c", "Unicycle.robot.x0"], "integer": ["EscController.law.order_item"]}
-    ecos_run, log, code = run_child("ecos_loop", str(FMI3_DIR), 2e-5, [0.1, 0.2], parameters, probes)
+    ecos_run, log, code = run_child("ecos_loop", str(FMI3_DIR), connections, 2e-5, [0.1, 0.2], parameters, probes)
     assert code == 0 and ecos_run is not None, log[-3000:]
     assert ecos_run["real"] == [parameters["EscController.law.c"], parameters["Unicycle.robot.x0"]]
     assert ecos_run["integer"] == [parameters["EscController.law.order_item"]]
-    fmpy_run = fmpy_loop({c: FMI3_DIR / f"{c}.fmu" for c in COMPONENTS}, 2e-5, [0.1, 0.2], parameters)
+    fmpy_run = fmpy_loop({c: FMI3_DIR / f"{c}.fmu" for c in COMPONENTS}, connections, 2e-5, [0.1, 0.2], parameters)
     assert np.allclose(ecos_run["poses"], fmpy_run["poses"], rtol=generate.RTOL, atol=generate.ATOL)
     # The loop moved: 0.2 s of Table 1 take the robot 0.6 m towards the source.
     assert abs(fmpy_run["poses"][-1][0] - parameters["Unicycle.robot.x0"]) > 0.3

@@ -13,7 +13,7 @@ import pytest
 from fmpy import read_model_description
 
 from fmu_helpers import ROOT, esc_scenario, load_generate, start_values
-from importers import COMPONENTS, bound_parameters, fmpy_loop, run_child
+from importers import COMPONENTS, bound_parameters, fmpy_loop, loop_connections, run_child
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -247,7 +247,7 @@ def fmpy_table1(ssp, archive, tmp_path_factory):
         z.extractall(out)
     step = default_step(ET.fromstring(archive["SystemStructure.ssd"]))
     fmus = {c: out / "resources" / f"{c}.fmu" for c in COMPONENTS}
-    return fmpy_loop(fmus, step, [HORIZON], bound_parameters(ssp)), fmus, step
+    return fmpy_loop(fmus, loop_connections(ssp), step, [HORIZON], bound_parameters(ssp)), fmus, step
 
 
 def test_libcosim_applies_table1_without_an_ssp_warning(libcosim_table1):
@@ -302,7 +302,8 @@ def test_fmpy_simulate_ssp_runs_the_bound_set_from_inputs_at_zero(ssp, ecos_tabl
     _, fmus, step = fmpy_table1
     result = simulate_ssp(str(ssp), stop_time=HORIZON, step_size=step, parameter_set=qualified)
     pose = [result[f"Unicycle.{v}"][-1] for v in ("x", "y")]
-    from_zero = fmpy_loop(fmus, step, [len(result) * step], bound_parameters(ssp), exchange_at_start=False)
+    from_zero = fmpy_loop(fmus, loop_connections(ssp), step, [len(result) * step], bound_parameters(ssp),
+                          exchange_at_start=False)
     assert np.allclose(pose, from_zero["poses"][0][:2], rtol=RTOL, atol=ATOL), (pose, from_zero)
     assert not np.allclose(pose, ecos_table1[0]["poses"][0][:2], rtol=0, atol=1e-4)
 
