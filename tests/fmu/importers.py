@@ -3,7 +3,7 @@ EscController -> Unicycle -> Objective: libcosim and Ecos, each run in a child p
 on the process's own output, and Ecos aborts the process that unloads a clocked FMI 3.0 FMU),
 and a fixed-step master on fmpy's FMU classes, in this process.
 
-Every master here is the one of libcosim and Ecos: all components step from the same time, then
+Every master here steps as libcosim and Ecos do: all components step from the same time, then
 every output goes to the inputs it feeds; before the first step the outputs after initialisation
 do (fmpy's simulate_ssp starts every input at 0 instead: `exchange_at_start=False`)."""
 
@@ -68,7 +68,8 @@ def libcosim_ssp(path, step, times, probes):
 
     def values(names, kind="real"):
         get = observer.last_real_values if kind == "real" else observer.last_integer_values
-        return [get(index[n.split(".", 1)[0]], [refs[n.split(".", 1)[0]][n.split(".", 1)[1]]])[0] for n in names]
+        pairs = [n.split(".", 1) for n in names]
+        return [get(index[c], [refs[c][v]])[0] for c, v in pairs]
 
     poses = []
     for t in times:
