@@ -2,10 +2,15 @@
 //! run or for `N` runs in lock step ([`build`] makes them and connects them to the engine
 //! traits).
 
-use super::*;
+use super::measure::Measure;
+use super::{Divergence, DivergenceReason, Guard, Progress, Sample, ANCHOR_EVERY, GRID_SNAP};
+use crate::filter::HighPass;
+use crate::integrate::Phasor;
 use crate::law::{dither_phase, feedback_phase, Order};
+use crate::law::{DitherPhase, RestPhase, VelocityLaw};
 use crate::objective::Variant;
 use crate::orbit::OrbitLanes;
+use crate::unicycle::Limits;
 
 mod build;
 

@@ -5,7 +5,13 @@
 //! exactly what the run alone does, so [`run_lanes`] gives bit for bit what [`super::run`]
 //! gives for each scenario.
 
-use super::*;
+use super::continuous;
+use super::measure::MeasurePath;
+use super::{output_times, LaneEngine, Sample, Summary, SummaryBuilder};
+use crate::objective::Objective;
+use crate::scenario::{ControlMode, Scenario, ScenarioError};
+use crate::unicycle::Limits;
+use crate::with_field;
 
 /// Runs advanced together by [`run_lanes`].
 pub const LANES: usize = 16;
@@ -200,6 +206,7 @@ fn lanes_of<F: crate::objective::Variant>(
 mod tests {
     use super::*;
     use crate::scenario::presets::preset;
+    use crate::simulate::run;
 
     fn scenario(name: &str, set: &[&str]) -> Scenario {
         preset(name).unwrap().with_assignments(set).unwrap()

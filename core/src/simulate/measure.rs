@@ -2,7 +2,9 @@
 //! (its one stage inlined), or the whole [`MeasurementChain`]; and `N` paths side by side for
 //! lanes.
 
-use super::*;
+use crate::measurement::{HeldNoise, JitteredSampler, MeasurementChain, SensorLag, TransportDelay};
+use crate::objective::Field;
+use crate::scenario::Scenario;
 
 /// The measurement path inside the integrator: ideal (J itself), noise alone, or a
 /// [`MeasurementChain`]; and `N` of them side by side for lanes.

@@ -1,6 +1,6 @@
 //! The closed loop of a [`Scenario`]: objective → measurement → (filter) → law → limits →
 //! unicycle, in `continuous` mode (the law inside a fixed-step RK4, the paper's simulations)
-//! or `sampled` mode (the [`Controller`] at `rate_hz`, commands held between samples, the
+//! or `sampled` mode (the [`Controller`](crate::Controller) at `rate_hz`, commands held between samples, the
 //! unicycle's arcs integrated exactly).
 //!
 //! [`continuous`] holds the fused RK4 engine (its stage chain is written out: the `table1`
@@ -8,16 +8,11 @@
 //! [`lanes`] runs such groups ([`run_lanes`]), [`sampled`] is the sampled-data engine, and
 //! [`summary`] what a run reports.
 
-use crate::controller::Controller;
-use crate::estimate::SourceLocator;
-use crate::filter::HighPass;
-use crate::integrate::{Phasor, StepPlan};
-use crate::law::{DitherPhase, RestPhase, VelocityLaw};
-use crate::measurement::{HeldNoise, JitteredSampler, MeasurementChain, SensorLag, TransportDelay};
+use crate::integrate::StepPlan;
+use crate::law::RestPhase;
 use crate::objective::{Field, Objective};
 use crate::orbit::OrbitCentre;
 use crate::scenario::{ControlMode, Scenario, ScenarioError};
-use crate::unicycle::{Command, Limits, Pose};
 use crate::with_field;
 
 mod continuous;
@@ -29,7 +24,6 @@ mod summary;
 
 pub use crate::estimate::SourceEstimate;
 pub use lanes::{lane_key, run_lanes, LaneError, LaneKey, LANES};
-use measure::{measurement_chain, Ideal, Measure, MeasurePath, Noisy};
 pub use preflight::preflight;
 use sampled::Sampled;
 pub use summary::{Summary, SummaryBuilder, CONVERGENCE_TOLERANCE, REST_WINDOW};
@@ -326,6 +320,7 @@ pub fn output_times(t_end: f64, interval: f64) -> impl Iterator<Item = f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::law::VelocityLaw;
     use crate::scenario::presets::preset;
 
     fn scenario(name: &str, set: &[&str]) -> Scenario {

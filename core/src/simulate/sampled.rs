@@ -1,8 +1,16 @@
 //! The sampled engine: the [`Controller`] at `control.rate_hz`, commands held between samples,
 //! the unicycle's arcs integrated exactly.
 
-use super::*;
+use super::measure::measurement_chain;
+use super::{Divergence, Engine, Guard, Progress, Sample, GRID_SNAP};
+use crate::controller::Controller;
+use crate::estimate::SourceLocator;
+use crate::measurement::MeasurementChain;
 use crate::objective::Motion;
+use crate::objective::{Field, Objective};
+use crate::orbit::OrbitCentre;
+use crate::scenario::Scenario;
+use crate::unicycle::{Command, Pose};
 
 /// The sampled-data loop: the controller at `k·T`, commands held, the plant advanced along a
 /// grid of `T/n` (where the delay line records J) by exact arcs.

@@ -1,9 +1,12 @@
 //! What a run reports: the final state, divergence, and the time to the tolerance of the
 //! orbit centre and of the robot.
 
-use super::*;
+use super::{Divergence, Progress, Sample, Simulation};
 use crate::estimate::SourceEstimate;
+use crate::law::RestPhase;
+use crate::objective::Field;
 use crate::objective::MotionKind;
+use crate::scenario::Scenario;
 
 /// A run's outcome, as `summary.json` reports it. Distances and `time_to_0.01` are of the
 /// orbit centre (the position averaged over the last dither period, what the averaged model

@@ -1,7 +1,16 @@
 //! Building continuous engines from scenarios, and the engine traits they serve: [`Engine`]
 //! (one run, with gains and snapshots) and [`LaneEngine`] (lanes).
 
-use super::*;
+use super::Continuous;
+use crate::integrate::Phasor;
+use crate::law::VelocityLaw;
+use crate::measurement::MeasurementChain;
+use crate::objective::Variant;
+use crate::orbit::{OrbitCentre, OrbitLanes};
+use crate::scenario::Scenario;
+use crate::simulate::measure::{measurement_chain, Ideal, Measure, MeasurePath, Noisy};
+use crate::simulate::{Engine, Guard, LaneEngine, Progress, Sample};
+use crate::unicycle::Limits;
 
 /// The measurement path of a run starting at J = `j0`, if the run's path is of this type.
 trait MeasureOf: Measure {
