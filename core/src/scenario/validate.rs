@@ -98,8 +98,20 @@ impl Scenario {
         Ok(())
     }
 
-    /// Checks every value's range; the error names the key and the value.
+    /// Checks every value's range, section by section; the error names the first bad key and
+    /// its value.
     pub fn validate(&self) -> Result<(), ScenarioError> {
+        self.validate_law()?;
+        self.validate_filter()?;
+        self.validate_objective()?;
+        self.validate_measurement()?;
+        self.validate_robot()?;
+        self.validate_control()?;
+        self.validate_sim()
+    }
+
+    /// `[law]`: the gains, the dither, the bounded law's keys and the rest supervisor.
+    fn validate_law(&self) -> Result<(), ScenarioError> {
         let l = &self.law;
         positive("law.a", l.a)?;
         positive("law.c", l.c)?;
@@ -135,11 +147,20 @@ impl Scenario {
                  the continuous mode's step)",
             ));
         }
+        Ok(())
+    }
+
+    /// `[filter]`: the high-pass filter's gain (when it is on) and its initial state.
+    fn validate_filter(&self) -> Result<(), ScenarioError> {
         let f = &self.filter;
         if f.enabled {
             positive("filter.e", f.e)?;
         }
-        finite("filter.h0", f.h0)?;
+        finite("filter.h0", f.h0)
+    }
+
+    /// `[objective]`: the field's target and shape, the light sensor, and the target's motion.
+    fn validate_objective(&self) -> Result<(), ScenarioError> {
         let o = &self.objective;
         finite("objective.xd", o.xd)?;
         finite("objective.yd", o.yd)?;
@@ -166,6 +187,20 @@ impl Scenario {
                 "must be an integer from 1 to 24",
             ));
         }
+        self.validate_motion()?;
+        if o.kind == ObjectiveKind::Power && ![2, 4, 6, 8].contains(&o.power) {
+            return Err(invalid(
+                "objective.power",
+                o.power,
+                "must be an even power: 2, 4, 6 or 8",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The target's motion: its times, displacement and velocity.
+    fn validate_motion(&self) -> Result<(), ScenarioError> {
+        let o = &self.objective;
         non_negative("objective.motion_start", o.motion_start)?;
         non_negative("objective.motion_end", o.motion_end)?;
         for (key, value) in [
@@ -184,14 +219,11 @@ impl Scenario {
                 "must not be before objective.motion_start",
             )?;
         }
-        self.sampled_only("objective.motion", "a motion", o.motion != MotionKind::None)?;
-        if o.kind == ObjectiveKind::Power && ![2, 4, 6, 8].contains(&o.power) {
-            return Err(invalid(
-                "objective.power",
-                o.power,
-                "must be an even power: 2, 4, 6 or 8",
-            ));
-        }
+        self.sampled_only("objective.motion", "a motion", o.motion != MotionKind::None)
+    }
+
+    /// `[measurement]`: noise, lag, delay, quantum and the sampling of the sensor.
+    fn validate_measurement(&self) -> Result<(), ScenarioError> {
         let m = &self.measurement;
         non_negative("measurement.noise_variance", m.noise_variance)?;
         non_negative("measurement.noise_sample_time", m.noise_sample_time)?;
@@ -219,7 +251,11 @@ impl Scenario {
             m.delay_jitter,
             m.delay_jitter == 0.0 || m.sample_rate_hz > 0.0,
             "needs measurement.sample_rate_hz > 0 (each sample gets its own age)",
-        )?;
+        )
+    }
+
+    /// `[robot]`: the start pose, the speed limits and the command quanta.
+    fn validate_robot(&self) -> Result<(), ScenarioError> {
         let r = &self.robot;
         finite("robot.x0", r.x0)?;
         finite("robot.y0", r.y0)?;
@@ -233,7 +269,11 @@ impl Scenario {
             r.v_quantum,
             r.v_quantum < r.v_max,
             "must be below robot.v_max",
-        )?;
+        )
+    }
+
+    /// `[control]`: the sampled controller's rate and the quantisation mode.
+    fn validate_control(&self) -> Result<(), ScenarioError> {
         positive("control.rate_hz", self.control.rate_hz)?;
         self.events_in_range("control.rate_hz", self.control.rate_hz, self.control.rate_hz)?;
         if self.control.quantisation == Quantisation::ErrorFeedback
@@ -245,6 +285,11 @@ impl Scenario {
                 "needs control.mode = \"sampled\" (it carries a remainder from sample to sample)",
             ));
         }
+        Ok(())
+    }
+
+    /// `[sim]`: the end time, the step, the output interval and the divergence guard.
+    fn validate_sim(&self) -> Result<(), ScenarioError> {
         let s = &self.sim;
         positive("sim.t_end", s.t_end)?;
         match s.step {
@@ -272,7 +317,6 @@ impl Scenario {
             s.divergence_factor,
             s.divergence_factor > 1.0,
             "must be > 1",
-        )?;
-        Ok(())
+        )
     }
 }
