@@ -24,20 +24,20 @@
 //! * [`simulate`]: the closed loop in `continuous` or `sampled` mode, divergence detection,
 //!   output rows and the run summary.
 //! * [`snapshot`]: a run's state as a checked byte string, for FMU state save and restore.
-//! * [`lbs`]: the Lie bracket systems (averaged models) of both laws, Theorem 1 and the
-//!   averaged model's exact exponential rate.
+//! * [`averaged`]: the averaged models (the paper's Lie bracket systems, LBS) of both laws,
+//!   Theorem 1 and the averaged model's exact exponential rate.
 //! * [`tuning`]: the design tools: every condition a scenario must meet (`esc check`), the
 //!   delay rule `ε = 2τ/k` with compensation τc = τ, and the method that proposes a, c, ε, Ω and
 //!   the filter for a robot and a wanted convergence time (`esc tune`).
 //! * [`scenario`]: a whole experiment as sections and keys, with validation that names the
 //!   key and the value, and the paper's scenarios as presets.
 
+pub mod averaged;
 pub mod controller;
 pub mod estimate;
 pub mod filter;
 pub mod integrate;
 pub mod law;
-pub mod lbs;
 pub mod measurement;
 pub mod objective;
 pub mod orbit;

@@ -1,8 +1,8 @@
 //! The full closed loop against independent computations: a plain RK4 of the paper's equation
 //! with sin/cos at every stage, and the averaged (Lie bracket) systems.
 
+use esc_core::averaged::AveragedModel;
 use esc_core::integrate::rk4_integrate;
-use esc_core::lbs::AveragedModel;
 use esc_core::objective::Objective;
 use esc_core::{preset, Scenario, Simulation};
 use nalgebra::Vector2;

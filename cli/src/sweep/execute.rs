@@ -7,8 +7,8 @@
 use super::plan::{Plan, Point};
 use super::record::Record;
 use anyhow::{anyhow, Context, Result};
+use esc_core::averaged::{floquet_rate, quartic_gains};
 use esc_core::law::Order;
-use esc_core::lbs::{floquet_rate, quartic_gains};
 use esc_core::objective::EvenPower;
 use esc_core::scenario::ObjectiveKind;
 use esc_core::simulate::{lane_key, run_lanes, LaneKey, Sample, LANES};

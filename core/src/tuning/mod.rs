@@ -15,8 +15,8 @@
 //!   `2 ω^(3/4) (a + 3 c J̃(0))` is smallest at `a⁴ = 3 J̃(0) k / 8`, where the J-term is a third
 //!   of the dither.
 
+use crate::averaged::{floquet_rate, theorem1};
 use crate::law::Order;
-use crate::lbs::{floquet_rate, theorem1};
 use crate::objective::{EvenPower, Field};
 use crate::scenario::{ControlMode, ObjectiveKind, Scenario};
 use crate::simulate::CONVERGENCE_TOLERANCE;

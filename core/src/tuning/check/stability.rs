@@ -1,7 +1,7 @@
 //! The averaged model: Theorem 1 and the predicted rate of convergence.
 
+use crate::averaged::{floquet_rate, quartic_gains, theorem1, Theorem1Case};
 use crate::law::Order;
-use crate::lbs::{floquet_rate, quartic_gains, theorem1, Theorem1Case};
 use crate::objective::LightProfile;
 use crate::scenario::{ObjectiveKind, Scenario};
 use crate::simulate::CONVERGENCE_TOLERANCE;

@@ -1,4 +1,4 @@
-//! The Lie bracket systems (averaged models) of both laws and Theorem 1.
+//! The averaged models of both laws (the paper's Lie bracket systems, LBS) and Theorem 1.
 //!
 //! With `e(t) = (cos θ(t), sin θ(t))`, `θ = θ0 + Ω t`, `g1 = c J e`, `g2 = a e`:
 //!
