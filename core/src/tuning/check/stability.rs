@@ -8,6 +8,7 @@ use crate::simulate::CONVERGENCE_TOLERANCE;
 use crate::tuning::{condition, initial_distance, predicted_time, quartic, theorem1_rate, Condition, Status};
 use serde_json::json;
 
+/// Theorem 1 for the scenario's law and objective at turn rate `omega`.
 pub(super) fn theorem1_condition(s: &Scenario, omega: f64) -> Condition {
     if s.law.order == Order::Bounded {
         return condition(
@@ -30,29 +31,7 @@ pub(super) fn theorem1_condition(s: &Scenario, omega: f64) -> Condition {
         );
     }
     let Some(q) = quartic(s) else {
-        let o = &s.objective;
-        let locally_quadratic = o.kind == ObjectiveKind::Quadratic
-            || (o.kind == ObjectiveKind::Power && o.power == 2)
-            || (o.kind == ObjectiveKind::Light && o.profile == LightProfile::Gaussian);
-        return if locally_quadratic {
-            condition(
-                "theorem1",
-                Status::Fail,
-                "the objective is quadratic near its minimum: the third-order law's drift points away \
-                 inside r ≈ √3 σ and the robot circles; use law.order = first"
-                    .to_string(),
-                json!({}),
-            )
-        } else {
-            condition(
-                "theorem1",
-                Status::Warn,
-                "Theorem 1 is stated for the quartic; this objective must behave like a quartic near \
-                 its minimum (a flat-top light does) for the third-order law to converge"
-                    .to_string(),
-                json!({}),
-            )
-        };
+        return non_quartic_condition(s);
     };
     let (c1, c2) = quartic_gains(s.law.a, s.law.c, &q);
     let t = theorem1(c1, c2, omega);
@@ -89,6 +68,35 @@ pub(super) fn theorem1_condition(s: &Scenario, omega: f64) -> Condition {
         ),
     }
 }
+
+/// Theorem 1 on an objective that is not the quartic: it fails on one that is quadratic near
+/// its minimum and is only a warning on the others.
+fn non_quartic_condition(s: &Scenario) -> Condition {
+    let o = &s.objective;
+    let locally_quadratic = o.kind == ObjectiveKind::Quadratic
+        || (o.kind == ObjectiveKind::Power && o.power == 2)
+        || (o.kind == ObjectiveKind::Light && o.profile == LightProfile::Gaussian);
+    if locally_quadratic {
+        condition(
+            "theorem1",
+            Status::Fail,
+            "the objective is quadratic near its minimum: the third-order law's drift points away \
+             inside r ≈ √3 σ and the robot circles; use law.order = first"
+                .to_string(),
+            json!({}),
+        )
+    } else {
+        condition(
+            "theorem1",
+            Status::Warn,
+            "Theorem 1 is stated for the quartic; this objective must behave like a quartic near \
+             its minimum (a flat-top light does) for the third-order law to converge"
+                .to_string(),
+            json!({}),
+        )
+    }
+}
+
 /// The bounded law's averaged model: the normalised drift's speed and the time it takes.
 fn bounded_rate_condition(s: &Scenario) -> Condition {
     let law = s.bounded_law();
