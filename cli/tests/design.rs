@@ -477,7 +477,7 @@ fn sweep_names_bad_keys_and_ranges() {
         (&["--grid", "law.foo=1,2"], "law.foo"),
         (
             &["--range", "measurement.delay=0:0.25"],
-            "--range measurement.delay=0:0.25",
+            "'measurement.delay=0:0.25' for '--range",
         ),
         (&["--range", "measurement.delay=0:x:5"], "--range"),
         (&["--range", "law.epsilon=-1:1:3"], "law.epsilon"),
@@ -613,7 +613,12 @@ fn sweep_plots_show_the_second_key_and_plain_decades() {
     ] {
         assert!(svg.contains(entry), "no legend entry `{entry}`");
     }
-    // Tick labels are whole decades in plain numbers, none like "1e-2.5".
+    assert_ticks_are_plain_decades(&svg);
+    assert_legend_is_right_of_the_data(&svg, "measurement.quantum = 0");
+}
+
+/// Tick labels are whole decades in plain numbers, none like "1e-2.5".
+fn assert_ticks_are_plain_decades(svg: &str) {
     let texts: Vec<&str> = svg
         .split("<text")
         .skip(1)
@@ -637,7 +642,11 @@ fn sweep_plots_show_the_second_key_and_plain_decades() {
         !texts.iter().any(|t| t.starts_with("1e-") && t.contains('.')),
         "{texts:?}"
     );
-    // The legend's text starts right of every data point.
+}
+
+/// The legend's text (its `entry`) starts right of every data point, and few points lie under
+/// the legend.
+fn assert_legend_is_right_of_the_data(svg: &str, entry: &str) {
     let x_of = |tag: &str, attr: &str| -> Vec<f64> {
         svg.split(tag)
             .skip(1)
@@ -653,13 +662,7 @@ fn sweep_plots_show_the_second_key_and_plain_decades() {
     };
     let legend_x = svg
         .split("<text")
-        .filter(|t| {
-            t.split('<')
-                .next()
-                .unwrap()
-                .trim_end()
-                .ends_with("measurement.quantum = 0")
-        })
+        .filter(|t| t.split('<').next().unwrap().trim_end().ends_with(entry))
         .find_map(|t| t.split("x=\"").nth(1)?.split('"').next()?.parse::<f64>().ok())
         .unwrap();
     let rightmost = x_of("<circle", "cx")

@@ -1,6 +1,7 @@
 //! `esc sweep`: many runs of a scenario over grids, ranges, random draws, seeds and rings of
 //! starting points, in parallel.
 //!
+//! * [`dimension`]: the flags that make the dimensions, as types clap parses.
 //! * [`plan`]: the run list, the product of every dimension; the run index fixes each run.
 //! * [`record`]: a finished run and its `sweep.csv` row (written and read back).
 //! * [`columnar`]: the same table as `sweep.parquet` (`--format parquet`).
@@ -8,6 +9,7 @@
 //! * [`shard`]: `--shard K/N` parts and `esc sweep merge`.
 
 mod columnar;
+mod dimension;
 mod execute;
 mod plan;
 mod plot;
@@ -17,6 +19,7 @@ mod shard;
 use crate::progress::Bars;
 use crate::source::ScenarioSource;
 use anyhow::{anyhow, bail, Context, Result};
+use dimension::parse_count;
 use esc_core::simulate::LANES;
 use esc_core::Scenario;
 use execute::Runner;
@@ -51,20 +54,20 @@ pub struct SweepArgs {
 
     /// A key over listed values, e.g. `--grid law.epsilon=0.001,0.002`; repeatable
     #[arg(long, value_name = "KEY=V1,V2,...")]
-    pub grid: Vec<String>,
+    pub grid: Vec<dimension::Grid>,
 
     /// A key over N evenly spaced values from START to STOP, both included, e.g.
     /// `--range measurement.delay=0:0.25:51`; repeatable
     #[arg(long, value_name = "KEY=START:STOP:N")]
-    pub range: Vec<String>,
+    pub range: Vec<dimension::Range>,
 
     /// A key drawn uniformly from [LOW, HIGH] in each of --draws runs, e.g.
     /// `--uniform measurement.delay=0:0.25`; repeatable (all keys drawn together)
     #[arg(long, value_name = "KEY=LOW:HIGH")]
-    pub uniform: Vec<String>,
+    pub uniform: Vec<dimension::Uniform>,
 
     /// Number of random draws of the --uniform keys
-    #[arg(long, value_name = "N", default_value_t = 100)]
+    #[arg(long, value_name = "N", default_value_t = 100, value_parser = parse_count)]
     pub draws: usize,
 
     /// Seed of the --uniform draws
@@ -72,13 +75,13 @@ pub struct SweepArgs {
     pub draw_seed: u64,
 
     /// Runs with measurement.seed = 1..N (the noise)
-    #[arg(long, value_name = "N")]
-    pub seeds: Option<u64>,
+    #[arg(long, value_name = "N", value_parser = parse_count)]
+    pub seeds: Option<usize>,
 
     /// Starting points on a circle around the target: `radius=0.85,n=16`; repeatable, one
     /// ring each
     #[arg(long, value_name = "radius=R,n=N")]
-    pub ic_ring: Vec<String>,
+    pub ic_ring: Vec<dimension::Ring>,
 
     /// Replace each run's ε and law.delay_compensation by `esc tune`'s delay rule for its
     /// effective delay (ε = 2τ/k ≥ the run's ε, τc = τ), keeping the gains
@@ -149,13 +152,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         .clone()
         .unwrap_or_else(|| Path::new("sweeps").join(&name));
     std::fs::create_dir_all(&dir).with_context(|| format!("creating output directory {}", dir.display()))?;
-    let threads = args.threads.unwrap_or_else(num_threads);
-    if threads == 0 {
-        bail!("--threads 0: must be at least 1");
-    }
-    if !(1..=LANES).contains(&args.lanes) {
-        bail!("--lanes {}: must be 1 (each run alone) to {LANES}", args.lanes);
-    }
+    let threads = threads_of(&args)?;
     let runner = |threads: usize, lanes: usize| -> Result<Runner> {
         Ok(Runner {
             plan: &plan,
@@ -181,16 +178,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
     };
     let label = format!("{name} ({threads} thr)");
     let (tally, wall) = stream(&runner(threads, args.lanes)?, output, &bars, &label)?;
-    writeln!(
-        text,
-        "{name}: {} runs on {threads} thread{}, {} lane{} in {wall:.2} s: {:.2} runs/s, {:.1} M steps/s",
-        tally.runs,
-        if threads == 1 { "" } else { "s" },
-        args.lanes,
-        if args.lanes == 1 { "" } else { "s" },
-        tally.runs as f64 / wall,
-        tally.steps as f64 / wall / 1e6
-    )?;
+    write_throughput(&mut text, &name, (threads, args.lanes), &tally, wall)?;
     let quiet = Output {
         format: None,
         ..output
@@ -225,6 +213,39 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let mut out = std::io::stdout().lock();
     out.write_all(text.as_bytes())?;
     out.flush()?;
+    Ok(())
+}
+
+/// The worker threads of `args` (`--threads`, else every core), once `--threads` and
+/// `--lanes` are checked.
+fn threads_of(args: &SweepArgs) -> Result<usize> {
+    let threads = args.threads.unwrap_or_else(num_threads);
+    if threads == 0 {
+        bail!("--threads 0: must be at least 1");
+    }
+    if !(1..=LANES).contains(&args.lanes) {
+        bail!("--lanes {}: must be 1 (each run alone) to {LANES}", args.lanes);
+    }
+    Ok(threads)
+}
+
+/// The sweep's first report line: its runs, threads and lanes, and their throughput.
+fn write_throughput(
+    text: &mut String,
+    name: &str,
+    (threads, lanes): (usize, usize),
+    tally: &Tally,
+    wall: f64,
+) -> Result<()> {
+    writeln!(
+        text,
+        "{name}: {} runs on {threads} thread{}, {lanes} lane{} in {wall:.2} s: {:.2} runs/s, {:.1} M steps/s",
+        tally.runs,
+        if threads == 1 { "" } else { "s" },
+        if lanes == 1 { "" } else { "s" },
+        tally.runs as f64 / wall,
+        tally.steps as f64 / wall / 1e6
+    )?;
     Ok(())
 }
 
