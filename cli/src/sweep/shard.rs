@@ -162,10 +162,10 @@ pub struct MergeArgs {
     pub out: Option<PathBuf>,
 }
 
-/// `esc sweep merge`: joins the parts into the unsharded sweep's files.
-pub fn merge(args: MergeArgs) -> Result<()> {
+/// The manifests of the sweep parts in `dirs`, each with its CSV's path.
+fn find_parts(dirs: &[PathBuf]) -> Result<Vec<(Manifest, PathBuf)>> {
     let mut parts = Vec::new();
-    for dir in &args.dirs {
+    for dir in dirs {
         let entries = std::fs::read_dir(dir).with_context(|| format!("reading {}", dir.display()))?;
         for entry in entries {
             let path = entry?.path();
@@ -175,24 +175,19 @@ pub fn merge(args: MergeArgs) -> Result<()> {
             }
         }
     }
-    let Some((first, _)) = parts.first().cloned() else {
-        bail!(
-            "no sweep.part-K-of-N.json in {:?}; run `esc sweep ... --shard K/N --out DIR` first",
-            args.dirs
-        );
-    };
-    let mut shards: Vec<usize> = parts.iter().map(|(m, _)| m.shard).collect();
-    shards.sort_unstable();
-    if shards != (1..=first.shards).collect::<Vec<_>>() {
-        bail!(
-            "the parts are shards {shards:?} of {}: every shard must be there once",
-            first.shards
-        );
-    }
-    let header = csv_header(&first.columns);
+    Ok(parts)
+}
+
+/// Every part's rows by run index, once each part is checked to be of `first`'s sweep and
+/// every run is there exactly once.
+fn joined_rows(
+    parts: &[(Manifest, PathBuf)],
+    first: &Manifest,
+    header: &str,
+) -> Result<BTreeMap<usize, String>> {
     let mut rows = BTreeMap::new();
-    for (manifest, csv) in &parts {
-        if !manifest.same_sweep(&first) {
+    for (manifest, csv) in parts {
+        if !manifest.same_sweep(first) {
             bail!(
                 "{} belongs to another sweep than shard {} of {}",
                 csv.display(),
@@ -202,7 +197,7 @@ pub fn merge(args: MergeArgs) -> Result<()> {
         }
         let text = std::fs::read_to_string(csv).with_context(|| format!("reading {}", csv.display()))?;
         let body = text
-            .strip_prefix(&header)
+            .strip_prefix(header)
             .ok_or_else(|| anyhow!("{} does not start with the sweep's header", csv.display()))?;
         for line in body.lines() {
             let i = row_index(line).ok_or_else(|| anyhow!("{}: bad row `{line}`", csv.display()))?;
@@ -223,6 +218,28 @@ pub fn merge(args: MergeArgs) -> Result<()> {
             first.runs
         );
     }
+    Ok(rows)
+}
+
+/// `esc sweep merge`: joins the parts into the unsharded sweep's files.
+pub fn merge(args: MergeArgs) -> Result<()> {
+    let parts = find_parts(&args.dirs)?;
+    let Some((first, _)) = parts.first().cloned() else {
+        bail!(
+            "no sweep.part-K-of-N.json in {:?}; run `esc sweep ... --shard K/N --out DIR` first",
+            args.dirs
+        );
+    };
+    let mut shards: Vec<usize> = parts.iter().map(|(m, _)| m.shard).collect();
+    shards.sort_unstable();
+    if shards != (1..=first.shards).collect::<Vec<_>>() {
+        bail!(
+            "the parts are shards {shards:?} of {}: every shard must be there once",
+            first.shards
+        );
+    }
+    let header = csv_header(&first.columns);
+    let rows = joined_rows(&parts, &first, &header)?;
     let out = args.out.unwrap_or_else(|| args.dirs[0].clone());
     std::fs::create_dir_all(&out)?;
     let mut text = header;
