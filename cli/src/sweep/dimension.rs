@@ -73,6 +73,56 @@ pub fn parse_count(text: &str) -> Result<usize, FlagError> {
     usize::try_from(n).map_err(|_| FlagError::TooMany)
 }
 
+/// What the numbers after `KEY=` of `--range` or `--uniform` must be.
+struct Form {
+    example: &'static str,
+    form: &'static str,
+    rule: &'static str,
+}
+
+const RANGE: Form = Form {
+    example: "--range measurement.delay=0:0.25:51",
+    form: "START:STOP:N",
+    rule: "finite START, STOP and an integer N ≥ 1",
+};
+
+const UNIFORM: Form = Form {
+    example: "--uniform measurement.delay=0:0.25",
+    form: "LOW:HIGH",
+    rule: "finite LOW ≤ HIGH",
+};
+
+/// `KEY=A:B...`, the value of `--range` and `--uniform`: the key and the `:`-separated parts.
+struct NumberSpec {
+    key: String,
+    parts: Vec<String>,
+    form: &'static Form,
+}
+
+impl NumberSpec {
+    fn parse(text: &str, form: &'static Form) -> Result<Self, FlagError> {
+        let (key, rest) = key_of(text, form.example)?;
+        let parts = rest.split(':').map(|p| p.trim().to_string()).collect();
+        Ok(Self { key, parts, form })
+    }
+
+    fn malformed(&self) -> FlagError {
+        FlagError::Malformed {
+            key: self.key.clone(),
+            form: self.form.form,
+            rule: self.form.rule,
+        }
+    }
+
+    /// Part `i` as a finite number.
+    fn number(&self, i: usize) -> Result<f64, FlagError> {
+        self.parts
+            .get(i)
+            .and_then(|p| number(p))
+            .ok_or_else(|| self.malformed())
+    }
+}
+
 /// `--grid KEY=V1,V2,...`: a key over listed values.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
@@ -126,22 +176,21 @@ impl FromStr for Range {
     type Err = FlagError;
 
     fn from_str(text: &str) -> Result<Self, FlagError> {
-        let (key, spec) = key_of(text, "--range measurement.delay=0:0.25:51")?;
-        let malformed = || FlagError::Malformed {
-            key: key.clone(),
-            form: "START:STOP:N",
-            rule: "finite START, STOP and an integer N ≥ 1",
+        let spec = NumberSpec::parse(text, &RANGE)?;
+        let [_, _, n] = &spec.parts[..] else {
+            return Err(spec.malformed());
         };
-        let parts: Vec<&str> = spec.split(':').collect();
-        let [start, stop, n] = parts[..] else {
-            return Err(malformed());
-        };
-        let (start, stop) = (
-            number(start).ok_or_else(malformed)?,
-            number(stop).ok_or_else(malformed)?,
-        );
-        let n = n.trim().parse().ok().filter(|n| *n >= 1).ok_or_else(malformed)?;
-        Ok(Self { key, start, stop, n })
+        let n = n
+            .parse()
+            .ok()
+            .filter(|n| *n >= 1)
+            .ok_or_else(|| spec.malformed())?;
+        Ok(Self {
+            start: spec.number(0)?,
+            stop: spec.number(1)?,
+            n,
+            key: spec.key,
+        })
     }
 }
 
@@ -180,21 +229,16 @@ impl FromStr for Uniform {
     type Err = FlagError;
 
     fn from_str(text: &str) -> Result<Self, FlagError> {
-        let (key, spec) = key_of(text, "--uniform measurement.delay=0:0.25")?;
-        let malformed = || FlagError::Malformed {
-            key: key.clone(),
-            form: "LOW:HIGH",
-            rule: "finite LOW ≤ HIGH",
-        };
-        let (low, high) = spec.split_once(':').ok_or_else(malformed)?;
-        let (low, high) = (
-            number(low).ok_or_else(malformed)?,
-            number(high).ok_or_else(malformed)?,
-        );
-        if low > high {
-            return Err(malformed());
+        let spec = NumberSpec::parse(text, &UNIFORM)?;
+        let (low, high) = (spec.number(0)?, spec.number(1)?);
+        if spec.parts.len() != 2 || low > high {
+            return Err(spec.malformed());
         }
-        Ok(Self { key, low, high })
+        Ok(Self {
+            key: spec.key,
+            low,
+            high,
+        })
     }
 }
 
