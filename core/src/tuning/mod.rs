@@ -242,7 +242,7 @@ pub fn delay_design(tau: f64, epsilon_min: f64) -> (f64, f64) {
 mod tests {
     use super::*;
     use crate::law::Order;
-    use crate::lbs::theorem1;
+    use crate::averaged::theorem1;
     use crate::preset;
     use std::f64::consts::PI;
 
