@@ -113,6 +113,15 @@ impl Controller {
         }
     }
 
+    /// Takes over every key of scenario `s` (law, turn rate, filter, limits, quantisation,
+    /// bounded law, rest supervisor) and goes on from the state it has: the next update runs
+    /// with `s`'s gains on the filter, command and phase the earlier updates left.
+    pub fn retune(&mut self, s: &Scenario) {
+        let state = self.state();
+        *self = Self::from_scenario(s);
+        self.set_state(state);
+    }
+
     /// The command for measurement `j_measured` taken at `t`. Between updates the filter
     /// integrates the previous measurement held constant.
     pub fn update(&mut self, t: f64, j_measured: f64) -> Result<Command, ControllerError> {

@@ -174,7 +174,7 @@ def test_big_endian_and_truncated_samples_are_errors(codec):
 
 
 def test_type_hashes_match_rosbags(tmp_path):
-    """The RIHS01 hashes in keys.rs, via `esc-node --check` with the rmw_zenoh flavour."""
+    """The RIHS01 hashes in zenoh-node/src/transport/keys.rs, via `esc-node --check` with the rmw_zenoh flavour."""
     import re
 
     out = subprocess.run(

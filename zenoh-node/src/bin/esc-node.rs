@@ -3,11 +3,12 @@
 //! `esc-node --config examples/zenoh/burger-ros2dds.toml`
 
 use clap::Parser;
-use esc_zenoh_node::clock::NodeClock;
-use esc_zenoh_node::config::NodeConfig;
+use esc_zenoh_node::config::{NodeConfig, TransportFlags};
+use esc_zenoh_node::node::clock::NodeClock;
 use esc_zenoh_node::node::{self, ClockDriven, RobotNode};
+use esc_zenoh_node::process::{exit_code, stop_signal, Failure};
 use esc_zenoh_node::record::Recorder;
-use esc_zenoh_node::session::{self, SessionFlags};
+use esc_zenoh_node::transport::session;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -21,12 +22,6 @@ struct Args {
     /// bounded law of preset `burger-light-gaussian`.
     #[arg(short, long)]
     config: Option<PathBuf>,
-    /// A zenoh configuration file (json5), used untouched; overrides the one the config names.
-    #[arg(long)]
-    zenoh_config: Option<PathBuf>,
-    /// `ros2dds` or `rmw_zenoh`.
-    #[arg(long)]
-    flavour: Option<String>,
     /// Follow the clock topic instead of the wall clock.
     #[arg(long)]
     use_sim_time: bool,
@@ -41,80 +36,64 @@ struct Args {
     #[arg(long, value_name = "FILE.mcap")]
     record: Option<PathBuf>,
     #[command(flatten)]
-    session: SessionFlags,
+    transport: TransportFlags,
 }
 
-fn load(args: &Args) -> Result<NodeConfig, String> {
+fn load(args: &Args) -> Result<NodeConfig, Failure> {
     let mut c = match &args.config {
-        Some(p) => NodeConfig::from_file(p).map_err(|e| e.to_string())?,
+        Some(p) => NodeConfig::from_file(p).map_err(Failure::input)?,
         None => NodeConfig::default(),
     };
-    if let Some(z) = &args.zenoh_config {
-        c.transport.zenoh_config = Some(z.clone());
-    }
-    if let Some(f) = &args.flavour {
-        c.transport.flavour = f.clone();
-    }
+    args.transport.apply(&mut c.transport);
     c.transport.use_sim_time |= args.use_sim_time;
     if let Some(ns) = &args.namespace {
         match c.robots.as_mut_slice() {
             [one] => one.namespace = ns.clone(),
-            _ => return Err("`--namespace` needs exactly one robot in the configuration".into()),
+            _ => {
+                return Err(Failure::input(
+                    "`--namespace` needs exactly one robot in the configuration",
+                ))
+            }
         }
     }
     Ok(c)
 }
 
-#[tokio::main]
-async fn main() -> ExitCode {
-    esc_zenoh_node::logging::init();
-    let args = Args::parse();
-    let config = match load(&args) {
-        Ok(c) => c,
-        Err(e) => {
-            tracing::error!("{e}");
-            return ExitCode::from(2);
-        }
-    };
-    let (flavour, robots) = match config.validate() {
-        Ok(v) => v,
-        Err(e) => {
-            tracing::error!("invalid configuration: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    let zenoh_config = match session::zenoh_config(config.transport.zenoh_config.as_deref(), &args.session) {
-        Ok(z) => z,
-        Err(e) => {
-            tracing::error!("{e}");
-            return ExitCode::from(2);
-        }
-    };
+/// Validates, then prints the keys (`--check`) or runs the robots until a stop signal.
+async fn start(args: Args) -> Result<(), Failure> {
+    let config = load(&args)?;
+    let (flavour, robots) = config
+        .validate()
+        .map_err(|e| Failure::input(format!("invalid configuration: {e}")))?;
+    let zenoh_config =
+        session::zenoh_config(config.transport.zenoh_config.as_deref(), &args.transport.session)
+            .map_err(Failure::input)?;
     if args.check {
         for r in &robots {
             println!("{}", esc_zenoh_node::node::describe_keys(flavour, r));
         }
-        return ExitCode::SUCCESS;
+        return Ok(());
     }
-    let recorder = match args.record.as_deref().map(Recorder::create).transpose() {
-        Ok(r) => r.map(Arc::new),
-        Err(e) => {
-            tracing::error!("{e}");
-            return ExitCode::from(2);
-        }
-    };
-    match serve(zenoh_config, flavour, &robots, &config, recorder).await {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            tracing::error!("{e}");
-            ExitCode::FAILURE
-        }
-    }
+    let recorder = args
+        .record
+        .as_deref()
+        .map(Recorder::create)
+        .transpose()
+        .map_err(Failure::input)?;
+    serve(zenoh_config, flavour, &robots, &config, recorder.map(Arc::new))
+        .await
+        .map_err(Failure::run)
+}
+
+#[tokio::main]
+async fn main() -> ExitCode {
+    esc_zenoh_node::logging::init();
+    exit_code(start(Args::parse()).await)
 }
 
 async fn serve(
     zenoh_config: zenoh::Config,
-    flavour: esc_zenoh_node::keys::Flavour,
+    flavour: esc_zenoh_node::transport::keys::Flavour,
     robots: &[esc_zenoh_node::config::ValidRobot],
     config: &NodeConfig,
     recorder: Option<Arc<Recorder>>,
@@ -162,7 +141,7 @@ async fn serve(
         let priority = transport.realtime_priority;
         std::thread::spawn(move || node::run(&nodes, &clock, &stop, priority))
     };
-    wait_for_signal().await;
+    stop_signal().await;
     shutdown.store(true, Ordering::Relaxed);
     tokio::task::spawn_blocking(move || worker.join())
         .await
@@ -193,23 +172,8 @@ async fn open_retrying(config: zenoh::Config) -> Option<zenoh::Session> {
         }
         tokio::select! {
             _ = tokio::time::sleep(delay) => {}
-            _ = wait_for_signal() => return None,
+            _ = stop_signal() => return None,
         }
         delay = (delay * 2).min(std::time::Duration::from_secs(30));
-    }
-}
-
-async fn wait_for_signal() {
-    use tokio::signal::unix::{signal, SignalKind};
-    match signal(SignalKind::terminate()) {
-        Ok(mut term) => {
-            tokio::select! {
-                _ = tokio::signal::ctrl_c() => {}
-                _ = term.recv() => {}
-            }
-        }
-        Err(_) => {
-            let _ = tokio::signal::ctrl_c().await;
-        }
     }
 }

@@ -3,11 +3,14 @@
 //! `esc-robot-sim --config examples/zenoh/sim-burger.toml --speedup 20`
 
 use clap::Parser;
+use esc_core::Scenario;
 use esc_zenoh_node::cdr::Clock;
-use esc_zenoh_node::keys::topic_name;
-use esc_zenoh_node::publisher::{Delivery, RosPublisher};
+use esc_zenoh_node::config::TransportFlags;
+use esc_zenoh_node::process::{exit_code, stop_signal, Failure};
 use esc_zenoh_node::robot_sim::{self, SimConfig, SimRobot};
-use esc_zenoh_node::session::{self, SessionFlags};
+use esc_zenoh_node::transport::keys::{topic_name, Flavour};
+use esc_zenoh_node::transport::publisher::{Delivery, RosPublisher};
+use esc_zenoh_node::transport::session::{self, SessionError};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -20,122 +23,93 @@ struct Args {
     /// `burger-light-gaussian`.
     #[arg(short, long)]
     config: Option<PathBuf>,
-    /// A zenoh configuration file (json5), used untouched.
-    #[arg(long)]
-    zenoh_config: Option<PathBuf>,
     /// Simulated seconds per wall-clock second.
     #[arg(long)]
     speedup: Option<f64>,
     /// Stop after this much simulated time, s.
     #[arg(long)]
     t_end: Option<f64>,
-    /// `ros2dds` or `rmw_zenoh`.
-    #[arg(long)]
-    flavour: Option<String>,
     #[command(flatten)]
-    session: SessionFlags,
+    transport: TransportFlags,
 }
 
-#[tokio::main]
-async fn main() -> ExitCode {
-    esc_zenoh_node::logging::init();
-    let args = Args::parse();
+/// The configuration file (or the default robot) with the flags over it.
+fn load(args: &Args) -> Result<SimConfig, Failure> {
     let mut config = match &args.config {
-        Some(p) => match SimConfig::from_file(p) {
-            Ok(c) => c,
-            Err(e) => {
-                tracing::error!("{e}");
-                return ExitCode::from(2);
-            }
-        },
+        Some(p) => SimConfig::from_file(p).map_err(Failure::input)?,
         None => SimConfig::default(),
     };
-    if let Some(z) = &args.zenoh_config {
-        config.transport.zenoh_config = Some(z.clone());
-    }
-    if let Some(f) = &args.flavour {
-        config.transport.flavour = f.clone();
-    }
+    args.transport.apply(&mut config.transport);
     config.speedup = args.speedup.unwrap_or(config.speedup);
     config.t_end = args.t_end.or(config.t_end);
-    let (flavour, scenarios) = match config.validate() {
-        Ok(v) => v,
-        Err(e) => {
-            tracing::error!("invalid configuration: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    let zenoh_config = match session::zenoh_config(config.transport.zenoh_config.as_deref(), &args.session) {
-        Ok(z) => z,
-        Err(e) => {
-            tracing::error!("{e}");
-            return ExitCode::from(2);
-        }
-    };
-    let session = match session::open(zenoh_config).await {
-        Ok(s) => s,
-        Err(e) => {
-            tracing::error!("{e}");
-            return ExitCode::FAILURE;
-        }
-    };
-    let sim_time = Arc::new(AtomicU64::new(0f64.to_bits()));
-    let mut robots = Vec::new();
+    Ok(config)
+}
+
+/// Every configured robot, and the clock publisher if the simulator publishes it.
+async fn declare(
+    session: &zenoh::Session,
+    config: &SimConfig,
+    (flavour, scenarios): (Flavour, &[Scenario]),
+    sim_time: &Arc<AtomicU64>,
+) -> Result<(Vec<SimRobot>, Option<RosPublisher>), SessionError> {
     // In lockstep every sample is on the step's critical path: none waits in a batch, and
     // none may be dropped (the clock, the inputs and the step's order are the loop).
-    let delivery = if config.lockstep_hz.is_some() {
-        Delivery::Lossless
-    } else {
-        Delivery::Batched
+    let delivery = match config.lockstep_hz {
+        Some(_) => Delivery::Lossless,
+        None => Delivery::Batched,
     };
-    for (cfg, scenario) in config.robots.iter().zip(&scenarios) {
-        match SimRobot::declare(&session, flavour, cfg, scenario, sim_time.clone(), delivery).await {
-            Ok(r) => robots.push(r),
-            Err(e) => {
-                tracing::error!("{e}");
-                return ExitCode::FAILURE;
-            }
-        }
+    let mut robots = Vec::new();
+    for (cfg, scenario) in config.robots.iter().zip(scenarios) {
+        robots.push(SimRobot::declare(session, flavour, cfg, scenario, sim_time.clone(), delivery).await?);
     }
-    let clock = if config.publish_clock {
-        let name = topic_name("", &config.transport.clock_topic);
-        match RosPublisher::declare::<Clock>(&session, flavour, &name, delivery).await {
-            Ok(c) => Some(c),
-            Err(e) => {
-                tracing::error!("{e}");
-                return ExitCode::FAILURE;
-            }
+    let clock = match config.publish_clock {
+        true => {
+            let name = topic_name("", &config.transport.clock_topic);
+            Some(RosPublisher::declare::<Clock>(session, flavour, &name, delivery).await?)
         }
-    } else {
-        None
+        false => None,
     };
-    tracing::info!("{} robot(s) at {}x real time", robots.len(), config.speedup);
+    Ok((robots, clock))
+}
+
+/// Runs the robots on a blocking thread until `t_end` or a stop signal; the final time and
+/// the robots.
+async fn simulate(
+    mut robots: Vec<SimRobot>,
+    clock: Option<RosPublisher>,
+    sim_time: Arc<AtomicU64>,
+    config: SimConfig,
+) -> Result<(f64, Vec<SimRobot>), Failure> {
     let shutdown = Arc::new(AtomicBool::new(false));
     let stop = shutdown.clone();
     let worker = tokio::task::spawn_blocking(move || {
         let t = robot_sim::run(&mut robots, clock.as_ref(), &sim_time, &config, &stop);
         (t, robots)
     });
-    let signal_stop = shutdown.clone();
     tokio::spawn(async move {
-        use tokio::signal::unix::{signal, SignalKind};
-        if let Ok(mut term) = signal(SignalKind::terminate()) {
-            tokio::select! {
-                _ = tokio::signal::ctrl_c() => {}
-                _ = term.recv() => {}
-            }
-        } else {
-            let _ = tokio::signal::ctrl_c().await;
-        }
-        signal_stop.store(true, Ordering::Relaxed);
+        stop_signal().await;
+        shutdown.store(true, Ordering::Relaxed);
     });
-    let (t, robots) = match worker.await {
-        Ok(v) => v,
-        Err(e) => {
-            tracing::error!("the simulation stopped: {e}");
-            return ExitCode::FAILURE;
-        }
-    };
+    worker
+        .await
+        .map_err(|e| Failure::run(format!("the simulation stopped: {e}")))
+}
+
+async fn serve(args: Args) -> Result<(), Failure> {
+    let config = load(&args)?;
+    let (flavour, scenarios) = config
+        .validate()
+        .map_err(|e| Failure::input(format!("invalid configuration: {e}")))?;
+    let zenoh_config =
+        session::zenoh_config(config.transport.zenoh_config.as_deref(), &args.transport.session)
+            .map_err(Failure::input)?;
+    let session = session::open(zenoh_config).await.map_err(Failure::run)?;
+    let sim_time = Arc::new(AtomicU64::new(0f64.to_bits()));
+    let (robots, clock) = declare(&session, &config, (flavour, &scenarios), &sim_time)
+        .await
+        .map_err(Failure::run)?;
+    tracing::info!("{} robot(s) at {}x real time", robots.len(), config.speedup);
+    let (t, robots) = simulate(robots, clock, sim_time, config).await?;
     for r in &robots {
         let (received, rejected) = r.counters();
         tracing::info!(
@@ -146,5 +120,11 @@ async fn main() -> ExitCode {
     }
     drop(robots);
     let _ = session.close().await;
-    ExitCode::SUCCESS
+    Ok(())
+}
+
+#[tokio::main]
+async fn main() -> ExitCode {
+    esc_zenoh_node::logging::init();
+    exit_code(serve(Args::parse()).await)
 }

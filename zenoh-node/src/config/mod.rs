@@ -3,17 +3,17 @@
 //! preset; every error names the field and the value, and comes before anything is published.
 
 mod document;
+mod node_robot;
 mod options;
-mod robot;
 mod transport;
 
 pub(crate) use document::invalid;
 pub use document::{check_name, read_document, resolve, ConfigError};
+pub use node_robot::{build_scenario, RobotConfig, ScenarioOverrides, DEFAULT_PRESET};
 pub use options::{CmdVelType, MeasurementSource, PoseSource, RobotModel, SecondSource};
-pub use robot::{build_scenario, RobotConfig, ScenarioOverrides, DEFAULT_PRESET};
-pub use transport::TransportConfig;
+pub use transport::{TransportConfig, TransportFlags};
 
-use crate::keys::Flavour;
+use crate::transport::keys::Flavour;
 use esc_core::Scenario;
 use serde::Deserialize;
 use std::path::Path;

@@ -2,7 +2,7 @@
 //! from.
 
 use crate::cdr::{Float32, Float64, Odometry, PoseStamped, Twist, TwistStamped};
-use crate::keys::MessageType;
+use crate::transport::keys::MessageType;
 use serde::{Deserialize, Serialize};
 
 /// The robot model: speed limits and command quantisation.

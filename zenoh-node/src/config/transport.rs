@@ -1,7 +1,8 @@
 //! How the process reaches zenoh and which ROS 2 flavour it speaks.
 
 use super::document::{invalid, ConfigError};
-use crate::keys::{Distro, Flavour};
+use crate::transport::keys::{Distro, Flavour};
+use crate::transport::session::SessionFlags;
 use serde::Deserialize;
 use std::path::PathBuf;
 
@@ -67,5 +68,31 @@ impl TransportConfig {
             ));
         }
         Ok(())
+    }
+}
+
+/// The flags both binaries take over their file's transport keys and zenoh configuration.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct TransportFlags {
+    /// A zenoh configuration file (json5), used untouched; overrides the one the config names.
+    #[arg(long)]
+    pub zenoh_config: Option<PathBuf>,
+    /// `ros2dds` or `rmw_zenoh`.
+    #[arg(long)]
+    pub flavour: Option<String>,
+    /// The zenoh session's overrides.
+    #[command(flatten)]
+    pub session: SessionFlags,
+}
+
+impl TransportFlags {
+    /// Sets the flags given over `transport`.
+    pub fn apply(&self, transport: &mut TransportConfig) {
+        if let Some(z) = &self.zenoh_config {
+            transport.zenoh_config = Some(z.clone());
+        }
+        if let Some(f) = &self.flavour {
+            transport.flavour = f.clone();
+        }
     }
 }

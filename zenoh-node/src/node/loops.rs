@@ -1,11 +1,11 @@
 //! The `esc-node` loops: every robot on the wall clock, or stepped by the clock topic.
 
-use super::robot::RobotNode;
-use crate::clock::{ClockSample, NodeClock, SimClock};
-use crate::control::Input;
-use crate::keys::Flavour;
-use crate::session::SessionError;
+use super::robot_node::RobotNode;
+use crate::node::clock::{ClockSample, NodeClock, SimClock};
+use crate::node::control::Input;
 use crate::sync::lock;
+use crate::transport::keys::Flavour;
+use crate::transport::session::SessionError;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -30,7 +30,7 @@ const SPIN: Duration = Duration::from_millis(1);
 /// repeated). With `priority` > 0 the thread first asks for SCHED_FIFO at that priority.
 pub fn run(nodes: &[RobotNode], clock: &NodeClock, shutdown: &AtomicBool, priority: u8) {
     if priority > 0 {
-        if let Err(e) = crate::realtime::raise(priority) {
+        if let Err(e) = crate::node::realtime::raise(priority) {
             tracing::warn!("control loop at normal priority ({e})");
         }
     }

@@ -1,18 +1,33 @@
 //! `esc-node`: for each robot, subscribers that keep the latest pose and measurement, a fixed-
 //! rate loop that runs the core controller and publishes cmd_vel, telemetry, the enable switch,
 //! the parameter queryable and the liveliness token.
+//!
+//! * [`clock`]: wall time or the clock topic; [`run`] and [`ClockDriven`]: the loops on each;
+//!   [`realtime`]: SCHED_FIFO for the wall-clock loop.
+//! * [`watchdog`], [`control`]: one robot's step, failing safe to zero velocity; [`delay`]:
+//!   the pose age and the delay compensation measured from it.
+//! * [`telemetry`], [`visualisation`], [`source`]: what each step tells (CBOR telemetry; J,
+//!   J̃, the averaged path and the target for rviz2 and Foxglove; the source estimate).
 
+pub mod clock;
+pub mod control;
 mod declare;
+pub mod delay;
 mod loops;
-mod robot;
+pub mod realtime;
+mod robot_node;
+pub mod source;
+pub mod telemetry;
+pub mod visualisation;
+pub mod watchdog;
 
 pub use declare::parse_enable;
 pub use loops::{run, ClockDriven, LoopStats};
-pub use robot::RobotNode;
+pub use robot_node::RobotNode;
 
 use crate::cdr::Float64;
 use crate::config::MeasurementSource;
-use crate::keys::{esc_key, topic_key, topic_name, Flavour};
+use crate::transport::keys::{esc_key, topic_key, topic_name, Flavour};
 
 /// The keys a robot uses, one per line (`esc-node --check`).
 pub fn describe_keys(flavour: Flavour, robot: &crate::config::ValidRobot) -> String {

@@ -4,7 +4,7 @@ use crate::config::{
     build_scenario, check_name, invalid, read_document, resolve, CmdVelType, ConfigError, RobotModel,
     ScenarioOverrides, TransportConfig, DEFAULT_PRESET,
 };
-use crate::keys::Flavour;
+use crate::transport::keys::Flavour;
 use esc_core::Scenario;
 use serde::Deserialize;
 use std::path::Path;

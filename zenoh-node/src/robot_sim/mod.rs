@@ -5,9 +5,9 @@
 //! the clock, at a chosen multiple of real time.
 
 mod config;
-mod robot;
 mod run;
+mod sim_robot;
 
 pub use config::{Sensor, SimConfig, SimRobotConfig};
-pub use robot::SimRobot;
 pub use run::run;
+pub use sim_robot::SimRobot;

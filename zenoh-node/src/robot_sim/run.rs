@@ -1,10 +1,10 @@
 //! The simulation loop: publishes, steps and keeps pace, in lockstep with the nodes if asked.
 
 use super::config::SimConfig;
-use super::robot::SimRobot;
+use super::sim_robot::SimRobot;
 use crate::cdr::{Clock, Message, Time};
-use crate::publisher::RosPublisher;
 use crate::sync::lock;
+use crate::transport::publisher::RosPublisher;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 

@@ -8,10 +8,8 @@ use crate::cdr::{
     Covariance, Header, Message, Pose, PoseWithCovariance, PoseWithCovarianceStamped, Quaternion, Time,
     Vector3,
 };
-use crate::control::Step;
-use crate::keys::{esc_key, Flavour};
-use crate::publisher::{Delivery, RosPublisher};
-use crate::session::SessionError;
+use crate::node::control::Step;
+use crate::transport::publisher::RosPublisher;
 use esc_core::estimate::{SourceEstimate, CHI2_2_99};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -27,25 +25,13 @@ pub struct SourcePublisher {
 }
 
 impl SourcePublisher {
-    /// The publisher `<ns>/esc/source` of a node running at `rate_hz`.
-    pub async fn declare(
-        session: &zenoh::Session,
-        flavour: Flavour,
-        ns: &str,
-        rate_hz: f64,
-    ) -> Result<Self, SessionError> {
-        let key = esc_key(ns, "source");
-        Ok(Self {
-            publisher: RosPublisher::declare::<PoseWithCovarianceStamped>(
-                session,
-                flavour,
-                &key,
-                Delivery::Batched,
-            )
-            .await?,
+    /// The source publisher `<ns>/esc/source` (`publisher`) of a node running at `rate_hz`.
+    pub fn new(publisher: RosPublisher, rate_hz: f64) -> Self {
+        Self {
+            publisher,
             second_steps: (rate_hz.round() as u64).max(1),
             steps: AtomicU64::new(0),
-        })
+        }
     }
 
     /// After each step: the estimate, once a second, stamped `stamp`.

@@ -6,11 +6,12 @@
 //! no condition of `esc check` may fail that passes at the configured gains (for the quartic,
 //! Theorem 1's Ω bound grows with c a³). A refusal names the range.
 
-use crate::control::RobotControl;
-use crate::session::{declare_error, SessionError};
+use crate::node::control::RobotControl;
 use crate::sync::lock;
+use crate::transport::session::{declare_error, SessionError};
 use esc_core::scenario::keys::{self, Key, KeyType};
 use esc_core::Scenario;
+use serde::ser::{Serialize, SerializeMap, Serializer};
 use std::sync::LazyLock;
 use std::sync::{Arc, Mutex};
 use zenoh::query::Queryable;
@@ -176,21 +177,40 @@ pub fn update(scenario: &Scenario, assignments: &[(String, String)]) -> Result<S
     scenario.with_overrides(overrides).map_err(|e| e.to_string())
 }
 
-/// The parameters as a json object.
-pub fn describe(s: &Scenario, enabled: bool) -> String {
-    let fields: Vec<String> = ENTRIES
-        .iter()
-        .map(|e| {
-            let value = match e.value(s) {
-                Value::Bool(b) => b.to_string(),
-                Value::Integer(i) => i.to_string(),
-                Value::Double(x) => x.to_string(),
-                Value::Text(t) => format!("\"{t}\""),
-            };
-            format!("\"{}\":{value}", e.name)
-        })
-        .collect();
-    format!("{{{},\"enabled\":{enabled}}}", fields.join(","))
+impl Serialize for Value {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match *self {
+            Value::Bool(b) => s.serialize_bool(b),
+            Value::Integer(i) => s.serialize_i64(i),
+            // An integral double as an integer (`"law.c":10`), as the queryable has always
+            // written it.
+            Value::Double(x) if x.fract() == 0.0 && x.abs() < 9e15 => s.serialize_i64(x as i64),
+            Value::Double(x) => s.serialize_f64(x),
+            Value::Text(t) => s.serialize_str(t),
+        }
+    }
+}
+
+/// The exposed parameters of a scenario and the enable switch, in [`ENTRIES`]' order.
+struct Described<'a> {
+    scenario: &'a Scenario,
+    enabled: bool,
+}
+
+impl Serialize for Described<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(ENTRIES.len() + 1))?;
+        for e in ENTRIES.iter() {
+            map.serialize_entry(e.name, &e.value(self.scenario))?;
+        }
+        map.serialize_entry("enabled", &self.enabled)?;
+        map.end()
+    }
+}
+
+/// The parameters as a json object (a value the scenario lacks is `null`).
+pub fn describe(scenario: &Scenario, enabled: bool) -> String {
+    serde_json::to_string(&Described { scenario, enabled }).expect("parameters always encode")
 }
 
 /// The gains the robot runs with: the configured scenario, the current one, and the control
@@ -227,9 +247,7 @@ impl Tuning {
     pub fn apply(&self, assignments: &[(String, String)]) -> Result<Scenario, String> {
         let mut current = lock(&self.current);
         let next = update_within(&self.configured, &current, assignments)?;
-        let mut c = lock(&self.control);
-        c.controller.law.a = next.law.a;
-        c.controller.law.c = next.law.c;
+        lock(&self.control).retune(&next);
         *current = next.clone();
         Ok(next)
     }
@@ -273,7 +291,57 @@ pub async fn declare(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use esc_core::preset;
+    use crate::config::MeasurementSource;
+    use esc_core::{preset, Controller};
+
+    /// A reading at `t` and the step on it.
+    fn step_at(control: &Mutex<RobotControl>, t: f64) -> crate::node::control::Step {
+        let mut c = lock(control);
+        c.measurement_arrived(reading(t), t);
+        c.step(t)
+    }
+
+    fn reading(t: f64) -> f64 {
+        0.26 - 0.5 * t
+    }
+
+    #[test]
+    fn every_tunable_key_reaches_the_running_controller() {
+        // Table 1's robot has no limits and sends the law's value: a controller built afresh
+        // from the tuned scenario, fed the same readings, gives the same command. The times
+        // are off the grid of ε/6 (ε = 1 ms) where the feedback harmonic sin(6πt/ε) is zero.
+        let s = preset("table1").unwrap();
+        for key in keys::tunable_keys() {
+            let control = Arc::new(Mutex::new(RobotControl::new(
+                &s,
+                MeasurementSource::Float64,
+                1.0,
+                true,
+            )));
+            let tuning = Tuning::new(s.clone(), control.clone());
+            let mut untuned = Controller::from_scenario(&s);
+            for t in [0.0, 0.0101] {
+                step_at(&control, t);
+                untuned.update(t, reading(t)).unwrap();
+            }
+            let value = gain(&s, key) / 2.0;
+            let tuned = tuning.apply(&[(key.to_string(), value.to_string())]).unwrap();
+            assert_eq!((gain(&tuned, key), gain(&tuning.current(), key)), (value, value));
+            let mut reference = Controller::from_scenario(&tuned);
+            for t in [0.0, 0.0101] {
+                reference.update(t, reading(t)).unwrap();
+            }
+            let step = step_at(&control, 0.02043);
+            let expected = reference.update(0.02043, reading(0.02043)).unwrap();
+            assert_eq!((step.v, step.omega), (expected.v, expected.omega), "{key}");
+            let before = untuned.update(0.02043, reading(0.02043)).unwrap();
+            assert!(
+                (step.v - before.v).abs() > 1e-6,
+                "{key} leaves Table 1's command at {}: test it on a scenario where it acts",
+                before.v
+            );
+        }
+    }
 
     #[test]
     fn only_gains_change_and_are_validated() {
@@ -288,6 +356,13 @@ mod tests {
             .unwrap_err()
             .contains("not a number"));
         assert!(describe(&s, true).contains("\"law.c\":10"));
+        let mut unset = s.clone();
+        unset.law.omega = f64::NAN;
+        assert!(
+            describe(&unset, true).contains("\"law.omega\":null"),
+            "{}",
+            describe(&unset, true)
+        );
     }
 
     #[test]

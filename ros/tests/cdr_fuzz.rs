@@ -1,7 +1,7 @@
 //! Fuzzing the CDR decoder: arbitrary bytes, and valid samples with bytes flipped or cut,
 //! decode to a value or a typed error, never a panic; valid samples round-trip.
 
-use esc_zenoh_node::cdr::*;
+use esc_ros::cdr::*;
 use proptest::prelude::*;
 
 fn decode_all(bytes: &[u8]) {

@@ -4,18 +4,18 @@
 
 use crate::config::MeasurementSource;
 pub use crate::config::SecondSource;
-pub use crate::delay::Ages;
-use crate::delay::MeasuredDelay;
-use crate::watchdog::{Latest, Watchdog};
+pub use crate::node::delay::Ages;
+use crate::node::delay::MeasuredDelay;
+use crate::node::watchdog::{Latest, Watchdog};
 use esc_core::estimate::{SourceEstimate, SourceLocator};
 use esc_core::law::RestPhase;
 use esc_core::objective::{Field, Objective};
 use esc_core::unicycle::{Command, Pose};
 use esc_core::{Controller, ControllerError, Scenario};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// What the last step did.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum State {
     /// No step yet.
@@ -44,7 +44,7 @@ impl State {
 }
 
 /// The inputs whose publisher the node tracks.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Input {
     /// The pose topic.
@@ -81,7 +81,7 @@ fn hex(gid: &[u8; 16]) -> String {
 }
 
 /// Message counters of one robot.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct Counters {
     /// Samples decoded and taken.
     pub received: u64,
@@ -90,11 +90,13 @@ pub struct Counters {
     /// Steps that found their input stale.
     pub stale: u64,
     /// Of `rejected`, the poses whose header stamp was outside the window.
+    #[serde(default)]
     pub stamp_rejected: u64,
 }
 
-/// The result of one step, for the publisher and the telemetry.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// The result of one step, for the publisher and the telemetry (its field names are the
+/// telemetry's).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Step {
     /// Node time of the step, s.
     pub t: f64,
@@ -116,12 +118,82 @@ pub struct Step {
     pub omega: f64,
     /// What the step did.
     pub state: State,
-    /// Where the rest supervisor is (seeking without `law.rest = "auto"`).
+    /// Where the rest supervisor is: `seeking`, `settling` or `resting` (always `seeking`
+    /// without `law.rest = "auto"`).
+    #[serde(default, with = "rest_name")]
     pub rest: RestPhase,
     /// The source gets away faster than the law follows.
+    #[serde(default)]
     pub lost: bool,
-    /// Where the controller says the source is (settling or at rest).
+    /// Where the controller says the source is (settling or at rest): `source_x`, `source_y`
+    /// and `source_radius`, the radius that holds the source with 99 % confidence, m.
+    #[serde(flatten, with = "source_fields")]
     pub source: Option<SourceEstimate>,
+}
+
+/// A rest phase by its telemetry name (`seeking`, `settling`, `resting`).
+mod rest_name {
+    use esc_core::law::RestPhase;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    const NAMES: [(RestPhase, &str); 3] = [
+        (RestPhase::Seeking, "seeking"),
+        (RestPhase::Settling, "settling"),
+        (RestPhase::Resting, "resting"),
+    ];
+
+    fn name(phase: RestPhase) -> &'static str {
+        NAMES
+            .iter()
+            .find(|(p, _)| *p == phase)
+            .map_or("seeking", |(_, n)| n)
+    }
+
+    pub fn serialize<S: Serializer>(phase: &RestPhase, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(name(*phase))
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<RestPhase, D::Error> {
+        let text = String::deserialize(d)?;
+        NAMES
+            .iter()
+            .find(|(_, n)| *n == text)
+            .map(|(p, _)| *p)
+            .ok_or_else(|| serde::de::Error::unknown_variant(&text, &["seeking", "settling", "resting"]))
+    }
+}
+
+/// A source estimate as the telemetry's three optional fields.
+mod source_fields {
+    use esc_core::estimate::SourceEstimate;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Serialize, Deserialize, Default)]
+    struct Fields {
+        #[serde(default)]
+        source_x: Option<f64>,
+        #[serde(default)]
+        source_y: Option<f64>,
+        #[serde(default)]
+        source_radius: Option<f64>,
+    }
+
+    pub fn serialize<S: Serializer>(e: &Option<SourceEstimate>, s: S) -> Result<S::Ok, S::Error> {
+        Fields {
+            source_x: e.map(|e| e.x),
+            source_y: e.map(|e| e.y),
+            source_radius: e.map(|e| e.radius),
+        }
+        .serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<SourceEstimate>, D::Error> {
+        let f = Fields::deserialize(d)?;
+        Ok(match (f.source_x, f.source_y, f.source_radius) {
+            (Some(x), Some(y), Some(radius)) => Some(SourceEstimate { x, y, radius }),
+            _ => None,
+        })
+    }
 }
 
 /// One robot's controller with its inputs.
@@ -190,6 +262,14 @@ impl RobotControl {
         }
     }
 
+    /// Runs on with every key of `scenario` (a retuned one); a measured τc stays the measured one.
+    pub fn retune(&mut self, scenario: &Scenario) {
+        self.controller.retune(scenario);
+        if let Some(delay) = &self.measured_delay {
+            self.controller.law = self.controller.law.with_delay_compensation(delay.applied());
+        }
+    }
+
     /// A sample on `input` from publisher `gid`: the first publisher is remembered; another one
     /// is a conflict, and the first conflict returns the log line naming both.
     pub fn source_seen(&mut self, input: Input, gid: [u8; 16]) -> Option<String> {
@@ -217,16 +297,19 @@ impl RobotControl {
 
     /// A pose arrived at `now`; a non-finite one is kept (the next step commands zero) and counted.
     pub fn pose_arrived(&mut self, pose: Pose, now: f64) {
-        if [pose.x, pose.y, pose.theta].iter().all(|v| v.is_finite()) {
-            self.counters.received += 1;
-        } else {
-            self.counters.rejected += 1;
-        }
-        self.pose = Some(Latest {
-            value: pose,
-            arrived: now,
-        });
+        let finite = [pose.x, pose.y, pose.theta].iter().all(|v| v.is_finite());
+        self.pose = Some(self.counted(pose, finite, now));
         self.pose_age = None;
+    }
+
+    /// An input's value as it arrived at `now`, counted as received, or rejected when it is not
+    /// finite (kept all the same: the next step commands zero).
+    fn counted<T>(&mut self, value: T, finite: bool, now: f64) -> Latest<T> {
+        match finite {
+            true => self.counters.received += 1,
+            false => self.counters.rejected += 1,
+        }
+        Latest { value, arrived: now }
     }
 
     /// A pose stamped `age` seconds before the node's clock arrived at `now`: its age is
@@ -248,15 +331,7 @@ impl RobotControl {
 
     /// A measured J arrived at `now`; a non-finite one is kept (the next step commands zero) and counted.
     pub fn measurement_arrived(&mut self, j: f64, now: f64) {
-        if j.is_finite() {
-            self.counters.received += 1;
-        } else {
-            self.counters.rejected += 1;
-        }
-        self.measurement = Some(Latest {
-            value: j,
-            arrived: now,
-        });
+        self.measurement = Some(self.counted(j, j.is_finite(), now));
     }
 
     /// Inputs that arrived before the clock topic's first sample (stamped NaN) count as

@@ -1,7 +1,7 @@
 //! The parameter services of a node: their names, types, hashes and rmw_zenoh keys.
 
-use crate::graph::NODE_NAME;
-use crate::keys::{is_rihs01, Distro, HUMBLE_HASH};
+use crate::ros_graph::tokens::NODE_NAME;
+use crate::transport::keys::{is_rihs01, Distro, HUMBLE_HASH};
 
 /// `(service name leaf, type name, Jazzy RIHS01 hash)` of each [`Service`], in its order (the
 /// hashes as rmw_zenoh announces Jazzy's rcl_interfaces services).
@@ -94,7 +94,7 @@ impl Service {
 
     /// `tb3_0/esc_node/get_parameters` for namespace `tb3_0`.
     pub fn name(self, ns: &str) -> String {
-        let node = crate::keys::topic_name(ns, NODE_NAME);
+        let node = crate::transport::keys::topic_name(ns, NODE_NAME);
         format!("{node}/{}", self.leaf())
     }
 

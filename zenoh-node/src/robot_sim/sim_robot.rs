@@ -7,10 +7,10 @@ use crate::cdr::{
     PoseWithCovariance, Quaternion, Time, Twist, TwistStamped, TwistWithCovariance, Vector3,
 };
 use crate::config::CmdVelType;
-use crate::keys::{admits, topic_name, Flavour};
-use crate::publisher::{Delivery, RosPublisher};
-use crate::session::{declare_error, SessionError};
 use crate::sync::lock;
+use crate::transport::keys::{admits, topic_name, Flavour};
+use crate::transport::publisher::{Delivery, RosPublisher};
+use crate::transport::session::{declare_error, SessionError};
 use esc_core::measurement::{quantise, HeldNoise, SensorLag};
 use esc_core::objective::{Field, Motion, Objective};
 use esc_core::unicycle::{Command, Limits, Pose};
@@ -103,6 +103,86 @@ fn command_of(t: &Twist) -> Command {
     }
 }
 
+/// The cmd_vel subscriber: decoded commands go to `inbox`, stamped with the sim time
+/// (`sim_time`, f64 bits, s), and each arrival notifies `arrival`.
+async fn subscribe_commands(
+    session: &zenoh::Session,
+    flavour: Flavour,
+    cfg: &SimRobotConfig,
+    sim_time: Arc<AtomicU64>,
+    (inbox, arrival): (Arc<Mutex<Inbox>>, Arc<Condvar>),
+) -> Result<Subscriber<()>, SessionError> {
+    let cmd_name = topic_name(cfg.namespace.trim_matches('/'), &cfg.cmd_vel_topic);
+    let cmd_key = cfg.cmd_vel_type.message_type().topic_key(flavour, &cmd_name);
+    let stamped = cfg.cmd_vel_type == CmdVelType::TwistStamped;
+    session
+        .declare_subscriber(cmd_key.clone())
+        .callback(move |sample| {
+            let bytes = sample.payload().to_bytes();
+            let attachment = sample.attachment().map(|a| a.to_bytes());
+            // rmw_zenoh drops a sample without its attachment, as the robot's rmw would.
+            let decoded = admits(flavour, attachment.as_deref())
+                .then(|| match stamped {
+                    true => TwistStamped::from_cdr(&bytes).map(|m| m.twist).ok(),
+                    false => Twist::from_cdr(&bytes).ok(),
+                })
+                .flatten();
+            let now = f64::from_bits(sim_time.load(Ordering::Acquire));
+            let mut inbox = lock(&inbox);
+            match decoded {
+                Some(twist) => {
+                    inbox.received += 1;
+                    inbox.pending.push((now, command_of(&twist)));
+                }
+                None => inbox.rejected += 1,
+            }
+            arrival.notify_all();
+        })
+        .await
+        .map_err(|e| declare_error(&cmd_key, e))
+}
+
+/// The robot's publishers: odom, the optional pose and the optional sensor.
+struct Outputs {
+    odom: RosPublisher,
+    pose_out: Option<RosPublisher>,
+    sensor: Option<(Sensor, RosPublisher, Every)>,
+}
+
+impl Outputs {
+    async fn declare(
+        session: &zenoh::Session,
+        flavour: Flavour,
+        cfg: &SimRobotConfig,
+        delivery: Delivery,
+    ) -> Result<Self, SessionError> {
+        let name = |topic: &str| topic_name(cfg.namespace.trim_matches('/'), topic);
+        let odom =
+            RosPublisher::declare::<Odometry>(session, flavour, &name(&cfg.odom_topic), delivery).await?;
+        let pose_out = match &cfg.pose_topic {
+            Some(p) => {
+                Some(RosPublisher::declare::<PoseStamped>(session, flavour, &name(p), delivery).await?)
+            }
+            None => None,
+        };
+        let sensor_name = name(&cfg.sensor_topic);
+        let sensor = match cfg.sensor {
+            Sensor::None => None,
+            Sensor::Float32 => {
+                Some(RosPublisher::declare::<Float32>(session, flavour, &sensor_name, delivery).await?)
+            }
+            Sensor::Float64 => {
+                Some(RosPublisher::declare::<Float64>(session, flavour, &sensor_name, delivery).await?)
+            }
+        };
+        Ok(Self {
+            odom,
+            pose_out,
+            sensor: sensor.map(|p| (cfg.sensor, p, Every::new(cfg.sensor_rate_hz))),
+        })
+    }
+}
+
 impl SimRobot {
     /// Declares the robot's cmd_vel subscriber and its odom, pose and sensor publishers; it
     /// starts at the scenario's initial pose, and `sim_time` (f64 bits, s) times command arrivals.
@@ -114,63 +194,12 @@ impl SimRobot {
         sim_time: Arc<AtomicU64>,
         delivery: Delivery,
     ) -> Result<Self, SessionError> {
-        let ns = cfg.namespace.trim_matches('/');
         let inbox = Arc::new(Mutex::new(Inbox::default()));
-        let cmd_name = topic_name(ns, &cfg.cmd_vel_topic);
-        let cmd_key = cfg.cmd_vel_type.message_type().topic_key(flavour, &cmd_name);
-        let stamped = cfg.cmd_vel_type == CmdVelType::TwistStamped;
         let arrival = Arc::new(Condvar::new());
-        let (sink, notify) = (inbox.clone(), arrival.clone());
-        let cmd_vel = session
-            .declare_subscriber(cmd_key.clone())
-            .callback(move |sample| {
-                let bytes = sample.payload().to_bytes();
-                let attachment = sample.attachment().map(|a| a.to_bytes());
-                // rmw_zenoh drops a sample without its attachment, as the robot's rmw would.
-                let decoded = admits(flavour, attachment.as_deref())
-                    .then(|| {
-                        if stamped {
-                            TwistStamped::from_cdr(&bytes).map(|m| m.twist).ok()
-                        } else {
-                            Twist::from_cdr(&bytes).ok()
-                        }
-                    })
-                    .flatten();
-                let now = f64::from_bits(sim_time.load(Ordering::Acquire));
-                let mut inbox = lock(&sink);
-                match decoded {
-                    Some(twist) => {
-                        inbox.received += 1;
-                        inbox.pending.push((now, command_of(&twist)));
-                    }
-                    None => inbox.rejected += 1,
-                }
-                notify.notify_all();
-            })
-            .await
-            .map_err(|e| declare_error(&cmd_key, e))?;
-        let odom =
-            RosPublisher::declare::<Odometry>(session, flavour, &topic_name(ns, &cfg.odom_topic), delivery)
-                .await?;
-        let pose_out = match &cfg.pose_topic {
-            Some(p) => Some(
-                RosPublisher::declare::<PoseStamped>(session, flavour, &topic_name(ns, p), delivery).await?,
-            ),
-            None => None,
-        };
-        let sensor_name = topic_name(ns, &cfg.sensor_topic);
-        let sensor = match cfg.sensor {
-            Sensor::None => None,
-            Sensor::Float32 => {
-                Some(RosPublisher::declare::<Float32>(session, flavour, &sensor_name, delivery).await?)
-            }
-            Sensor::Float64 => {
-                Some(RosPublisher::declare::<Float64>(session, flavour, &sensor_name, delivery).await?)
-            }
-        }
-        .map(|p| (cfg.sensor, p, Every::new(cfg.sensor_rate_hz)));
-        let m = &scenario.measurement;
-        let r = &scenario.robot;
+        let signals = (inbox.clone(), arrival.clone());
+        let cmd_vel = subscribe_commands(session, flavour, cfg, sim_time, signals).await?;
+        let outputs = Outputs::declare(session, flavour, cfg, delivery).await?;
+        let (m, r) = (&scenario.measurement, &scenario.robot);
         Ok(Self {
             pose: Pose {
                 x: r.x0,
@@ -181,10 +210,7 @@ impl SimRobot {
             objective: scenario.objective(),
             motion: scenario.motion(),
             limits: scenario.limits(),
-            lag: (m.lag > 0.0).then(|| {
-                let j0 = scenario.objective().value(r.x0, r.y0);
-                SensorLag::new(m.lag, j0)
-            }),
+            lag: (m.lag > 0.0).then(|| SensorLag::new(m.lag, scenario.objective().value(r.x0, r.y0))),
             noise: (m.noise_variance > 0.0)
                 .then(|| HeldNoise::new(m.noise_variance, m.noise_sample_time, m.seed)),
             quantum: m.quantum,
@@ -194,10 +220,10 @@ impl SimRobot {
             last_command: f64::NEG_INFINITY,
             inbox,
             arrival,
-            odom,
+            odom: outputs.odom,
             odom_every: Every::new(cfg.odom_rate_hz),
-            pose_out,
-            sensor,
+            pose_out: outputs.pose_out,
+            sensor: outputs.sensor,
             _cmd_vel: cmd_vel,
         })
     }

@@ -1,8 +1,8 @@
 //! Node time: seconds since the node started (wall clock), or the clock topic (`use_sim_time`).
 
 use crate::cdr::{Clock, Message};
-use crate::keys::{topic_key, topic_name, Attachment, Flavour};
-use crate::session::{declare_error, SessionError};
+use crate::transport::keys::{topic_key, topic_name, Attachment, Flavour};
+use crate::transport::session::{declare_error, SessionError};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::Instant;

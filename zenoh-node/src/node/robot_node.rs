@@ -2,15 +2,15 @@
 
 use crate::cdr::{Header, Message, Time, Twist, TwistStamped};
 use crate::config::CmdVelType;
-use crate::control::{RobotControl, Step};
-use crate::keys::esc_key;
-use crate::publisher::RosPublisher;
+use crate::node::control::{RobotControl, Step};
+use crate::node::source::SourcePublisher;
+use crate::node::telemetry::Telemetry;
+use crate::node::visualisation::Visualisation;
 use crate::record::{Channel, RecordError, Recorder};
-use crate::ros_params::RosParameters;
-use crate::source::SourcePublisher;
+use crate::ros_graph::services::RosParameters;
 use crate::sync::lock;
-use crate::telemetry::Telemetry;
-use crate::visualisation::Visualisation;
+use crate::transport::keys::esc_key;
+use crate::transport::publisher::RosPublisher;
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Instant;
 use zenoh::liveliness::LivelinessToken;

@@ -5,6 +5,21 @@ fn burger() -> RobotControl {
     RobotControl::new(&preset("table2").unwrap(), MeasurementSource::Known, 0.5, true)
 }
 
+/// The state of the step at `t`, which must command zero velocity.
+fn stopped(r: &mut RobotControl, t: f64) -> State {
+    let s = r.step(t);
+    assert_eq!((s.v, s.omega), (0.0, 0.0), "{:?} at t = {t}", s.state);
+    s.state
+}
+
+/// A Burger whose first pose arrived at `arrived` and whose step at `t` ran.
+fn running(arrived: f64, t: f64) -> RobotControl {
+    let mut r = burger();
+    r.pose_arrived(at(1.6, -1.4), arrived);
+    assert_eq!(r.step(t).state, State::Running);
+    r
+}
+
 fn at(x: f64, y: f64) -> Pose {
     Pose { x, y, theta: 0.0 }
 }
@@ -44,8 +59,7 @@ fn a_second_publisher_faults_once_named_or_only_warns() {
         "one line, not one per sample"
     );
     r.pose_arrived(at(1.6, -1.4), 0.03);
-    let s = r.step(0.04);
-    assert_eq!((s.state, s.v, s.omega), (State::Fault, 0.0, 0.0));
+    assert_eq!(stopped(&mut r, 0.04), State::Fault);
     let mut w = burger();
     w.second_source = SecondSource::Warn;
     w.pose_arrived(at(1.6, -1.4), 0.0);
@@ -66,32 +80,24 @@ fn a_second_clock_publisher_faults_like_a_second_pose() {
         "{line}"
     );
     r.pose_arrived(at(1.6, -1.4), 0.03);
-    let s = r.step(0.04);
-    assert_eq!((s.state, s.v, s.omega), (State::Fault, 0.0, 0.0));
+    assert_eq!(stopped(&mut r, 0.04), State::Fault);
 }
 
 #[test]
 fn stale_nan_and_disabled_give_zero() {
-    let mut r = burger();
-    r.pose_arrived(at(1.6, -1.4), 0.0);
-    assert_eq!(r.step(0.5).state, State::Running);
-    let s = r.step(0.52);
-    assert_eq!((s.state, s.v, s.omega), (State::Stale, 0.0, 0.0));
+    let mut r = running(0.0, 0.5);
+    assert_eq!(stopped(&mut r, 0.52), State::Stale);
     r.pose_arrived(at(f64::NAN, -1.4), 0.6);
-    let s = r.step(0.62);
-    assert_eq!((s.state, s.v, s.omega), (State::Fault, 0.0, 0.0));
+    assert_eq!(stopped(&mut r, 0.62), State::Fault);
     assert_eq!(r.counters.rejected, 1);
     r.pose_arrived(at(1.6, -1.4), 0.7);
     r.enabled = false;
-    let s = r.step(0.72);
-    assert_eq!((s.state, s.v, s.omega), (State::Disabled, 0.0, 0.0));
+    assert_eq!(stopped(&mut r, 0.72), State::Disabled);
 }
 
 #[test]
 fn a_clock_restart_resumes_control() {
-    let mut r = burger();
-    r.pose_arrived(at(1.6, -1.4), 100.0);
-    assert_eq!(r.step(100.02).state, State::Running);
+    let mut r = running(100.0, 100.02);
     let s = r.step(0.0);
     assert_eq!(s.state, State::Stale);
     r.pose_arrived(at(1.6, -1.4), 0.01);

@@ -7,10 +7,10 @@
 use crate::cdr::{
     Float64, Header, Message, Path, PointStamped, Pose, PoseStamped, Quaternion, Time, Vector3,
 };
-use crate::control::Step;
-use crate::keys::{esc_key, Flavour};
-use crate::publisher::{Delivery, RosPublisher};
-use crate::session::SessionError;
+use crate::node::control::Step;
+use crate::transport::keys::{esc_key, Flavour};
+use crate::transport::publisher::{Delivery, RosPublisher};
+use crate::transport::session::SessionError;
 use std::collections::VecDeque;
 use std::sync::Mutex;
 

@@ -3,7 +3,7 @@
 use super::messages::{Parameter, ParameterValue};
 use super::service::Service;
 use crate::cdr::{CdrError, Reader, Writer};
-use crate::params::{self, Tuning, TUNABLE};
+use crate::ros_graph::params::{self, Tuning, TUNABLE};
 use esc_core::Scenario;
 
 impl From<params::Value> for ParameterValue {

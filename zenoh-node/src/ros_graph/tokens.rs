@@ -7,7 +7,7 @@
 //! inside a name is `%`, an empty namespace or enclave is `/` (so `%`).
 
 use crate::cdr::Message;
-use crate::keys::{Distro, MessageType};
+use crate::transport::keys::{Distro, MessageType};
 use std::sync::atomic::{AtomicU32, Ordering};
 
 /// The ROS node name each robot's controller appears under (in the robot's namespace).

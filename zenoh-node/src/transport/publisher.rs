@@ -2,9 +2,9 @@
 //! (sequence number, timestamp, GID) when that is the flavour.
 
 use crate::cdr::Message;
-use crate::keys::{publisher_gid, topic_key, AttachmentSequence, Flavour};
-use crate::session::{declare_error, SessionError};
 use crate::sync::lock;
+use crate::transport::keys::{publisher_gid, topic_key, AttachmentSequence, Flavour};
+use crate::transport::session::{declare_error, SessionError};
 use std::sync::Mutex;
 use zenoh::pubsub::Publisher;
 use zenoh::qos::{CongestionControl, Priority};

@@ -5,7 +5,7 @@
 //! a failure answers `error: <reason>`. Types: Twist TwistStamped Odometry PoseStamped
 //! PoseWithCovarianceStamped Float32 Float64 Clock.
 
-use esc_zenoh_node::cdr::{
+use esc_ros::cdr::{
     Clock, Float32, Float64, Message, Odometry, PoseStamped, PoseWithCovarianceStamped, Twist, TwistStamped,
 };
 use serde::{de::DeserializeOwned, Serialize};

@@ -16,10 +16,10 @@ pub use requests::answer;
 pub use service::Service;
 
 use crate::cdr::{Message, Time};
-use crate::graph::NODE_NAME;
-use crate::keys::{topic_key, unix_ns, Attachment, AttachmentSequence, Distro, Flavour};
-use crate::params::Tuning;
-use crate::session::{declare_error, SessionError};
+use crate::ros_graph::params::Tuning;
+use crate::ros_graph::tokens::NODE_NAME;
+use crate::transport::keys::{topic_key, unix_ns, Attachment, AttachmentSequence, Distro, Flavour};
+use crate::transport::session::{declare_error, SessionError};
 use std::sync::{Arc, Mutex};
 use zenoh::query::{Query, Queryable};
 use zenoh::Wait;
@@ -75,11 +75,11 @@ impl RosParameters {
             .declare_publisher(events_key.clone())
             .await
             .map_err(|e| declare_error(&events_key, e))?;
-        let gid = crate::keys::publisher_gid(&session.zid().to_le_bytes(), &events_key);
+        let gid = crate::transport::keys::publisher_gid(&session.zid().to_le_bytes(), &events_key);
         let events = Arc::new(Events {
             publisher,
             sequence: Mutex::new(AttachmentSequence::new(gid)),
-            node: format!("/{}", crate::keys::topic_name(ns, NODE_NAME)),
+            node: format!("/{}", crate::transport::keys::topic_name(ns, NODE_NAME)),
         });
         let mut queryables = Vec::new();
         for service in Service::ALL {

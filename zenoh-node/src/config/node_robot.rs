@@ -2,7 +2,7 @@
 
 use super::document::{check_name, invalid, ConfigError};
 use super::options::{CmdVelType, MeasurementSource, PoseSource, RobotModel, SecondSource};
-use crate::delay::DelayCompensation;
+use crate::node::delay::DelayCompensation;
 use esc_core::{preset, Scenario};
 use serde::Deserialize;
 use std::collections::BTreeMap;
