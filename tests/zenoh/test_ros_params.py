@@ -30,6 +30,10 @@ SERVICES = {
                         "string[] prefixes\nuint64 depth", "rcl_interfaces/msg/ListParametersResult result"),
     "describe_parameters": ("DescribeParameters", "845b484d71eb0673dae682f2e3ba3c4851a65a3dcfb97bddd82c5b57e91e4cff",
                             "string[] names", "rcl_interfaces/msg/ParameterDescriptor[] descriptors"),
+    "set_parameters_atomically": ("SetParametersAtomically",
+                                  "0e192ef259c07fc3c07a13191d27002222e65e00ccec653ca05e856f79285fcd",
+                                  "rcl_interfaces/msg/Parameter[] parameters",
+                                  "rcl_interfaces/msg/SetParametersResult result"),
 }
 for _type, _hash, _request, _response in SERVICES.values():
     TS.register(get_types_from_msg(_request, f"esc_test/msg/{_type}Request"))
@@ -38,11 +42,24 @@ for _type, _hash, _request, _response in SERVICES.values():
 CLIENT_GID = bytes(range(100, 116))
 
 
-class Client:
-    """An rmw_zenoh service client: numbered requests with its GID in the attachment."""
+def service_token_tail(leaf):
+    """The end of the graph token of /tb3_0/esc_node's service server `leaf`, as rmw_zenoh writes it."""
+    type_name, hash_, _, _ = SERVICES[leaf]
+    return (f"/SS/%/%tb3_0/esc_node/%tb3_0%esc_node%{leaf}/rcl_interfaces::srv::dds_::{type_name}_/"
+            f"RIHS01_{hash_}/::,1000:,:,:,,")
 
-    def __init__(self, session):
+
+class Client:
+    """An rmw_zenoh service client: numbered requests with its GID in the attachment. Like rclpy's
+    AsyncParameterClient (`ros2 param`), it waits until the node serves all six parameter services."""
+
+    def __init__(self, session, timeout=20):
         self.session, self.seq = session, 0
+        wait_for(self.services_are_ready, timeout, "the six parameter services of /tb3_0/esc_node")
+
+    def services_are_ready(self):
+        tokens = [str(r.ok.key_expr) for r in self.session.liveliness().get("@ros2_lv/0/**", timeout=1.0)]
+        return all(any(t.endswith(service_token_tail(leaf)) for t in tokens) for leaf in SERVICES)
 
     def call(self, leaf, **fields):
         type_name, hash_, _, _ = SERVICES[leaf]
@@ -78,9 +95,7 @@ def node(tmp_path, processes):
     session = zenoh.open(zenoh_peer_config(listen=[endpoint]))
     (tmp_path / "node.toml").write_text(NODE)
     proc = processes([binary("esc-node"), "--config", str(tmp_path / "node.toml"), *net_flags(connect=[endpoint])])
-    key = "@ros2_lv/0/**"
-    wait_for(lambda: any("/SS/" in str(r.ok.key_expr) for r in session.liveliness().get(key, timeout=1.0)), 20,
-             "the node's service tokens")
+    Client(session)  # waits, as `ros2 param` does, for all six services
     yield session, proc
     session.close()
 
@@ -89,10 +104,9 @@ def test_the_parameter_services_and_events_are_in_the_ros_graph(node):
     session, _ = node
     tokens = [str(r.ok.key_expr) for r in session.liveliness().get("@ros2_lv/0/**", timeout=2.0)]
     servers = [t for t in tokens if "/SS/" in t]
-    for leaf, (type_name, hash_, _, _) in SERVICES.items():
-        tail = (f"/SS/%/%tb3_0/esc_node/%tb3_0%esc_node%{leaf}/rcl_interfaces::srv::dds_::{type_name}_/"
-                f"RIHS01_{hash_}/::,1000:,:,:,,")
-        assert sum(t.endswith(tail) for t in servers) == 1, (leaf, servers)
+    assert len(servers) == 6, servers
+    for leaf in SERVICES:
+        assert sum(t.endswith(service_token_tail(leaf)) for t in servers) == 1, (leaf, servers)
     events = TS.hash_rihs01("rcl_interfaces/msg/ParameterEvent")
     assert any(t.endswith(f"/MP/%/%tb3_0/esc_node/%parameter_events/rcl_interfaces::msg::dds_::ParameterEvent_/"
                           f"{events}/::,10:,:,:,,") for t in tokens), tokens
@@ -156,3 +170,53 @@ def test_a_request_without_the_rmw_attachment_or_with_bad_cdr_is_refused(node):
     attachment = struct.pack("<qqB", 1, time.time_ns(), 16) + CLIENT_GID
     [reply] = list(session.get(key, payload=b"\x00\x01\x00\x00\xff\xff\xff\x7f", attachment=attachment, timeout=2.0))
     assert reply.ok is None and "names" in reply.err.payload.to_string()
+
+
+def events_of(session):
+    """The /parameter_events samples from now on, decoded by rosbags."""
+    events = []
+    key = f"0/parameter_events/rcl_interfaces::msg::dds_::ParameterEvent_/{TS.hash_rihs01('rcl_interfaces/msg/ParameterEvent')}"
+    subscriber = session.declare_subscriber(key, lambda s: events.append(
+        TS.deserialize_cdr(bytes(s.payload.to_bytes()), "rcl_interfaces/msg/ParameterEvent")))
+    time.sleep(0.5)
+    return events, subscriber
+
+
+def configured(session):
+    return json.loads(next(iter(session.get("tb3_0/esc/params", timeout=2.0))).ok.payload.to_string())
+
+
+def test_an_atomic_set_with_one_value_out_of_range_changes_nothing_and_says_why(node):
+    session, _ = node
+    before = configured(session)
+    events, _subscriber = events_of(session)
+    client = Client(session)
+    for bad, why in [(parameter("law.a", value(3, d=before["law.a"] * 100)), "safe range"),
+                     (parameter("law.epsilon", value(3, d=0.1)), "read-only"),
+                     (parameter("nope", value(3, d=1.0)), "no such parameter")]:
+        result = client.call("set_parameters_atomically", parameters=[
+            parameter("law.c", value(3, d=before["law.c"] * 2)), bad]).result
+        assert not result.successful, bad.name
+        assert why in result.reason and f"`{bad.name}`" in result.reason and "none of the 2" in result.reason, result.reason
+    got = client.call("get_parameters", names=["law.c", "law.a"]).values
+    assert [v.double_value for v in got] == [before["law.c"], before["law.a"]]
+    assert configured(session) == before
+    time.sleep(0.5)
+    assert events == [], "a refused atomic set publishes no change"
+
+
+def test_an_atomic_set_applies_every_value_and_publishes_one_event(node):
+    session, _ = node
+    before = configured(session)
+    events, _subscriber = events_of(session)
+    client = Client(session)
+    c, a = before["law.c"] * 2, before["law.a"] / 2
+    result = client.call("set_parameters_atomically", parameters=[
+        parameter("law.c", value(3, d=c)), parameter("law.a", value(3, d=a))]).result
+    assert (result.successful, result.reason) == (True, "")
+    assert [v.double_value for v in client.call("get_parameters", names=["law.c", "law.a"]).values] == [c, a]
+    after = configured(session)
+    assert (after["law.c"], after["law.a"]) == (c, a)
+    wait_for(lambda: events, 5, "a parameter event")
+    [event] = events
+    assert [(p.name, p.value.double_value) for p in event.changed_parameters] == [("law.c", c), ("law.a", a)]

@@ -3,9 +3,12 @@
 //! queryable on `<domain>/<ns>/esc_node/<service>/<dds type>/<hash>`, the request's attachment
 //! answered with its sequence number and client GID) and `/parameter_events` on each change.
 //!
-//! The parameters are those of `<ns>/esc/params`; `law.a` and `law.c` can be set, within the
-//! same safe range ([`Tuning::apply`]), the others are read-only and a set is refused with the
-//! reason in the response.
+//! All six of rclcpp's services are served (list, get, get types, describe, set and set
+//! atomically): rclpy's parameter client, that of `ros2 param`, waits for every one of them.
+//! The parameters are those of `<ns>/esc/params`; the tunable ones can be set, within the same
+//! safe range ([`Tuning::apply`]), the others are read-only and a set is refused with the
+//! reason in the response; an atomic set changes all of its parameters or, refusing one,
+//! none.
 
 mod messages;
 mod requests;

@@ -83,18 +83,21 @@ pub fn answer(
             w.u32(parameters.len() as u32);
             for p in parameters {
                 let result = set(tuning, &p);
-                w.bool(result.is_ok());
-                match result {
-                    Ok(value) => {
-                        w.string("");
-                        changed.push(Parameter {
-                            name: p.name,
-                            value: ParameterValue::Double(value),
-                        });
-                    }
-                    Err(reason) => w.string(&reason),
+                write_result(&mut w, result.as_ref().map(|_| ()));
+                if let Ok(value) = result {
+                    changed.push(Parameter {
+                        name: p.name,
+                        value: ParameterValue::Double(value),
+                    });
                 }
             }
+        }
+        Service::SetParametersAtomically => {
+            let parameters = r.sequence("parameters", Parameter::read)?;
+            r.finish()?;
+            let result = set_all(tuning, &parameters);
+            write_result(&mut w, result.as_ref().map(|_| ()));
+            changed = result.unwrap_or_default();
         }
     }
     Ok((w.finish(), changed))
@@ -126,8 +129,14 @@ fn describe(w: &mut Writer, name: &str, s: &Scenario, configured: &Scenario) {
     w.u32(0); // integer_range
 }
 
-/// Sets one parameter; the value set, or why not.
-fn set(tuning: &Tuning, p: &Parameter) -> Result<f64, String> {
+/// One rcl_interfaces/msg/SetParametersResult: successful, or the reason why not.
+fn write_result(w: &mut Writer, result: Result<(), &String>) {
+    w.bool(result.is_ok());
+    w.string(result.err().map_or("", String::as_str));
+}
+
+/// The scenario assignment of a parameter, if it is one the node exposes, tunable and a number.
+fn assignment(p: &Parameter) -> Result<(String, f64), String> {
     if params::entry(&p.name).is_none() {
         return Err(format!("`{}`: no such parameter", p.name));
     }
@@ -138,17 +147,42 @@ fn set(tuning: &Tuning, p: &Parameter) -> Result<f64, String> {
             TUNABLE.join(", ")
         ));
     }
-    let value = match p.value {
-        ParameterValue::Double(x) => x,
-        ParameterValue::Integer(i) => i as f64,
-        ref other => {
-            return Err(format!(
-                "`{}`: a double is expected, the request has parameter type {}",
-                p.name,
-                other.type_id()
-            ))
-        }
-    };
-    tuning.apply(&[(p.name.clone(), value.to_string())])?;
+    match p.value {
+        ParameterValue::Double(x) => Ok((p.name.clone(), x)),
+        ParameterValue::Integer(i) => Ok((p.name.clone(), i as f64)),
+        ref other => Err(format!(
+            "`{}`: a double is expected, the request has parameter type {}",
+            p.name,
+            other.type_id()
+        )),
+    }
+}
+
+/// Sets one parameter; the value set, or why not.
+fn set(tuning: &Tuning, p: &Parameter) -> Result<f64, String> {
+    let (name, value) = assignment(p)?;
+    tuning.apply(&[(name, value.to_string())])?;
     Ok(value)
+}
+
+/// Sets every parameter in one change, or none of them: the parameters set, or why none was.
+fn set_all(tuning: &Tuning, parameters: &[Parameter]) -> Result<Vec<Parameter>, String> {
+    let refused = |reason: String| format!("none of the {} parameters set: {reason}", parameters.len());
+    let assignments = parameters
+        .iter()
+        .map(assignment)
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(&refused)?;
+    let text: Vec<(String, String)> = assignments
+        .iter()
+        .map(|(n, v)| (n.clone(), v.to_string()))
+        .collect();
+    tuning.apply(&text).map_err(&refused)?;
+    Ok(assignments
+        .into_iter()
+        .map(|(name, value)| Parameter {
+            name,
+            value: ParameterValue::Double(value),
+        })
+        .collect())
 }

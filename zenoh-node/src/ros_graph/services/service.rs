@@ -5,7 +5,7 @@ use crate::transport::keys::{is_rihs01, Distro, HUMBLE_HASH};
 
 /// `(service name leaf, type name, Jazzy RIHS01 hash)` of each [`Service`], in its order (the
 /// hashes as rmw_zenoh announces Jazzy's rcl_interfaces services).
-const SERVICE_FACTS: [(&str, &str, &str); 5] = [
+const SERVICE_FACTS: [(&str, &str, &str); 6] = [
     (
         "get_parameters",
         "GetParameters",
@@ -31,6 +31,11 @@ const SERVICE_FACTS: [(&str, &str, &str); 5] = [
         "DescribeParameters",
         "RIHS01_845b484d71eb0673dae682f2e3ba3c4851a65a3dcfb97bddd82c5b57e91e4cff",
     ),
+    (
+        "set_parameters_atomically",
+        "SetParametersAtomically",
+        "RIHS01_0e192ef259c07fc3c07a13191d27002222e65e00ccec653ca05e856f79285fcd",
+    ),
 ];
 
 const _: () = {
@@ -44,7 +49,8 @@ const _: () = {
     }
 };
 
-/// The parameter services of a node (rclcpp's, without the atomic set).
+/// The parameter services of a node: rclcpp's six, all of which rclpy's parameter client (that
+/// of `ros2 param`) waits for before it sends a request.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Service {
     /// `get_parameters`.
@@ -57,16 +63,19 @@ pub enum Service {
     ListParameters,
     /// `describe_parameters`.
     DescribeParameters,
+    /// `set_parameters_atomically`: all of the parameters or none.
+    SetParametersAtomically,
 }
 
 impl Service {
-    /// All five services.
-    pub const ALL: [Service; 5] = [
+    /// All six services.
+    pub const ALL: [Service; 6] = [
         Service::GetParameters,
         Service::GetParameterTypes,
         Service::SetParameters,
         Service::ListParameters,
         Service::DescribeParameters,
+        Service::SetParametersAtomically,
     ];
 
     /// `(service name leaf, type name, Jazzy RIHS01 hash)`.
