@@ -18,6 +18,11 @@ impl Failure {
         Failure::Input(reason.to_string())
     }
 
+    /// A configuration that did not validate.
+    pub fn invalid_configuration(reason: impl std::fmt::Display) -> Self {
+        Failure::Input(format!("invalid configuration: {reason}"))
+    }
+
     /// A failed run, with its reason.
     pub fn run(reason: impl std::fmt::Display) -> Self {
         Failure::Run(reason.to_string())

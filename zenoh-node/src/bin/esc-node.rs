@@ -62,12 +62,11 @@ fn load(args: &Args) -> Result<NodeConfig, Failure> {
 /// Validates, then prints the keys (`--check`) or runs the robots until a stop signal.
 async fn start(args: Args) -> Result<(), Failure> {
     let config = load(&args)?;
-    let (flavour, robots) = config
-        .validate()
-        .map_err(|e| Failure::input(format!("invalid configuration: {e}")))?;
-    let zenoh_config =
-        session::zenoh_config(config.transport.zenoh_config.as_deref(), &args.transport.session)
-            .map_err(Failure::input)?;
+    let (flavour, robots) = config.validate().map_err(Failure::invalid_configuration)?;
+    let zenoh_config = args
+        .transport
+        .zenoh_config(&config.transport)
+        .map_err(Failure::input)?;
     if args.check {
         for r in &robots {
             println!("{}", esc_zenoh_node::node::describe_keys(flavour, r));

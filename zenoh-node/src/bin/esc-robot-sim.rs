@@ -97,12 +97,11 @@ async fn simulate(
 
 async fn serve(args: Args) -> Result<(), Failure> {
     let config = load(&args)?;
-    let (flavour, scenarios) = config
-        .validate()
-        .map_err(|e| Failure::input(format!("invalid configuration: {e}")))?;
-    let zenoh_config =
-        session::zenoh_config(config.transport.zenoh_config.as_deref(), &args.transport.session)
-            .map_err(Failure::input)?;
+    let (flavour, scenarios) = config.validate().map_err(Failure::invalid_configuration)?;
+    let zenoh_config = args
+        .transport
+        .zenoh_config(&config.transport)
+        .map_err(Failure::input)?;
     let session = session::open(zenoh_config).await.map_err(Failure::run)?;
     let sim_time = Arc::new(AtomicU64::new(0f64.to_bits()));
     let (robots, clock) = declare(&session, &config, (flavour, &scenarios), &sim_time)

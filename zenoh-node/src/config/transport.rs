@@ -2,7 +2,7 @@
 
 use super::document::{invalid, ConfigError};
 use crate::transport::keys::{Distro, Flavour};
-use crate::transport::session::SessionFlags;
+use crate::transport::session::{self, SessionError, SessionFlags};
 use serde::Deserialize;
 use std::path::PathBuf;
 
@@ -86,6 +86,12 @@ pub struct TransportFlags {
 }
 
 impl TransportFlags {
+    /// The zenoh configuration of `transport` (its file, after [`TransportFlags::apply`]) with
+    /// the session flags over it.
+    pub fn zenoh_config(&self, transport: &TransportConfig) -> Result<zenoh::Config, SessionError> {
+        session::zenoh_config(transport.zenoh_config.as_deref(), &self.session)
+    }
+
     /// Sets the flags given over `transport`.
     pub fn apply(&self, transport: &mut TransportConfig) {
         if let Some(z) = &self.zenoh_config {
