@@ -10,17 +10,9 @@ const MAX_LINES: usize = 80;
 /// The crates scanned, from the workspace root.
 const CRATES: [&str; 5] = ["core", "cli", "fmu", "ros", "zenoh-node"];
 
-/// The functions allowed over [`MAX_LINES`]: (file, function, why).
-const EXCEPTIONS: &[(&str, &str, &str)] = &[
-    ("zenoh-node/src/bin/esc-node-bench.rs", "main", SPLIT_ELSEWHERE),
-    ("zenoh-node/src/bin/esc-robot-sim.rs", "main", SPLIT_ELSEWHERE),
-    ("zenoh-node/src/robot_sim/robot.rs", "declare", SPLIT_ELSEWHERE),
-    ("zenoh-node/src/node/declare.rs", "declare", SPLIT_ELSEWHERE),
-];
-
-/// Why most exceptions are there: another branch splits them; each leaves this list when it
-/// merges.
-const SPLIT_ELSEWHERE: &str = "being split on another branch";
+/// The functions allowed over [`MAX_LINES`]: (file, function, why). None today; an entry
+/// must say why its function cannot be split.
+const EXCEPTIONS: &[(&str, &str, &str)] = &[];
 
 /// A function with a body.
 #[derive(Debug, PartialEq)]

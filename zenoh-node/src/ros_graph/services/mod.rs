@@ -3,9 +3,12 @@
 //! queryable on `<domain>/<ns>/esc_node/<service>/<dds type>/<hash>`, the request's attachment
 //! answered with its sequence number and client GID) and `/parameter_events` on each change.
 //!
-//! The parameters are those of `<ns>/esc/params`; `law.a` and `law.c` can be set, within the
-//! same safe range ([`Tuning::apply`]), the others are read-only and a set is refused with the
-//! reason in the response.
+//! All six of rclcpp's services are served (list, get, get types, describe, set and set
+//! atomically): rclpy's parameter client, that of `ros2 param`, waits for every one of them.
+//! The parameters are those of `<ns>/esc/params`; the tunable ones can be set, within the same
+//! safe range ([`Tuning::apply`]), the others are read-only and a set is refused with the
+//! reason in the response; an atomic set changes all of its parameters or, refusing one,
+//! none.
 
 mod messages;
 mod requests;
@@ -16,10 +19,10 @@ pub use requests::answer;
 pub use service::Service;
 
 use crate::cdr::{Message, Time};
-use crate::graph::NODE_NAME;
-use crate::keys::{topic_key, unix_ns, Attachment, AttachmentSequence, Distro, Flavour};
-use crate::params::Tuning;
-use crate::session::{declare_error, SessionError};
+use crate::ros_graph::params::Tuning;
+use crate::ros_graph::tokens::NODE_NAME;
+use crate::transport::keys::{topic_key, unix_ns, Attachment, AttachmentSequence, Distro, Flavour};
+use crate::transport::session::{declare_error, SessionError};
 use std::sync::{Arc, Mutex};
 use zenoh::query::{Query, Queryable};
 use zenoh::Wait;
@@ -75,11 +78,11 @@ impl RosParameters {
             .declare_publisher(events_key.clone())
             .await
             .map_err(|e| declare_error(&events_key, e))?;
-        let gid = crate::keys::publisher_gid(&session.zid().to_le_bytes(), &events_key);
+        let gid = crate::transport::keys::publisher_gid(&session.zid().to_le_bytes(), &events_key);
         let events = Arc::new(Events {
             publisher,
             sequence: Mutex::new(AttachmentSequence::new(gid)),
-            node: format!("/{}", crate::keys::topic_name(ns, NODE_NAME)),
+            node: format!("/{}", crate::transport::keys::topic_name(ns, NODE_NAME)),
         });
         let mut queryables = Vec::new();
         for service in Service::ALL {
