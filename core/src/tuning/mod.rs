@@ -241,8 +241,8 @@ pub fn delay_design(tau: f64, epsilon_min: f64) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::law::Order;
     use crate::averaged::theorem1;
+    use crate::law::Order;
     use crate::preset;
     use std::f64::consts::PI;
 

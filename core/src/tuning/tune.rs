@@ -5,8 +5,8 @@ use super::rest::{propose_rest, with_rest, RestDesign, RestRequest};
 use super::{
     delay_design, effective_delay, initial_distance, initial_j_tilde, predicted_time, quartic, DESIGN_SAMPLES,
 };
-use crate::law::Order;
 use crate::averaged::{floquet_rate, theorem1};
+use crate::law::Order;
 use crate::objective::{EvenPower, Field};
 use crate::scenario::{ControlMode, Scenario};
 use crate::simulate::CONVERGENCE_TOLERANCE;
