@@ -4,9 +4,9 @@
 //! (an isotropic curvature 2β₃, a model of the neighbourhood only: no gain, offset or shape
 //! of the whole field is assumed). Least squares over the settling robot's (pose, reading)
 //! pairs, whose shrinking dither excites every term, gives the minimiser
-//! `p* = −(β₁, β₂)/(2β₃)`; its covariance follows from the residual variance and the normal
-//! matrix by the delta method, and the reported radius is that of the 99 % circle of the
-//! largest principal axis, `√(9.21 λ_max)`.
+//! `p* = −(β₁, β₂)/(2β₃)`. Its covariance follows by the delta method from the weighted fit's
+//! exact covariance `σ² (XᵀWX)⁻¹ XᵀW²X (XᵀWX)⁻¹` (σ² the residual variance), and the reported
+//! radius is that of the 99 % circle of the largest principal axis, `√(9.21 λ_max)`.
 
 use crate::law::RestPhase;
 use serde::{Deserialize, Serialize};
@@ -24,7 +24,8 @@ pub struct SourceEstimate {
 
 /// χ²₂'s 99 % quantile: the delta method underrates the spread when the curvature is poorly
 /// resolved, and the 95 % quantile held the minimum in only 93 % of such fits (Fieller's
-/// interval, exact for the ratio, gave no estimate in most of them).
+/// interval, exact for the ratio, gave no estimate in most of them); on the lamp the 95 %
+/// circle held it in 70–93 of 100 seeds, the 99 % largest axis in 96–100.
 pub const CHI2_2_99: f64 = 9.21;
 
 /// The locator's memory in rest windows τ: 1.5 τ held the lamp's source within the radius in
@@ -43,6 +44,9 @@ pub struct SourceFit {
     count: f64,
     #[serde(default)]
     square_weights: f64,
+    /// XᵀW²X, for the weighted fit's covariance.
+    #[serde(default)]
+    square_normal: [[f64; 4]; 4],
 }
 
 impl SourceFit {
@@ -58,9 +62,10 @@ impl SourceFit {
         let (x0, y0, j0) = *self.origin.get_or_insert((x, y, j));
         let (dx, dy, dj) = (x - x0, y - y0, j - j0);
         let features = [1.0, dx, dy, dx * dx + dy * dy];
-        for (row, a) in self.normal.iter_mut().zip(features) {
-            for (cell, b) in row.iter_mut().zip(features) {
+        for ((row, square_row), a) in self.normal.iter_mut().zip(&mut self.square_normal).zip(features) {
+            for ((cell, square), b) in row.iter_mut().zip(square_row).zip(features) {
                 *cell = keep * *cell + a * b;
+                *square = keep * keep * *square + a * b;
             }
         }
         for (m, a) in self.moment.iter_mut().zip(features) {
@@ -86,17 +91,37 @@ impl SourceFit {
             return None;
         }
         let fitted: f64 = beta.iter().zip(self.moment).map(|(b, m)| b * m).sum();
-        // Weighted least squares: Cov β = σ² (XᵀWX)⁻¹ XᵀW²X (XᵀWX)⁻¹ ≈ σ² (XᵀWX)⁻¹ Σw²/Σw, and
-        // σ² = RSS_w / (Σw − 4 Σw²/Σw) (both exact for equal weights).
-        let ratio = self.square_weights / self.count;
-        let residual = ((self.squares - fitted) / (self.count - 4.0 * ratio)).max(0.0) * ratio;
+        // Weighted least squares with noise of variance σ² on every reading:
+        // Cov β = σ² (XᵀWX)⁻¹ XᵀW²X (XᵀWX)⁻¹ and E[RSS_w] = σ² (Σw − tr((XᵀWX)⁻¹ XᵀW²X)).
+        // (The approximation XᵀW²X ≈ XᵀWX Σw²/Σw, exact for equal weights only, overrated the
+        // spread threefold: the faded readings of the wider dither resolve the curvature.)
+        let mut spread = [[0.0; 4]; 4];
+        for (i, row) in spread.iter_mut().enumerate() {
+            for (k, cell) in row.iter_mut().enumerate() {
+                *cell = (0..4)
+                    .map(|a| {
+                        (0..4)
+                            .map(|b| inverse[i][a] * self.square_normal[a][b] * inverse[b][k])
+                            .sum::<f64>()
+                    })
+                    .sum();
+            }
+        }
+        let leverage: f64 = (0..4)
+            .map(|i| {
+                (0..4)
+                    .map(|k| inverse[i][k] * self.square_normal[k][i])
+                    .sum::<f64>()
+            })
+            .sum();
+        let residual = ((self.squares - fitted) / (self.count - leverage)).max(0.0);
         let (xs, ys) = (-beta[1] / (2.0 * beta[3]), -beta[2] / (2.0 * beta[3]));
         // ∂p*/∂β for β₁, β₂, β₃ (β₀ does not enter).
         let jx = [0.0, -1.0 / (2.0 * beta[3]), 0.0, -xs / beta[3]];
         let jy = [0.0, 0.0, -1.0 / (2.0 * beta[3]), -ys / beta[3]];
         let quad = |a: &[f64; 4], b: &[f64; 4]| -> f64 {
             (0..4)
-                .map(|i| (0..4).map(|k| a[i] * inverse[i][k] * b[k]).sum::<f64>())
+                .map(|i| (0..4).map(|k| a[i] * spread[i][k] * b[k]).sum::<f64>())
                 .sum::<f64>()
                 * residual
         };
@@ -229,6 +254,54 @@ mod tests {
         let fits = radii.len();
         assert!(fits >= 180 && inside * 100 >= 95 * fits, "{inside}/{fits} of 200");
         assert!(radii[fits / 2] < 0.05, "median radius {}", radii[fits / 2]);
+    }
+
+    /// Readings faded as the locator fades them (3 s memory) from a robot that circles the
+    /// minimum at 0.1 m for 8 s, then at 0.02 m for 8 s, then settles for 8 s while its dither
+    /// decays as exp(−t/2): the older, wider orbits resolve the curvature at a small weight.
+    fn settling_fit(seed: u64) -> SourceFit {
+        let mut rng = NoiseSource::new(seed);
+        let mut fit = SourceFit::default();
+        let keep = (-0.02f64 / 3.0).exp();
+        for k in 0..1200 {
+            let t = k as f64 * 0.02;
+            let orbit = if t < 8.0 { 0.1 } else { 0.02 };
+            let s = if t < 16.0 { 1.0 } else { (-(t - 16.0) / 2.0).exp() };
+            let phase = 0.8 * t + seed as f64;
+            let d = 0.017 * s * (12.6 * t).cos();
+            let x = 0.8 + orbit * phase.cos() + d * (phase + 1.2).cos();
+            let y = -2.2 + orbit * phase.sin() + d * (phase + 1.2).sin();
+            let j = 1000.0 + 7287.0 * ((x - 0.8).powi(2) + (y + 2.2).powi(2)) + 10.0 * rng.standard_normal();
+            fit.add_forgetting(x, y, j, keep);
+        }
+        fit
+    }
+
+    #[test]
+    fn faded_readings_give_a_radius_that_holds_the_minimum_and_is_no_wider_than_needed() {
+        let draws = 400;
+        let (mut inside, mut radii, mut errors) = (0, Vec::new(), Vec::new());
+        for seed in 0..draws {
+            let Some(e) = settling_fit(seed).estimate() else {
+                continue;
+            };
+            let error = (e.x - 0.8).hypot(e.y + 2.2);
+            inside += usize::from(error <= e.radius);
+            radii.push(e.radius);
+            errors.push(error);
+        }
+        radii.sort_by(f64::total_cmp);
+        errors.sort_by(f64::total_cmp);
+        let (median, e95) = (radii[radii.len() / 2], errors[errors.len() * 95 / 100]);
+        // At least 95 in 100 inside (a fit that sees no minimum counts as a miss), and the
+        // median radius at most 1.45 times the error's own 95th percentile (a calibrated 99 %
+        // circle is √(9.21/5.99) = 1.24 times the 95 % one). The approximate covariance
+        // XᵀW²X ≈ XᵀWX Σw²/Σw gave 1.63 times.
+        assert!(inside * 100 >= 95 * draws as usize, "{inside} of {draws} inside");
+        assert!(
+            median >= e95 && median <= 1.45 * e95,
+            "median radius {median}, the error's 95th percentile {e95}"
+        );
     }
 
     #[test]

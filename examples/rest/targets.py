@@ -80,10 +80,11 @@ def noise_rows(tmp, seeds):
         est = [r for r in runs if r["source_radius"]]
         inside = [r for r in est if math.dist((float(r["source_x"]), float(r["source_y"])), LAMP) <= float(r["source_radius"])]
         radii = sorted(float(r["source_radius"]) for r in est)
+        wide = sum(r > 0.05 for r in radii)
         lines.append(
             f"| `{preset}` | {len(good)}/{len(runs)} at rest within {within} m by {by:.0f} s "
             f"(worst {worst_t:.0f} s, {worst_d:.3f} m) | {len(inside)}/{len(runs)} inside "
-            f"| median {radii[len(radii) // 2]:.3f} m, largest {radii[-1]:.3f} m |"
+            f"| median {radii[len(radii) // 2]:.3f} m, largest {radii[-1]:.3f} m, {wide} above 0.05 m |"
         )
     return lines
 
