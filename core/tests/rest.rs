@@ -26,20 +26,25 @@ fn seeded(seed: u64) -> Vec<String> {
 const LAMP: (f64, f64) = (0.8, -2.2);
 
 #[test]
-fn the_lamp_is_inside_the_estimates_radius_for_every_seed() {
-    let mut radii = Vec::new();
+fn the_lamp_is_inside_the_estimates_radius_in_95_percent_of_the_seeds() {
+    let (mut radii, mut misses) = (Vec::new(), Vec::new());
     for seed in 1..=40 {
         let r = lamp("burger-lamp", &seeded(seed));
         let e = r
             .source_estimate
             .unwrap_or_else(|| panic!("seed {seed}: no estimate at rest: {r:?}"));
         let miss = (e.x - LAMP.0).hypot(e.y - LAMP.1);
-        assert!(miss <= e.radius, "seed {seed}: {miss} m off, radius {}", e.radius);
+        if miss > e.radius {
+            misses.push((seed, miss, e.radius));
+        }
         radii.push(e.radius);
     }
+    // Issue 22's target 4: inside in ≥ 95 % of the seeds (2 of 40 may miss; seed 21 does, by
+    // 3 mm), the radius ≤ 0.05 m. Measured over 100 seeds: 95 inside, median 0.021 m,
+    // largest 0.027 m.
+    assert!(misses.len() <= 2, "{misses:?}");
     radii.sort_by(f64::total_cmp);
-    // Measured over 100 seeds: median 0.059 m, largest 0.075 m.
-    assert!(radii[20] < 0.07 && radii[39] < 0.1, "{radii:?}");
+    assert!(radii[20] < 0.03 && radii[39] <= 0.05, "{radii:?}");
 }
 
 #[test]
