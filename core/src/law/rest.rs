@@ -344,8 +344,12 @@ impl RestSupervisor {
 /// σ² of readings taken standing still, from their second differences as the supervisor
 /// estimates it while it runs (`E[(Δ²J)²] = 6σ²` for white noise): `None` for fewer than three.
 pub fn noise_variance(readings: &[f64]) -> Option<f64> {
-    let seconds: Vec<f64> = readings.windows(3).map(|w| w[2] - 2.0 * w[1] + w[0]).collect();
-    (!seconds.is_empty()).then(|| seconds.iter().map(|d| d * d).sum::<f64>() / (6.0 * seconds.len() as f64))
+    let count = readings.len().checked_sub(2).filter(|&n| n > 0)?;
+    let sum: f64 = readings
+        .windows(3)
+        .map(|w| (w[2] - 2.0 * w[1] + w[0]).powi(2))
+        .sum();
+    Some(sum / (6.0 * count as f64))
 }
 
 #[cfg(test)]
@@ -397,6 +401,30 @@ mod tests {
         let state = run(10.0, 0.5, 30.0);
         assert_eq!(state.phase, RestPhase::Seeking, "{state:?}");
         assert!(state.z > 1e3, "{}", state.z);
+    }
+
+    #[test]
+    fn a_robot_whose_readings_keep_falling_does_not_settle() {
+        // No gradient the lock-in sum can see (J does not depend on the pose), but the readings
+        // fall 1.5 counts/s: a robot far from the lamp drifting toward it.
+        let mut state = RestState::default();
+        let mut rng = crate::measurement::NoiseSource::new(5);
+        for k in 0..(60.0 * 50.0) as usize {
+            let t = k as f64 / 50.0;
+            let j = 3000.0 - 1.5 * t + 10.0 * rng.standard_normal();
+            SUPERVISOR.update(
+                &mut state,
+                t,
+                j,
+                (0.21 * (4.0 * std::f64::consts::PI * t).cos(), 1.0),
+            );
+        }
+        assert_eq!(state.phase, RestPhase::Seeking, "{state:?}");
+        assert!(
+            state.z < 25.0,
+            "the gradient test alone would settle: z = {}",
+            state.z
+        );
     }
 
     #[test]

@@ -85,7 +85,8 @@ pub fn propose_rest(s: &Scenario, request: &RestRequest) -> Result<RestDesign, T
     }
     let law = &s.law;
     let displacement = law.speed_amplitude / (TAU / law.epsilon);
-    let gradient = least_gradient(s, request.tolerance / LOCK_IN_MARGIN);
+    let bound_distance = request.tolerance / LOCK_IN_MARGIN;
+    let gradient = least_gradient(s, bound_distance);
     let rate = s.control.rate_hz;
     let needed = (sigma / (gradient * displacement)).powi(2) / rate;
     let shortest = WINDOW_PERIODS * law.epsilon;
@@ -111,8 +112,8 @@ pub fn propose_rest(s: &Scenario, request: &RestRequest) -> Result<RestDesign, T
         gradient,
         window,
         decay: WINDOW_PERIODS * law.epsilon,
-        lock_in_bound: sigma
-            / (gradient / (request.tolerance / LOCK_IN_MARGIN) * displacement * (rate * window).sqrt()),
+        // H = |∇J(R/6)| / (R/6), the curvature of a locally quadratic field.
+        lock_in_bound: sigma / (gradient / bound_distance * displacement * (rate * window).sqrt()),
         limited_by,
     })
 }
