@@ -8,7 +8,8 @@ Run as a process: `python dds_robot.py CONFIG.json`. It integrates the unicycle 
 the last command (clamped to the Burger's 0.22 m/s and 2.84 rad/s), publishes odometry and
 (optionally) the light field at `odom_rate_hz`, each stamped with the wall time the pose was
 taken, and prints one JSON line per command received: `{"t": wall time, "v": .., "w": ..}`, and
-every 0.1 s its pose and the median age its odometry samples had when written (`age_median`).
+every 0.1 s its pose and the median and 99th percentile of the ages its odometry samples had
+when written (`age_median`, `age_p99`).
 Optional keys: `pose_age` [min, max] s (each sample shows the state that much older),
 `mocap_topic` (a geometry_msgs/PoseStamped of the same pose), `light` (the field's parameters:
 xd, yd, ambient, peak, width, and optionally `profile` "flat-top" or "gaussian", `noise` σ of
@@ -284,7 +285,9 @@ class Robot:
                     self.node.announce()
                 ages = sorted(self.ages)
                 median = ages[len(ages) // 2] if ages else None
-                print(json.dumps({"t": now, "pose": [self.x, self.y, self.theta], "age_median": median}), flush=True)
+                p99 = ages[min(len(ages) - 1, int(0.99 * len(ages)))] if ages else None
+                status = {"t": now, "pose": [self.x, self.y, self.theta], "age_median": median, "age_p99": p99}
+                print(json.dumps(status), flush=True)
             k += 1
             next_t += dt
             time.sleep(max(0.0, next_t - time.monotonic()))

@@ -161,7 +161,7 @@ class RobotProcess:
         script = ROOT / "tests" / "zenoh" / "dds_robot.py"
         self.process = processes([sys.executable, str(script), str(path)])
         self.commands, self.poses, self.lock = [], [], threading.Lock()
-        self.age_median = None
+        self.age_median = self.age_p99 = None
         threading.Thread(target=self._read, daemon=True).start()
         wait_for(lambda: self.poses, 20, "the DDS robot")
 
@@ -172,6 +172,7 @@ class RobotProcess:
                 if "pose" in msg:
                     self.poses.append((msg["t"], *msg["pose"]))
                     self.age_median = msg.get("age_median")
+                    self.age_p99 = msg.get("age_p99")
                 elif "v" in msg:
                     self.commands.append((msg["t"], msg["v"], msg["w"]))
 
@@ -196,8 +197,12 @@ stale_timeout = 0.5
 preset = "burger-light-flat"
 """
 POSE_AGE = [0.005, 0.025]
-# The most the bridge's path (DDS, the bridge, zenoh on loopback) may add to a pose's age, s.
+# The most the bridge's path (DDS, the bridge, zenoh on loopback) may add to a pose's median
+# age, s.
 TRANSPORT = 0.010
+# The most it may add to the 99th percentile: the scheduler's tail on a loaded 2-core machine
+# (CI has measured 10.4 ms above the written tail), far below the node's stale timeout of 0.5 s.
+TRANSPORT_TAIL = 0.050
 
 
 def humble_example():
@@ -292,7 +297,12 @@ def test_a_burger_behind_the_bridge_reaches_the_source(tmp_path, processes, dds_
         written = robot.age_median
         assert written is not None and 0.010 < written < 0.020, written
         assert written - 0.002 <= telemetry["pose_age_median"] < written + TRANSPORT, (written, telemetry)
-        assert telemetry["pose_age_p99"] < POSE_AGE[1] + TRANSPORT, telemetry
+        # A pose cannot arrive younger than it was written, so the node's tail is at least the
+        # robot's (whose own 500 Hz loop in Python stretches it past 25 ms); above it only by the
+        # transport's tail.
+        written_tail = robot.age_p99
+        assert written_tail is not None and 0.9 * POSE_AGE[1] < written_tail, written_tail
+        assert written_tail - 0.002 <= telemetry["pose_age_p99"] < written_tail + TRANSPORT_TAIL, (written_tail, telemetry)
         for t, v, w in robot.commands:
             assert abs(v) <= 0.22 + 1e-12 and abs(w) <= 2.84 + 1e-12 and round(v * 100) == pytest.approx(v * 100)
         check_fail_safe(processes, tmp_path, endpoint, robot, node, case["node"](), robot_cfg)
