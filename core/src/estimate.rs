@@ -76,8 +76,45 @@ impl SourceFit {
         self.square_weights = keep * keep * self.square_weights + 1.0;
     }
 
+    /// An empty fit whose coordinates and readings are relative to `origin` (x, y, J), so that
+    /// fits of the same origin can be [absorbed](Self::absorb) into one another.
+    pub fn with_origin(origin: (f64, f64, f64)) -> Self {
+        Self {
+            origin: Some(origin),
+            ..Self::default()
+        }
+    }
+
+    /// Adds the pairs of `older` (a fit of the same origin that ended earlier), their weights
+    /// scaled by `keep` as if they had been added to this fit before its own pairs.
+    pub fn absorb(&mut self, older: &SourceFit, keep: f64) {
+        debug_assert_eq!(self.origin, older.origin);
+        let square_keep = keep * keep;
+        for (row, older_row) in self.normal.iter_mut().zip(&older.normal) {
+            for (cell, older_cell) in row.iter_mut().zip(older_row) {
+                *cell += keep * older_cell;
+            }
+        }
+        for (row, older_row) in self.square_normal.iter_mut().zip(&older.square_normal) {
+            for (cell, older_cell) in row.iter_mut().zip(older_row) {
+                *cell += square_keep * older_cell;
+            }
+        }
+        for (m, older_m) in self.moment.iter_mut().zip(older.moment) {
+            *m += keep * older_m;
+        }
+        self.squares += keep * older.squares;
+        self.count += keep * older.count;
+        self.square_weights += square_keep * older.square_weights;
+    }
+
     /// The estimate, once the readings show a minimum (β₃ > 0 and enough of them).
     pub fn estimate(&self) -> Option<SourceEstimate> {
+        self.fitted().map(|(estimate, _)| estimate)
+    }
+
+    /// The estimate and the residual variance of the fit behind it.
+    fn fitted(&self) -> Option<(SourceEstimate, f64)> {
         let (x0, y0, _) = self.origin?;
         if self.count < 20.0 {
             return None;
@@ -128,31 +165,64 @@ impl SourceFit {
         let (sxx, sxy, syy) = (quad(&jx, &jx), quad(&jx, &jy), quad(&jy, &jy));
         let largest = 0.5 * (sxx + syy) + (0.25 * (sxx - syy).powi(2) + sxy * sxy).sqrt();
         let radius = (CHI2_2_99 * largest).sqrt();
-        radius.is_finite().then_some(SourceEstimate {
+        let estimate = SourceEstimate {
             x: x0 + xs,
             y: y0 + ys,
             radius,
-        })
+        };
+        radius.is_finite().then_some((estimate, residual))
     }
 }
 
-/// The fit a rest-mode controller keeps. Readings taken while it seeks or settles feed it,
-/// weighted `exp(−age/memory)`, so that the dither's last orbits around the source (whose
-/// excursion resolves the curvature) count and the approach from afar fades; at rest the
-/// robot stands still and the fit is kept as it was.
+/// The fits a rest-mode controller keeps, each pair weighted `exp(−age/memory)`: the whole
+/// history, and the readings taken since the robot began to settle and in the
+/// [`LOOKBACK_WINDOWS`] before. On a field quadratic over the approach (the lamp) the whole
+/// history's wider orbits resolve the curvature; on a narrower one (`burger-light-gaussian`'s
+/// light, of width 0.5 m) they misplace the minimum by 0.1 m, and the whole fit's residual variance exceeds the
+/// recent fit's by more than [`LACK_OF_FIT`]: the recent fit is reported then. At rest the
+/// robot stands still and the fits are kept as they were.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct SourceLocator {
     memory: f64,
     fit: SourceFit,
     last: Option<f64>,
     phase: RestPhase,
+    /// The readings since the robot began to settle and in the [`LOOKBACK_WINDOWS`] before.
+    #[serde(default)]
+    recent: SourceFit,
+    /// The pair every fit's coordinates are relative to.
+    #[serde(default)]
+    origin: Option<(f64, f64, f64)>,
+    /// While it seeks: the readings of the current block and of the one before.
+    #[serde(default)]
+    blocks: [Block; 2],
+    #[serde(default)]
+    window: f64,
 }
+
+/// The readings of one stretch of time.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+struct Block {
+    fit: SourceFit,
+    start: f64,
+    last: Option<f64>,
+}
+
+/// How far back, in rest windows τ, the fit reaches before the robot settles: every reading of
+/// the last block of this length and of the one being filled.
+const LOOKBACK_WINDOWS: f64 = 1.0;
+
+/// The ratio of the whole fit's residual variance to the recent one's beyond which the whole
+/// fit is taken to misdescribe the field (the approach readings of a field that is not
+/// quadratic out there) and the recent one is reported.
+const LACK_OF_FIT: f64 = 1.5;
 
 impl SourceLocator {
     /// The locator of a supervisor whose window is τ = `window` s.
     pub fn for_window(window: f64) -> Self {
         Self {
             memory: MEMORY_WINDOWS * window,
+            window,
             ..Self::default()
         }
     }
@@ -161,21 +231,60 @@ impl SourceLocator {
     pub fn reset(&mut self) {
         *self = Self {
             memory: self.memory,
+            window: self.window,
             ..Self::default()
         };
     }
 
     /// The reading `j` at (x, y) at time `t`, in the supervisor's `phase`.
     pub fn observe(&mut self, t: f64, phase: RestPhase, x: f64, y: f64, j: f64) {
-        self.phase = phase;
+        let origin = *self.origin.get_or_insert((x, y, j));
+        let was = std::mem::replace(&mut self.phase, phase);
         if phase == RestPhase::Resting {
             return;
         }
-        let keep = self
-            .last
-            .map_or(1.0, |last| (-(t - last).max(0.0) / self.memory).exp());
+        let keep = self.last.map_or(1.0, |last| self.fading(t - last));
         self.last = Some(t);
         self.fit.add_forgetting(x, y, j, keep);
+        match (was, phase) {
+            (_, RestPhase::Seeking) => {
+                if was != RestPhase::Seeking {
+                    self.blocks = [Block::default(); 2];
+                }
+                self.observe_seeking(origin, t, x, y, j);
+            }
+            (RestPhase::Seeking, _) => {
+                self.observe_seeking(origin, t, x, y, j);
+                let [older, newer] = self.blocks;
+                self.recent = newer.fit;
+                if let (Some(older_last), Some(newer_last)) = (older.last, newer.last) {
+                    self.recent
+                        .absorb(&older.fit, self.fading(newer_last - older_last));
+                }
+            }
+            _ => self.recent.add_forgetting(x, y, j, keep),
+        }
+    }
+
+    fn observe_seeking(&mut self, origin: (f64, f64, f64), t: f64, x: f64, y: f64, j: f64) {
+        let newer = &self.blocks[1];
+        if newer.last.is_none() || t - newer.start >= LOOKBACK_WINDOWS * self.window {
+            self.blocks[0] = self.blocks[1];
+            self.blocks[1] = Block {
+                fit: SourceFit::with_origin(origin),
+                start: t,
+                last: None,
+            };
+        }
+        let keep = self.blocks[1].last.map_or(1.0, |last| self.fading(t - last));
+        let newer = &mut self.blocks[1];
+        newer.last = Some(t);
+        newer.fit.add_forgetting(x, y, j, keep);
+    }
+
+    /// The weight left to a reading `age` s old.
+    fn fading(&self, age: f64) -> f64 {
+        (-age.max(0.0) / self.memory).exp()
     }
 
     /// The estimate once the robot settles or rests (while it seeks, the fit describes the
@@ -184,7 +293,16 @@ impl SourceLocator {
         if self.phase == RestPhase::Seeking {
             return None;
         }
-        self.fit.estimate()
+        match (self.fit.fitted(), self.recent.fitted()) {
+            (Some((all, all_residual)), Some((recent, recent_residual))) => {
+                Some(if all_residual > LACK_OF_FIT * recent_residual {
+                    recent
+                } else {
+                    all
+                })
+            }
+            (all, recent) => all.or(recent).map(|(estimate, _)| estimate),
+        }
     }
 }
 

@@ -152,6 +152,37 @@ fn the_gaussian_light_robot_rests_within_a_centimetre() {
     assert!(r.rest_distance.unwrap() <= 0.01 && r.rest_speed == 0.0, "{r:?}");
 }
 
+/// The light of `burger-light-gaussian`.
+const LIGHT: (f64, f64) = (0.8035, -2.202);
+
+#[test]
+fn the_gaussian_light_is_inside_the_estimates_radius_read_with_noise() {
+    let mut misses = Vec::new();
+    for seed in 1..=20 {
+        let mut sets = seeded(seed);
+        sets.extend(
+            [
+                "law.rest=auto",
+                "measurement.noise_variance=1",
+                "measurement.noise_sample_time=0",
+            ]
+            .map(String::from),
+        );
+        let r = lamp("burger-light-gaussian", &sets);
+        let e = r
+            .source_estimate
+            .unwrap_or_else(|| panic!("seed {seed}: no estimate at rest: {r:?}"));
+        let miss = (e.x - LIGHT.0).hypot(e.y - LIGHT.1);
+        if miss > e.radius || e.radius > 0.02 {
+            misses.push((seed, miss, e.radius));
+        }
+    }
+    // σ = 1 count on every sample. The fit of the whole history put the minimum 0.08–0.11 m
+    // from the light with radii near 0.011 m (0 of 100 seeds inside); the recent fit, which
+    // the whole one's lack of fit selects, holds it in 100 of 100 with radii ≤ 0.009 m.
+    assert!(misses.len() <= 1, "{misses:?}");
+}
+
 #[test]
 fn a_source_that_jumps_half_a_metre_is_found_and_rested_on_again() {
     let s = preset("burger-lamp")

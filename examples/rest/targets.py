@@ -89,6 +89,27 @@ def noise_rows(tmp, seeds):
     return lines
 
 
+def light_rows(tmp, seeds):
+    """The light presets read with σ = 1 count on every sample: where they rest, and whether the
+    light is inside the estimate's radius."""
+    lines = []
+    noisy = ["law.rest=auto", "measurement.noise_variance=1", "measurement.noise_sample_time=0"]
+    for preset in ["burger-light-gaussian", "burger-light-flat"]:
+        runs = sweep(tmp / f"{preset}-light", preset, seeds, *noisy)
+        light = LAMP_OF[preset]
+        rests = sorted(float(r["rest_distance"]) for r in runs if r["rest_distance"])
+        est = [r for r in runs if r["source_radius"]]
+        errors = [math.dist((float(r["source_x"]), float(r["source_y"])), light) for r in est]
+        radii = sorted(float(r["source_radius"]) for r in est)
+        inside = sum(e <= float(r["source_radius"]) for e, r in zip(errors, est))
+        lines.append(
+            f"| `{preset}`, σ = 1 count | {len(rests)}/{len(runs)} at rest, worst {rests[-1]:.3f} m from the light "
+            f"| {inside}/{len(runs)} inside | median {radii[len(radii) // 2]:.4f} m; estimate to light median "
+            f"{sorted(errors)[len(errors) // 2]:.4f} m, largest {max(errors):.4f} m |"
+        )
+    return lines
+
+
 def stays_rows(tmp, seeds):
     runs = sweep(tmp / "stay", "burger-lamp", seeds, "sim.t_end=420")
     fractions = sorted(float(r["rest_fraction"]) for r in runs if r["rest_fraction"])
@@ -147,6 +168,7 @@ def main():
         print(f"| preset, {args.seeds} seeds | at rest | source inside the estimate's radius | radius |")
         print("|---|---|---|---|")
         print("\n".join(noise_rows(tmp, args.seeds)))
+        print("\n".join(light_rows(tmp, args.seeds)))
         print()
         print(f"No false restarts (`burger-lamp`, 20 seeds, 420 s): {stays_rows(tmp, 20)}.")
         print()
