@@ -5,6 +5,9 @@
 //!   experiment (with the fixed step in an OSP annotation, which libcosim reads) and, per
 //!   component, one parameter binding, `resources/table1/<component>.ssv`: that component's own
 //!   parameters at the preset's values, in a set named `table1`.
+//! * `resources/<component>.fmu`: the FMI 2.0 FMUs `esc fmu build` wrote, EscController with the
+//!   description of [`loop_info`](crate::models::esc_controller::loop_info) (Table 1's start
+//!   values), so that a master that applies no binding runs the default set.
 //! * `resources/<set>/<component>.ssv` for each preset of [`PARAMETER_SETS`] (`table2-burger` as
 //!   `table2_burger`), through the same key → variable mapping as the FMUs' start values (an
 //!   infinite limit as 0).
@@ -83,10 +86,19 @@ fn scenario_of(name: &str) -> Scenario {
     preset(name).unwrap_or_else(|e| panic!("`{name}` is a preset: {e}"))
 }
 
+/// The components as the package holds them: EscController as [`loop_info`], whose start
+/// values are the default set's (Table 1), so that an importer that applies no set (Ecos's
+/// `init()`, fmpy's `simulate_ssp`) runs Table 1 as libcosim, which applies the first binding,
+/// does; the others' start values are Table 1's already.
+///
+/// [`loop_info`]: crate::models::esc_controller::loop_info
 fn components() -> Vec<ModelInfo> {
     COMPONENTS
         .iter()
         .map(|id| {
+            if *id == "EscController" {
+                return crate::models::esc_controller::loop_info();
+            }
             crate::models::all()
                 .into_iter()
                 .find(|info| info.identifier == *id)
@@ -364,11 +376,48 @@ fn read_component(fmu_dir: &Path, id: &str) -> io::Result<Vec<u8>> {
     })
 }
 
+/// `fmu` (an archive) with its modelDescription.xml replaced by `description`, every other
+/// entry copied as it is.
+fn with_description(fmu: &[u8], description: &str) -> io::Result<Vec<u8>> {
+    let mut archive = zip::ZipArchive::new(io::Cursor::new(fmu)).map_err(io::Error::other)?;
+    let mut out = zip::ZipWriter::new(io::Cursor::new(Vec::new()));
+    for i in 0..archive.len() {
+        let entry = archive.by_index_raw(i).map_err(io::Error::other)?;
+        if entry.name() == "modelDescription.xml" {
+            let options = SimpleFileOptions::default()
+                .compression_method(CompressionMethod::Deflated)
+                .unix_permissions(0o644);
+            drop(entry);
+            out.start_file("modelDescription.xml", options)
+                .map_err(io::Error::other)?;
+            out.write_all(description.as_bytes())?;
+        } else {
+            out.raw_copy_file(entry).map_err(io::Error::other)?;
+        }
+    }
+    Ok(out.finish().map_err(io::Error::other)?.into_inner())
+}
+
+/// The FMU of component `info` as the package holds it: the one in `fmu_dir` with `info`'s
+/// description (the same library and files).
+fn packaged_component(fmu_dir: &Path, info: &ModelInfo) -> io::Result<Vec<u8>> {
+    let fmu = read_component(fmu_dir, info.identifier)?;
+    with_description(
+        &fmu,
+        &crate::package::description_of(info, crate::cosimulation::Version::Fmi2),
+    )
+}
+
 /// Writes `EscLoop.ssp` into `fmu_dir` around the component FMUs already there.
 pub fn write_loop(fmu_dir: &Path) -> io::Result<PathBuf> {
-    let fmus = COMPONENTS
+    let fmus = components()
         .iter()
-        .map(|id| Ok((format!("resources/{id}.fmu"), read_component(fmu_dir, id)?)))
+        .map(|info| {
+            Ok((
+                format!("resources/{}.fmu", info.identifier),
+                packaged_component(fmu_dir, info)?,
+            ))
+        })
         .collect::<io::Result<Vec<_>>>()?;
     let path = fmu_dir.join(FILE_NAME);
     let mut zip = zip::ZipWriter::new(std::fs::File::create(&path)?);
@@ -502,6 +551,61 @@ mod tests {
             "<ssv:Parameter name=\"control.quantisation_item\">\n      <!-- control.quantisation = \"error-feedback\" -->\n      <ssv:Integer value=\"2\"/>"
         ));
         assert!(set.contains("<ssv:Parameter name=\"law.c\">\n      <ssv:Real value=\"55.0\"/>"));
+    }
+
+    /// An importer that applies no set runs the components' start values: they must be the
+    /// default set's. The standalone EscController starts at Table 2, so the package holds a
+    /// copy of another identity.
+    #[test]
+    fn every_components_start_values_are_the_default_sets() {
+        let table1 = scenario_of(PARAMETER_SETS[0]);
+        for info in components() {
+            for p in component_parameters(&info, &table1) {
+                // An item alias starts at 0, leaving its enumeration (of the same item) in charge.
+                let name = p.alias_of.map_or(p.name, |(key, _)| key);
+                let v = variable(&info, name).unwrap();
+                assert_eq!(v.start, Some(p.value), "{}: {name}", info.identifier);
+            }
+        }
+        let standalone = crate::models::esc_controller::info();
+        let packaged = crate::models::esc_controller::loop_info();
+        assert_ne!(standalone.guid(), packaged.guid());
+        let law_c = |info: &ModelInfo| variable(info, "law.c").unwrap().start;
+        assert_ne!(
+            law_c(&standalone),
+            law_c(&packaged),
+            "Table 2's c is not Table 1's"
+        );
+        assert!(crate::models::instantiable()
+            .iter()
+            .any(|m| m.guid() == packaged.guid()));
+    }
+
+    #[test]
+    fn the_packaged_controller_is_the_built_one_with_the_loops_description() {
+        let dir = std::env::temp_dir().join(format!("esc-ssp-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let standalone = crate::models::esc_controller::info();
+        let built =
+            crate::package::package(&standalone, crate::cosimulation::Version::Fmi2, b"library", &dir)
+                .unwrap();
+        let packaged = packaged_component(&dir, &crate::models::esc_controller::loop_info()).unwrap();
+        let mut archive = zip::ZipArchive::new(io::Cursor::new(packaged)).unwrap();
+        let mut original = zip::ZipArchive::new(std::fs::File::open(&built).unwrap()).unwrap();
+        assert_eq!(archive.len(), original.len());
+        let mut text = String::new();
+        io::Read::read_to_string(&mut archive.by_name("modelDescription.xml").unwrap(), &mut text).unwrap();
+        assert!(text.contains(&crate::models::esc_controller::loop_info().guid()));
+        for i in 0..original.len() {
+            let name = original.by_index(i).unwrap().name().to_string();
+            if name != "modelDescription.xml" {
+                let (mut a, mut b) = (Vec::new(), Vec::new());
+                io::Read::read_to_end(&mut original.by_index(i).unwrap(), &mut a).unwrap();
+                io::Read::read_to_end(&mut archive.by_name(&name).unwrap(), &mut b).unwrap();
+                assert_eq!(a, b, "{name}");
+            }
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -90,13 +90,14 @@ def _ecos_run(sim, step, times, probes):
 
 def ecos_ssp(path, step, times, parameter_set, probes):
     """Ecos runs the SSP with the parameter set named `parameter_set` (Ecos applies a binding
-    only when `init` names its set), as libcosim_ssp."""
+    only when `init` names its set; None: its default run, the FMUs' start values), as
+    libcosim_ssp."""
     from ecospy import EcosLib, EcosSimulation
 
     EcosLib.set_log_level("warn")
     sim = EcosSimulation(step_size=step, ssp_path=path)
     _KEEP.append(sim)
-    assert sim.init(parameter_set=parameter_set)
+    assert sim.init() if parameter_set is None else sim.init(parameter_set=parameter_set)
     return _ecos_run(sim, step, times, probes)
 
 

@@ -112,6 +112,35 @@ def test_the_ssd_is_ssp_1_0_with_the_three_fmus_in_closed_loop(archive, tmp_path
     assert connections == LOOP
 
 
+def test_the_packaged_controller_starts_at_table1_and_passes_fmutool(archive, fmus, tmp_path_factory):
+    """The package's EscController is the built one (the same library) with Table 1's start
+    values, of its own GUID; the standalone one starts at Table 2. fmutool checks it too."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    packaged = model_description(archive, "resources/EscController.fmu", tmp_path_factory)
+    standalone = read_model_description(str(fmus["EscController"]))
+    assert packaged.guid != standalone.guid
+    starts = {v.name: v.start for v in packaged.modelVariables}
+    table1 = esc_scenario("table1")
+    for key in ("law.a", "law.c", "law.omega", "law.epsilon"):
+        assert float(starts[key]) == table1[key], key
+    assert float(starts["law.c"]) != float({v.name: v.start for v in standalone.modelVariables}["law.c"])
+    with zipfile.ZipFile(fmus["EscController"]) as built:
+        with zipfile.ZipFile(io.BytesIO(archive["resources/EscController.fmu"])) as inner:
+            assert sorted(built.namelist()) == sorted(inner.namelist())
+            for name in built.namelist():
+                if name != "modelDescription.xml":
+                    assert built.read(name) == inner.read(name), name
+    path = tmp_path_factory.mktemp("fmutool") / "EscController.fmu"
+    path.write_bytes(archive["resources/EscController.fmu"])
+    fmutool = Path(sys.executable).parent / "fmutool"
+    run = subprocess.run([str(fmutool), "-input", str(path), "-check"], capture_output=True, text=True)
+    out = run.stdout + run.stderr
+    assert run.returncode == 0 and "No semantic error against the FMI-2 standard" in out, out
+
+
 def test_the_ssd_validates_against_the_ssp_1_0_schemas(ssp):
     """fmpy ships the SSP 1.0 XSDs and validates the .ssd and every bound .ssv against them."""
     from fmpy.ssp.ssd import read_ssd
@@ -273,6 +302,19 @@ def test_ecos_applies_table1_without_a_warning_and_reaches_the_source(ecos_table
     assert distance(result["poses"][-1]) < 0.007
 
 
+def test_ecos_default_run_is_table1(ssp, archive, ecos, ecos_table1):
+    """Ecos's `init()` applies no binding: it runs the FMUs' start values, and the package's
+    EscController starts at Table 1 (the standalone one at Table 2), so the default run is the
+    run of the set table1, to the bit."""
+    step = default_step(ET.fromstring(archive["SystemStructure.ssd"]))
+    result, log, code = run_child("ecos_ssp", str(ssp), step, [HORIZON, END], None, PROBES)
+    assert code == 0 and result is not None, log[-3000:]
+    # The enumerations' item aliases start at 0, which leaves the enumerations, at Table 1's
+    # items, in charge.
+    assert (result["real"], result["integer"]) == (expected_probes("table1")[0], [0, 0])
+    assert result["poses"] == ecos_table1[0]["poses"]
+
+
 def test_libcosim_ecos_and_fmpy_end_at_the_same_pose(libcosim_table1, ecos_table1, fmpy_table1):
     """Within the cross-check tolerances at HORIZON. By 20 s libcosim and Ecos part by a few
     1e-7 m: Ecos's time is a running sum of the step, libcosim's whole nanoseconds, and the
@@ -306,6 +348,10 @@ def test_fmpy_simulate_ssp_runs_the_bound_set_from_inputs_at_zero(ssp, ecos_tabl
                           exchange_at_start=False)
     assert np.allclose(pose, from_zero["poses"][0][:2], rtol=RTOL, atol=ATOL), (pose, from_zero)
     assert not np.allclose(pose, ecos_table1[0]["poses"][0][:2], rtol=0, atol=1e-4)
+    # Its default run, with no parameter set, is the same run: the package's FMUs start at
+    # Table 1.
+    default = simulate_ssp(str(ssp), stop_time=HORIZON, step_size=step)
+    assert [default[f"Unicycle.{v}"][-1] for v in ("x", "y")] == pose
 
 
 def test_libcosim_loads_a_variant_ssd_with_its_set(ssp, tmp_path):

@@ -52,7 +52,10 @@ impl Instance {
             logger.error(&function, &format!("the {what} is missing"));
             return None;
         };
-        let Some(info) = crate::models::all().into_iter().find(|m| identity(m) == guid) else {
+        let Some(info) = crate::models::instantiable()
+            .into_iter()
+            .find(|m| identity(m) == guid)
+        else {
             logger.error(
                 &function,
                 &format!(

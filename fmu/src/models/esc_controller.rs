@@ -1,7 +1,9 @@
 //! `EscController`: the sampled-data controller alone. At each communication point t it
 //! samples the measured `J`: the outputs `v`, `omega` are the command for J at t (direct
 //! feedthrough), held over the step that follows, exactly as the sampled loop of `esc simulate`
-//! holds them between samples. The defaults are the paper's Table 2 robot experiment.
+//! holds them between samples. The defaults are the paper's Table 2 robot experiment; the copy
+//! inside `EscLoop.ssp` ([`loop_info`]) starts at Table 1, the loop's default set, so that an
+//! importer that applies no parameter set (Ecos's `init()`, fmpy's `simulate_ssp`) runs Table 1.
 //!
 //! In FMI 3.0 with event mode the input clock `tick` (period 1/`control.rate_hz`) samples
 //! instead: at each tick, in Event Mode, `J` is sampled and `v`, `omega`, `h` are updated, and
@@ -39,25 +41,48 @@ fn table2() -> Scenario {
     preset("table2").expect("table2 is a preset")
 }
 
+const DOCUMENTATION: &str =
+    "<p>The sampled-data ESC controller that the robot runs. At each communication point \
+    it samples the input <code>J</code> and outputs the command <code>v</code>, <code>omega</code> \
+    (saturated and quantised as the robot's limits say), which the importer holds over the step. \
+    The outputs depend on <code>J</code> at the same instant: set J, then read v and omega, then \
+    step. The dither phase counts from the experiment's start time.</p>\
+    <p>Defaults: the paper's Table 2 experiment (third-order law, high-pass filter e = 1, \
+    TurtleBot3 Burger limits) at a 50 Hz communication rate.</p>";
+
+const LOOP_DOCUMENTATION: &str = "<p>The sampled-data ESC controller of <code>EscLoop.ssp</code>: the same \
+    model as the standalone EscController, whose defaults are Table 2, with the start values of the \
+    loop's default parameter set, the paper's Table 1, so that an importer that applies no set runs \
+    Table 1.</p>";
+
 /// The `EscController` FMU: its identity, variable table, default experiment and builder.
 pub fn info() -> ModelInfo {
     let defaults = table2();
-    let (variables, tick) = variables(&defaults);
+    info_at(&defaults, DOCUMENTATION, 1.0 / defaults.control.rate_hz)
+}
+
+/// The `EscController` inside `EscLoop.ssp`: the same model starting at Table 1, whose step
+/// the SSP's default experiment states.
+pub fn loop_info() -> ModelInfo {
+    let defaults = preset("table1").expect("table1 is a preset");
+    info_at(
+        &defaults,
+        LOOP_DOCUMENTATION,
+        crate::ssp::communication_step(&defaults),
+    )
+}
+
+fn info_at(defaults: &Scenario, documentation: &'static str, step: f64) -> ModelInfo {
+    let (variables, tick) = variables(defaults);
     ModelInfo {
         identifier: "EscController",
         description: "Extremum-seeking controller: measured J to unicycle speed and turn-rate commands",
-        documentation: "<p>The sampled-data ESC controller that the robot runs. At each communication point \
-            it samples the input <code>J</code> and outputs the command <code>v</code>, <code>omega</code> \
-            (saturated and quantised as the robot's limits say), which the importer holds over the step. \
-            The outputs depend on <code>J</code> at the same instant: set J, then read v and omega, then \
-            step. The dither phase counts from the experiment's start time.</p>\
-            <p>Defaults: the paper's Table 2 experiment (third-order law, high-pass filter e = 1, \
-            TurtleBot3 Burger limits) at a 50 Hz communication rate.</p>",
+        documentation,
         variables,
         experiment: DefaultExperiment {
             start: 0.0,
             stop: defaults.sim.t_end,
-            step: 1.0 / defaults.control.rate_hz,
+            step,
         },
         build,
         clock: Some(ClockInfo {

@@ -19,6 +19,14 @@ pub fn all() -> Vec<ModelInfo> {
     ]
 }
 
+/// Every model an instance can be made of: those of [`all`] and the EscController of
+/// `EscLoop.ssp`, whose start values (and so whose GUID) are Table 1's.
+pub fn instantiable() -> Vec<ModelInfo> {
+    let mut models = all();
+    models.push(esc_controller::loop_info());
+    models
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
