@@ -178,9 +178,9 @@ impl SourceFit {
 /// history, and the readings taken since the robot began to settle and in the
 /// [`LOOKBACK_WINDOWS`] before. On a field quadratic over the approach (the lamp) the whole
 /// history's wider orbits resolve the curvature; on a narrower one (`burger-light-gaussian`'s
-/// light, of width 0.5 m) they misplace the minimum by 0.1 m, and the whole fit's residual variance exceeds the
-/// recent fit's by more than [`LACK_OF_FIT`]: the recent fit is reported then. At rest the
-/// robot stands still and the fits are kept as they were.
+/// light, of width 0.5 m) they misplace the minimum by 0.1 m, and the whole fit's residual
+/// variance exceeds the recent fit's by more than [`LACK_OF_FIT`]: the recent fit is reported
+/// then. At rest the robot stands still and the fits are kept as they were.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct SourceLocator {
     memory: f64,
@@ -196,8 +196,6 @@ pub struct SourceLocator {
     /// While it seeks: the readings of the current block and of the one before.
     #[serde(default)]
     blocks: [Block; 2],
-    #[serde(default)]
-    window: f64,
 }
 
 /// The readings of one stretch of time.
@@ -222,7 +220,6 @@ impl SourceLocator {
     pub fn for_window(window: f64) -> Self {
         Self {
             memory: MEMORY_WINDOWS * window,
-            window,
             ..Self::default()
         }
     }
@@ -231,7 +228,6 @@ impl SourceLocator {
     pub fn reset(&mut self) {
         *self = Self {
             memory: self.memory,
-            window: self.window,
             ..Self::default()
         };
     }
@@ -268,7 +264,8 @@ impl SourceLocator {
 
     fn observe_seeking(&mut self, origin: (f64, f64, f64), t: f64, x: f64, y: f64, j: f64) {
         let newer = &self.blocks[1];
-        if newer.last.is_none() || t - newer.start >= LOOKBACK_WINDOWS * self.window {
+        let lookback = self.memory * LOOKBACK_WINDOWS / MEMORY_WINDOWS;
+        if newer.last.is_none() || t - newer.start >= lookback {
             self.blocks[0] = self.blocks[1];
             self.blocks[1] = Block {
                 fit: SourceFit::with_origin(origin),

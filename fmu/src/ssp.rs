@@ -93,18 +93,8 @@ fn scenario_of(name: &str) -> Scenario {
 ///
 /// [`loop_info`]: crate::models::esc_controller::loop_info
 fn components() -> Vec<ModelInfo> {
-    COMPONENTS
-        .iter()
-        .map(|id| {
-            if *id == "EscController" {
-                return crate::models::esc_controller::loop_info();
-            }
-            crate::models::all()
-                .into_iter()
-                .find(|info| info.identifier == *id)
-                .unwrap_or_else(|| panic!("no model `{id}`"))
-        })
-        .collect()
+    use crate::models::{esc_controller, objective, unicycle};
+    vec![esc_controller::loop_info(), unicycle::info(), objective::info()]
 }
 
 /// One parameter of a set: its name, the FMU variable's kind, the preset's value and, for an
@@ -559,6 +549,8 @@ mod tests {
     #[test]
     fn every_components_start_values_are_the_default_sets() {
         let table1 = scenario_of(PARAMETER_SETS[0]);
+        let identifiers: Vec<&str> = components().iter().map(|info| info.identifier).collect();
+        assert_eq!(identifiers, COMPONENTS);
         for info in components() {
             for p in component_parameters(&info, &table1) {
                 // An item alias starts at 0, leaving its enumeration (of the same item) in charge.

@@ -3,6 +3,7 @@ instance call by call through fmpy with its log messages collected."""
 
 import math
 import subprocess
+import sys
 import tomllib
 from ctypes import CFUNCTYPE, c_char_p, c_int, c_void_p, cast
 from pathlib import Path
@@ -52,6 +53,16 @@ def esc_simulate(out_dir, preset, *assignments):
         args += ["--set", a]
     subprocess.run(args, check=True, capture_output=True)
     return np.genfromtxt(Path(out_dir) / "trajectory.csv", delimiter=",", names=True)
+
+
+def fmutool_check(path, fmi):
+    """FMU Manipulation Toolbox's `fmutool -check` on the FMU at `path`: the description against
+    the FMI `fmi` ("2" or "3") schema and its semantic rules; asserts that it finds no error."""
+    fmutool = Path(sys.executable).parent / "fmutool"
+    run = subprocess.run([str(fmutool), "-input", str(path), "-check"], capture_output=True, text=True)
+    out = run.stdout + run.stderr
+    assert run.returncode == 0, out
+    assert f"compliant with FMI-{fmi}.0" in out and f"No semantic error against the FMI-{fmi} standard" in out, out
 
 
 def esc_scenario(preset):

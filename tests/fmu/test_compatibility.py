@@ -4,14 +4,11 @@ Beyond the single FMUs: the FMI 3.0 loop in Ecos against fmpy, Ecos's FMI 3.0 te
 (docs/fmu.md), and `fmutool -check` on every FMU."""
 
 import signal
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from fmu_helpers import ROOT, load_generate
+from fmu_helpers import ROOT, fmutool_check, load_generate
 from importers import COMPONENTS, bound_parameters, fmpy_loop, loop_connections, run_child
 
 
@@ -110,10 +107,5 @@ def test_ecos_aborts_the_process_that_unloads_the_clocked_fmi3_controller(fmus, 
 def test_fmutool_check_finds_no_error_in_any_fmu(fmus, fmi):
     """FMU Manipulation Toolbox's `fmutool -check`: the description against the standard's schema
     and its semantic rules, for each FMU of the suite (EscLoop.ssp packs the FMI 2.0 three)."""
-    fmutool = Path(sys.executable).parent / "fmutool"
     for model in fmus:
-        path = fmus[model] if fmi == "2" else FMI3_DIR / f"{model}.fmu"
-        run = subprocess.run([str(fmutool), "-input", str(path), "-check"], capture_output=True, text=True)
-        out = run.stdout + run.stderr
-        assert run.returncode == 0, out
-        assert f"compliant with FMI-{fmi}.0" in out and f"No semantic error against the FMI-{fmi} standard" in out, out
+        fmutool_check(fmus[model] if fmi == "2" else FMI3_DIR / f"{model}.fmu", fmi)

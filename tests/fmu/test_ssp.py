@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 
-from fmu_helpers import ROOT, esc_scenario, load_generate, start_values
+from fmu_helpers import ROOT, esc_scenario, fmutool_check, load_generate, start_values
 from importers import COMPONENTS, bound_parameters, fmpy_loop, loop_connections, run_child
 
 NS = {
@@ -115,10 +115,6 @@ def test_the_ssd_is_ssp_1_0_with_the_three_fmus_in_closed_loop(archive, tmp_path
 def test_the_packaged_controller_starts_at_table1_and_passes_fmutool(archive, fmus, tmp_path_factory):
     """The package's EscController is the built one (the same library) with Table 1's start
     values, of its own GUID; the standalone one starts at Table 2. fmutool checks it too."""
-    import subprocess
-    import sys
-    from pathlib import Path
-
     packaged = model_description(archive, "resources/EscController.fmu", tmp_path_factory)
     standalone = read_model_description(str(fmus["EscController"]))
     assert packaged.guid != standalone.guid
@@ -135,10 +131,7 @@ def test_the_packaged_controller_starts_at_table1_and_passes_fmutool(archive, fm
                     assert built.read(name) == inner.read(name), name
     path = tmp_path_factory.mktemp("fmutool") / "EscController.fmu"
     path.write_bytes(archive["resources/EscController.fmu"])
-    fmutool = Path(sys.executable).parent / "fmutool"
-    run = subprocess.run([str(fmutool), "-input", str(path), "-check"], capture_output=True, text=True)
-    out = run.stdout + run.stderr
-    assert run.returncode == 0 and "No semantic error against the FMI-2 standard" in out, out
+    fmutool_check(path, "2")
 
 
 def test_the_ssd_validates_against_the_ssp_1_0_schemas(ssp):
