@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EscController" guid="{ea1bc7cb-eed7-36eb-6313-88efc67988b0}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EscController" guid="{86bd42a6-7104-bfe4-a10f-ba91d5d52dbd}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EscController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -196,6 +196,10 @@
     <!-- 40 -->
     <ScalarVariable name="law.rest_item" valueReference="40" causality="parameter" variability="fixed" initial="exact" description="Item number of law.rest (1 = off, 2 = auto) for masters that ignore Enumeration variables; 0: law.rest decides">
       <Integer start="0"/>
+    </ScalarVariable>
+    <!-- 41 -->
+    <ScalarVariable name="law.rest_resolution" valueReference="41" causality="parameter" variability="fixed" initial="exact" description="rest: settle once the gradient is this share of the steepest met (0: at the noise floor)">
+      <Real start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

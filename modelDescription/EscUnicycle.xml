@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{a63066a2-375a-8885-8bb0-6cba2adec376}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EscUnicycle" guid="{ffcdf660-c739-166e-f7c6-f8961176d2cb}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EscUnicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true" canBeInstantiatedOnlyOncePerProcess="false" canInterpolateInputs="false" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -417,6 +417,10 @@
     <!-- 88 -->
     <ScalarVariable name="objective.motion_item" valueReference="88" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.motion (1 = none, 2 = step, 3 = ramp) for masters that ignore Enumeration variables; 0: objective.motion decides">
       <Integer start="0"/>
+    </ScalarVariable>
+    <!-- 89 -->
+    <ScalarVariable name="law.rest_resolution" valueReference="89" causality="parameter" variability="fixed" initial="exact" description="rest: settle once the gradient is this share of the steepest met (0: at the noise floor)">
+      <Real start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

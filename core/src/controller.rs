@@ -108,6 +108,7 @@ impl Controller {
             rest: (s.law.rest == RestMode::Auto).then_some(RestSupervisor {
                 window: s.law.rest_window,
                 decay: s.law.rest_decay,
+                resolution: s.law.rest_resolution,
             }),
             ..Self::new(s.velocity_law(), s.law.omega, filter, s.limits())
         }

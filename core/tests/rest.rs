@@ -155,6 +155,38 @@ fn the_gaussian_light_robot_rests_within_a_centimetre() {
 /// The light of `burger-light-gaussian`.
 const LIGHT: (f64, f64) = (0.8035, -2.202);
 
+/// The first output time after which the robot itself stays within `distance` of the light.
+fn time_within(s: &Scenario, distance: f64) -> Option<f64> {
+    let mut inside = None;
+    run(s, |row| {
+        let near = (row.x - LIGHT.0).hypot(row.y - LIGHT.1) < distance;
+        inside = if near { inside.or(Some(row.time)) } else { None };
+    })
+    .unwrap();
+    inside
+}
+
+#[test]
+fn the_gaussian_light_robot_rests_within_twice_its_time_to_five_centimetres() {
+    let gaussian = |set: &[String]| {
+        preset("burger-light-gaussian")
+            .unwrap()
+            .with_assignments(set)
+            .unwrap()
+    };
+    let dithering = time_within(&gaussian(&["law.rest=off".into()]), 0.05).unwrap();
+    for seed in 1..=20 {
+        let s = gaussian(&[vec!["law.rest=auto".to_string()], seeded(seed)].concat());
+        let r = summary(&s);
+        assert!(
+            r.time_to_rest.unwrap() <= 2.0 * dithering && r.rest_distance.unwrap() <= 0.03,
+            "seed {seed}: {r:?}, without rest within 0.05 m from {dithering} s"
+        );
+        // No false restart on readings whose only noise is the pose's age.
+        assert_eq!(r.rest_fraction, Some(1.0), "seed {seed}: {r:?}");
+    }
+}
+
 #[test]
 fn the_gaussian_light_is_inside_the_estimates_radius_read_with_noise() {
     let mut misses = Vec::new();

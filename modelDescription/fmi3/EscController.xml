@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EscController" instantiationToken="{5a1235a6-ee30-e3b9-85ed-5e8ceb2f065c}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="EscController" instantiationToken="{c047bf4b-71c1-d3b7-3810-1e954fd4b280}" description="Extremum-seeking controller: measured J to unicycle speed and turn-rate commands" generationTool="esc-fmu" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="EscController" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -71,6 +71,7 @@
     <Boolean name="source_known" valueReference="38" causality="output" variability="discrete" initial="calculated" description="source_x, source_y and source_radius hold an estimate"/>
     <Boolean name="lost" valueReference="39" causality="output" variability="discrete" initial="calculated" description="The readings keep rising while the law seeks: the source gets away faster than it follows"/>
     <Int32 name="law.rest_item" valueReference="40" causality="parameter" variability="fixed" initial="exact" description="Item number of law.rest (1 = off, 2 = auto) for masters that ignore Enumeration variables; 0: law.rest decides" start="0"/>
+    <Float64 name="law.rest_resolution" valueReference="41" causality="parameter" variability="fixed" initial="exact" description="rest: settle once the gradient is this share of the steepest met (0: at the noise floor)" start="0.0"/>
     <Clock name="tick" valueReference="28" causality="input" variability="discrete" intervalVariability="fixed" description="Samples J and updates v, omega, h in Event Mode"/>
   </ModelVariables>
   <ModelStructure>

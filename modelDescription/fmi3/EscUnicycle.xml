@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="EscUnicycle" instantiationToken="{3860c8f3-30d3-1b38-bacf-67475f5ff5d7}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="EscUnicycle" instantiationToken="{2aa91bb3-38b2-d2ca-06d6-4cd77aa9a0af}" description="Extremum-seeking source seeking by a unicycle: the closed loop of a scenario" generationTool="esc-fmu" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="EscUnicycle" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" canBeInstantiatedOnlyOncePerProcess="false" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" hasEventMode="true" mightReturnEarlyFromDoStep="true" canReturnEarlyAfterIntermediateUpdate="false" providesIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -140,6 +140,7 @@
     <Boolean name="lost" valueReference="86" causality="output" variability="discrete" initial="calculated" description="The readings keep rising while the law seeks: the source gets away faster than it follows"/>
     <Int32 name="law.rest_item" valueReference="87" causality="parameter" variability="fixed" initial="exact" description="Item number of law.rest (1 = off, 2 = auto) for masters that ignore Enumeration variables; 0: law.rest decides" start="0"/>
     <Int32 name="objective.motion_item" valueReference="88" causality="parameter" variability="fixed" initial="exact" description="Item number of objective.motion (1 = none, 2 = step, 3 = ramp) for masters that ignore Enumeration variables; 0: objective.motion decides" start="0"/>
+    <Float64 name="law.rest_resolution" valueReference="89" causality="parameter" variability="fixed" initial="exact" description="rest: settle once the gradient is this share of the steepest met (0: at the noise floor)" start="0.0"/>
     <Float64 name="pose" valueReference="80" causality="output" variability="continuous" initial="calculated" description="Robot pose [x, y, theta] (m, m, rad): the scalar outputs x, y, theta as one array">
       <Dimension start="3"/>
     </Float64>

@@ -401,7 +401,7 @@ def test_the_pose_array_is_the_scalar_pose_in_fmpy(fmus3, model):
     assert (pose.type, pose.causality, pose.shape) == ("Float64", "output", (3,))
     # After every variable of the release that introduced it (so its reference stays); only the
     # rest outputs, added later, come after it.
-    later = {"source_x", "source_y", "source_radius", "at_rest", "source_known", "lost", "law.rest_item", "objective.motion_item"}
+    later = {"source_x", "source_y", "source_radius", "at_rest", "source_known", "lost", "law.rest_item", "objective.motion_item", "law.rest_resolution"}
     earlier = [v.valueReference for v in md.modelVariables if v.name != "pose" and v.name not in later]
     assert pose.valueReference > max(earlier)
     assert all(v.valueReference > pose.valueReference for v in md.modelVariables if v.name in later)

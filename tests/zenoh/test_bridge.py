@@ -404,7 +404,7 @@ preset = "burger-light-gaussian"
 rest = "auto"
 """
 # σ of the light's noise on every 50 Hz reading (counts of a 2000-count peak): the rest test
-# needs noise, and the core rests 28–32 s into this design at σ = 1 over 20 seeds.
+# needs noise, and the core rests 20.9–22.0 s into this design at σ = 1 over 20 seeds.
 REST_NOISE = 1.0
 REST_JUMP = 0.5
 

@@ -13,7 +13,11 @@
 //! offset and no gain of the field in it.
 //!
 //! * **Seeking** (`s = 1`): the law as it is. Once `z < 6` has held for τ/2, the gradient is lost
-//!   in the noise at the full dither: **settling**.
+//!   in the noise at the full dither: **settling**. With a resolution ρ (`law.rest_resolution`)
+//!   the robot also settles once `z < ρ² z_peak` has held for τ/2, z_peak the largest z of this
+//!   search: the gradient is measured and has fallen to ρ of the steepest the search met. On
+//!   readings with little noise the noise floor lies far inside any use (0.2 mm on
+//!   `burger-light-gaussian`) and the last millimetres cost the most time.
 //! * **Settling**: `s` decays as `exp(−t/T_d)`. The averaged model of the bounded law is then
 //!   `ż = −s(t) · κAπ²/(16ω) · ∇J/|∇J|` (drift speed ∝ s), so the robot closes the remaining
 //!   noise-limited gap while its own dither shrinks to nothing; `z` scales as s² and falls
@@ -75,13 +79,16 @@ const RISES_TO_LOSE: u32 = 3;
 /// Windows apart of the two means whose fall says the robot is still descending.
 const DESCENT_WINDOWS: usize = 3;
 
-/// The supervisor's settings (`law.rest_window`, `law.rest_decay`).
+/// The supervisor's settings (`law.rest_window`, `law.rest_decay`, `law.rest_resolution`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RestSupervisor {
     /// τ, s: the averaging time of the gradient test and of the rest baseline.
     pub window: f64,
     /// T_d, s: the time constant of the decay to rest.
     pub decay: f64,
+    /// ρ: the share of the steepest gradient of the search below which the robot settles
+    /// (0: only when the gradient is lost in the noise).
+    pub resolution: f64,
 }
 
 /// A running mean.
@@ -141,6 +148,9 @@ pub struct RestState {
     window_means: [f64; DESCENT_WINDOWS + 1],
     #[serde(default)]
     windows_seen: usize,
+    /// The largest z of this search at full dither.
+    #[serde(default)]
+    peak_z: f64,
 }
 
 impl RestSupervisor {
@@ -163,7 +173,12 @@ impl RestSupervisor {
             return (state.scale, false);
         }
         let dj = j - j_previous;
-        self.track_noise(state, dt, dj);
+        if state.phase != RestPhase::Resting {
+            // At rest σ stays what the moving robot's readings showed: on readings without
+            // noise the rest's own second differences are zero, and a σ decaying to nothing
+            // would turn the last delayed reading of the stop into a "change".
+            self.track_noise(state, dt, dj);
+        }
         let mut restarted = false;
         match state.phase {
             RestPhase::Seeking | RestPhase::Settling => {
@@ -236,15 +251,30 @@ impl RestSupervisor {
         };
     }
 
+    /// The z below which a seeking robot settles, and whether that is the resolution's (a
+    /// measured gradient) rather than the noise floor (where a weak gradient may hide).
+    fn settle_below(&self, state: &RestState) -> (f64, bool) {
+        let relative = self.resolution * self.resolution * state.peak_z;
+        if relative > SETTLE_BELOW {
+            (relative, true)
+        } else {
+            (SETTLE_BELOW, false)
+        }
+    }
+
     /// Seeking → settling → resting, and back to seeking on a clear gradient.
     fn judge_motion(&self, state: &mut RestState, t: f64, dt: f64) {
         let warm = t - state.since >= self.window;
+        let (settle_below, resolved) = self.settle_below(state);
         match state.phase {
             RestPhase::Seeking => {
                 state.scale = 1.0;
-                if warm && state.z < SETTLE_BELOW {
+                if warm && state.z.is_finite() {
+                    state.peak_z = state.peak_z.max(state.z);
+                }
+                if warm && state.z < settle_below {
                     let since = *state.quiet_since.get_or_insert(t);
-                    if t - since >= 0.5 * self.window && !self.descending(state) {
+                    if t - since >= 0.5 * self.window && (resolved || !self.descending(state)) {
                         state.phase = RestPhase::Settling;
                         state.since = t;
                     }
@@ -253,7 +283,7 @@ impl RestSupervisor {
                 }
             }
             RestPhase::Settling => {
-                if state.z > SEEK_ABOVE {
+                if state.z > SEEK_ABOVE / SETTLE_BELOW * settle_below {
                     state.phase = RestPhase::Seeking;
                     state.scale = 1.0;
                     state.since = t;
@@ -359,18 +389,30 @@ mod tests {
     const SUPERVISOR: RestSupervisor = RestSupervisor {
         window: 2.0,
         decay: 2.0,
+        resolution: 0.0,
     };
 
     /// A dithering robot on J = H |p − p*|²/2 + noise, the supervisor's scale on its speed.
     fn run(noise: f64, distance: f64, seconds: f64) -> RestState {
+        run_on(&SUPERVISOR, noise, distance, seconds, |_| 1.0)
+    }
+
+    /// [`run`] with `supervisor`, the field's curvature H scaled by `fade(t)`.
+    fn run_on(
+        supervisor: &RestSupervisor,
+        noise: f64,
+        distance: f64,
+        seconds: f64,
+        fade: impl Fn(f64) -> f64,
+    ) -> RestState {
         let mut state = RestState::default();
         let mut rng = crate::measurement::NoiseSource::new(7);
         let (omega_d, turn, a, h, f) = (2.0 * std::f64::consts::PI / 0.5, 1.0, 0.21, 14575.0, 50.0);
         let (mut x, mut y, mut theta, mut sent) = (distance, 0.0, 0.0f64, (0.0, turn));
         for k in 0..(seconds * f) as usize {
             let t = k as f64 / f;
-            let j = 1000.0 + 0.5 * h * (x * x + y * y) + noise * rng.standard_normal();
-            let scale = SUPERVISOR.update(&mut state, t, j, sent).0;
+            let j = 1000.0 + 0.5 * h * fade(t) * (x * x + y * y) + noise * rng.standard_normal();
+            let scale = supervisor.update(&mut state, t, j, sent).0;
             let omega = if state.phase == RestPhase::Resting {
                 0.0
             } else {
@@ -401,6 +443,38 @@ mod tests {
         let state = run(10.0, 0.5, 30.0);
         assert_eq!(state.phase, RestPhase::Seeking, "{state:?}");
         assert!(state.z > 1e3, "{}", state.z);
+    }
+
+    #[test]
+    fn a_resolution_settles_on_a_measured_gradient_the_noise_floor_would_not() {
+        // 5 cm out, σ = 0.01: the gradient falls to 2 % of the one first met, still well
+        // above the noise.
+        let fade = |t: f64| if t < 10.0 { 1.0 } else { 0.02 };
+        let at_noise_floor = run_on(&SUPERVISOR, 0.01, 0.05, 40.0, fade);
+        assert_eq!(at_noise_floor.phase, RestPhase::Seeking, "{at_noise_floor:?}");
+        assert!(at_noise_floor.z > SEEK_ABOVE, "{}", at_noise_floor.z);
+        let resolved = RestSupervisor {
+            resolution: 0.03,
+            ..SUPERVISOR
+        };
+        let state = run_on(&resolved, 0.01, 0.05, 40.0, fade);
+        assert_eq!(state.phase, RestPhase::Resting, "{state:?}");
+        // Unfaded, the gradient is the steepest met: it keeps seeking.
+        let steady = run_on(&resolved, 0.01, 0.05, 40.0, |_| 1.0);
+        assert_eq!(steady.phase, RestPhase::Seeking, "{steady:?}");
+    }
+
+    #[test]
+    fn a_robot_resting_on_readings_without_noise_does_not_restart_on_its_last_delayed_reading() {
+        let mut state = run(10.0, 0.0, 30.0);
+        assert_eq!(state.phase, RestPhase::Resting);
+        // One reading of the stop's last move, then the same reading for twenty minutes.
+        for k in 0..(1200.0 * 50.0) as usize {
+            let t = 30.0 + k as f64 / 50.0;
+            let j = if k == 0 { 1000.001 } else { 1000.0 };
+            let (scale, restarted) = SUPERVISOR.update(&mut state, t, j, (0.0, 0.0));
+            assert!(!restarted && scale == 0.0, "restart at {t}");
+        }
     }
 
     #[test]

@@ -203,6 +203,18 @@ fn burger_lamp(sigma: f64) -> Scenario {
     s
 }
 
+/// [`burger_light`] on the Gaussian light, whose readings' noise floor lies 0.2 mm from it:
+/// with `law.rest = "auto"` it settles once the gradient has fallen to 3 % of the steepest and
+/// decays with T_d = 1 s, at rest 21.2 s after the start, 2.7 mm from the light (30.1 s and
+/// 0.2 mm at the noise floor with T_d = 2 s). The flat-top light keeps the noise floor: its
+/// gradient falls as r³, so 3 % of the steepest lies 0.12 m out.
+fn burger_light_gaussian() -> Scenario {
+    let mut s = burger_light(LightProfile::Gaussian);
+    s.law.rest_resolution = 0.03;
+    s.law.rest_decay = 1.0;
+    s
+}
+
 fn from(x0: f64, y0: f64) -> Scenario {
     let mut s = Scenario::default();
     s.robot.x0 = x0;
@@ -237,7 +249,7 @@ pub fn preset(name: &str) -> Result<Scenario, ScenarioError> {
         "table3" => table3(),
         "table4-light" => table4_light(),
         "burger-light-flat" => burger_light(LightProfile::FlatTop),
-        "burger-light-gaussian" => burger_light(LightProfile::Gaussian),
+        "burger-light-gaussian" => burger_light_gaussian(),
         "burger-lamp" => burger_lamp(10.0),
         "burger-lamp-noisy" => burger_lamp(30.0),
         "ic-a" => from(0.6, -1.251),

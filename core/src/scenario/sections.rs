@@ -43,6 +43,9 @@ pub struct LawSection {
     pub rest_window: f64,
     /// The time constant with which the speed decays to rest, s.
     pub rest_decay: f64,
+    /// ρ: settle once the gradient has fallen to this share of the steepest the search
+    /// measured (0: only once it is lost in the noise).
+    pub rest_resolution: f64,
 }
 
 impl Default for LawSection {
@@ -63,6 +66,7 @@ impl Default for LawSection {
             rest: RestMode::Off,
             rest_window: 2.0,
             rest_decay: 2.0,
+            rest_resolution: 0.0,
         }
     }
 }

@@ -23,6 +23,15 @@ fn positive(key: &str, value: f64) -> Result<(), ScenarioError> {
     )
 }
 
+fn fraction(key: &str, value: f64) -> Result<(), ScenarioError> {
+    require(
+        key,
+        value,
+        (0.0..1.0).contains(&value),
+        "must be a number ≥ 0 and < 1",
+    )
+}
+
 fn non_negative(key: &str, value: f64) -> Result<(), ScenarioError> {
     require(
         key,
@@ -128,6 +137,7 @@ impl Scenario {
         non_negative("law.increment_clip", l.increment_clip)?;
         positive("law.rest_window", l.rest_window)?;
         positive("law.rest_decay", l.rest_decay)?;
+        fraction("law.rest_resolution", l.rest_resolution)?;
         self.sampled_only("law.rest", "\"auto\"", l.rest != RestMode::Off)?;
         if l.rest != RestMode::Off && l.order != Order::Bounded {
             // Measured: table2-burger with noise 1e-4 came to rest at 12.4 s, 0.86 m away.

@@ -11,8 +11,8 @@
 
 use super::rest_outputs::{self, RestOutputs};
 use super::scenario_parameters::{
-    controller_table, extend_with_parameters, parameters, scenario, Gains, BOUNDED_LAW_KEYS, LATER_LAW_KEYS,
-    LAW_AND_FILTER_KEYS, ROBOT_LIMIT_KEYS,
+    controller_table, extend_after_last, extend_with_parameters, parameters, scenario, Gains,
+    BOUNDED_LAW_KEYS, LATER_LAW_KEYS, LATEST_REST_KEYS, LAW_AND_FILTER_KEYS, ROBOT_LIMIT_KEYS,
 };
 use crate::model::{
     restore_state, save_state, ClockInfo, DefaultExperiment, ModelError, ModelInfo, RealVar, Running,
@@ -116,6 +116,7 @@ fn variables(defaults: &Scenario) -> (Vec<Variable>, u32) {
         Variable::input("y", next + 1, Some("m"), 0.0, "Robot y where J was read"),
     ]);
     rest_outputs::extend_with_rest_and_aliases(&mut variables, next + 2, REST_INPUTS, REST_KEYS);
+    extend_after_last(&mut variables, defaults, LATEST_REST_KEYS);
     (variables, tick)
 }
 

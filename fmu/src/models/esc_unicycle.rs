@@ -7,8 +7,9 @@
 use super::esc_controller::SavedController;
 use super::rest_outputs::{self, RestOutputs};
 use super::scenario_parameters::{
-    controller_table, extend_with_parameters, scenario, Gains, BOUNDED_LAW_KEYS, LATER_LAW_KEYS,
-    LAW_AND_FILTER_KEYS, OBJECTIVE_KEYS, ROBOT_LIMIT_KEYS, ROBOT_START_KEYS,
+    controller_table, extend_after_last, extend_with_parameters, scenario, Gains, BOUNDED_LAW_KEYS,
+    LATER_LAW_KEYS, LATEST_REST_KEYS, LAW_AND_FILTER_KEYS, OBJECTIVE_KEYS, ROBOT_LIMIT_KEYS,
+    ROBOT_START_KEYS,
 };
 use crate::model::{
     restore_state, save_state, ArrayVariable, DefaultExperiment, Kind, ModelError, ModelInfo, RealVar,
@@ -119,6 +120,7 @@ fn variables(table1: &Scenario) -> (Vec<Variable>, ArrayVariable) {
         &[],
         REST_AND_LAMP_KEYS,
     );
+    extend_after_last(&mut variables, table1, LATEST_REST_KEYS);
     (variables, pose)
 }
 

@@ -128,6 +128,16 @@ pub const BOUNDED_LAW_KEYS: &[&str] = &[
 /// Keys added after the bounded law's and the sensor's: last in every FMU.
 pub const LATER_LAW_KEYS: &[&str] = &["law.increment_clip"];
 
+/// The rest supervisor's keys added after the rest outputs and the item aliases: last in both
+/// controller FMUs.
+pub const LATEST_REST_KEYS: &[&str] = &["law.rest_resolution"];
+
+/// Appends the parameters of `keys` after the table's highest value reference.
+pub fn extend_after_last(variables: &mut Vec<Variable>, defaults: &Scenario, keys: &[&'static str]) {
+    let next = after_last(variables);
+    variables.extend(parameters(defaults, keys, next));
+}
+
 /// For masters that ignore FMI 2.0 Enumeration variables (libcosim): an Integer parameter per
 /// enumeration key with its item number; 0 (the start) leaves the Enumeration in charge.
 pub const ITEM_ALIASES: &[(&str, &str)] = &[

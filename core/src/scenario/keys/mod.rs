@@ -56,6 +56,8 @@ pub enum Range {
     NonNegative,
     /// Any finite number.
     Finite,
+    /// A number ≥ 0 and < 1.
+    Fraction,
     /// A number > 0, `inf` for none.
     Limit,
     /// An integer ≥ 1.
@@ -72,6 +74,7 @@ impl fmt::Display for Range {
             Range::Positive => "> 0",
             Range::AboveOne => "> 1",
             Range::NonNegative => "≥ 0",
+            Range::Fraction => "≥ 0, < 1",
             Range::Finite => "finite",
             Range::Limit => "> 0 or inf",
             Range::AtLeastOne => "integer ≥ 1",
@@ -231,7 +234,7 @@ const fn unlimited_at_zero(k: Key) -> Key {
 }
 
 use KeyType::{Boolean, Choice, Integer};
-use Range::{AboveOne, Any, AtLeastOne, EvenPower, Finite, Limit, NonNegative, Positive};
+use Range::{AboveOne, Any, AtLeastOne, EvenPower, Finite, Fraction, Limit, NonNegative, Positive};
 
 /// Every scenario key, by section in the order of a scenario file.
 pub static KEYS: &[Key] = &[
@@ -317,6 +320,12 @@ pub static KEYS: &[Key] = &[
         "s",
         Positive,
         "rest: time constant of the speed's decay to rest",
+    ),
+    real(
+        "law.rest_resolution",
+        "",
+        Fraction,
+        "rest: settle once the gradient is this share of the steepest met (0: at the noise floor)",
     ),
     key(
         "filter.enabled",
