@@ -366,21 +366,25 @@ fn read_component(fmu_dir: &Path, id: &str) -> io::Result<Vec<u8>> {
     })
 }
 
-/// `fmu` (an archive) with its modelDescription.xml replaced by `description`, every other
-/// entry copied as it is.
-fn with_description(fmu: &[u8], description: &str) -> io::Result<Vec<u8>> {
+/// The entries of an FMU that describe its model, and so differ between the standalone
+/// EscController and the package's.
+const DESCRIBING: [&str; 2] = ["modelDescription.xml", "documentation/index.html"];
+
+/// `fmu` (an archive) with its [`DESCRIBING`] entries replaced by `replacements` (in that
+/// order), every other entry copied as it is.
+fn with_description(fmu: &[u8], replacements: [&str; 2]) -> io::Result<Vec<u8>> {
     let mut archive = zip::ZipArchive::new(io::Cursor::new(fmu)).map_err(io::Error::other)?;
     let mut out = zip::ZipWriter::new(io::Cursor::new(Vec::new()));
     for i in 0..archive.len() {
         let entry = archive.by_index_raw(i).map_err(io::Error::other)?;
-        if entry.name() == "modelDescription.xml" {
+        let name = entry.name().to_string();
+        if let Some(k) = DESCRIBING.iter().position(|d| *d == name) {
             let options = SimpleFileOptions::default()
                 .compression_method(CompressionMethod::Deflated)
                 .unix_permissions(0o644);
             drop(entry);
-            out.start_file("modelDescription.xml", options)
-                .map_err(io::Error::other)?;
-            out.write_all(description.as_bytes())?;
+            out.start_file(name, options).map_err(io::Error::other)?;
+            out.write_all(replacements[k].as_bytes())?;
         } else {
             out.raw_copy_file(entry).map_err(io::Error::other)?;
         }
@@ -389,12 +393,16 @@ fn with_description(fmu: &[u8], description: &str) -> io::Result<Vec<u8>> {
 }
 
 /// The FMU of component `info` as the package holds it: the one in `fmu_dir` with `info`'s
-/// description (the same library and files).
+/// description and documentation (the same library and files).
 fn packaged_component(fmu_dir: &Path, info: &ModelInfo) -> io::Result<Vec<u8>> {
     let fmu = read_component(fmu_dir, info.identifier)?;
+    let version = crate::cosimulation::Version::Fmi2;
     with_description(
         &fmu,
-        &crate::package::description_of(info, crate::cosimulation::Version::Fmi2),
+        [
+            &crate::package::description_of(info, version),
+            &crate::description::documentation(info, version),
+        ],
     )
 }
 
@@ -585,12 +593,15 @@ mod tests {
         let mut archive = zip::ZipArchive::new(io::Cursor::new(packaged)).unwrap();
         let mut original = zip::ZipArchive::new(std::fs::File::open(&built).unwrap()).unwrap();
         assert_eq!(archive.len(), original.len());
-        let mut text = String::new();
-        io::Read::read_to_string(&mut archive.by_name("modelDescription.xml").unwrap(), &mut text).unwrap();
-        assert!(text.contains(&crate::models::esc_controller::loop_info().guid()));
+        let loop_guid = crate::models::esc_controller::loop_info().guid();
+        for name in DESCRIBING {
+            let mut text = String::new();
+            io::Read::read_to_string(&mut archive.by_name(name).unwrap(), &mut text).unwrap();
+            assert!(text.contains(&loop_guid), "{name}");
+        }
         for i in 0..original.len() {
             let name = original.by_index(i).unwrap().name().to_string();
-            if name != "modelDescription.xml" {
+            if !DESCRIBING.contains(&name.as_str()) {
                 let (mut a, mut b) = (Vec::new(), Vec::new());
                 io::Read::read_to_end(&mut original.by_index(i).unwrap(), &mut a).unwrap();
                 io::Read::read_to_end(&mut archive.by_name(&name).unwrap(), &mut b).unwrap();

@@ -123,12 +123,16 @@ def test_the_packaged_controller_starts_at_table1_and_passes_fmutool(archive, fm
     for key in ("law.a", "law.c", "law.omega", "law.epsilon"):
         assert float(starts[key]) == table1[key], key
     assert float(starts["law.c"]) != float({v.name: v.start for v in standalone.modelVariables}["law.c"])
+    describing = ("modelDescription.xml", "documentation/index.html")
     with zipfile.ZipFile(fmus["EscController"]) as built:
         with zipfile.ZipFile(io.BytesIO(archive["resources/EscController.fmu"])) as inner:
             assert sorted(built.namelist()) == sorted(inner.namelist())
             for name in built.namelist():
-                if name != "modelDescription.xml":
+                if name not in describing:
                     assert built.read(name) == inner.read(name), name
+            # Its documentation names its own GUID and its Table 1 defaults, not Table 2's.
+            html = inner.read("documentation/index.html").decode()
+            assert packaged.guid in html and "Table 1" in html and standalone.guid not in html
     path = tmp_path_factory.mktemp("fmutool") / "EscController.fmu"
     path.write_bytes(archive["resources/EscController.fmu"])
     fmutool_check(path, "2")
