@@ -12,16 +12,8 @@ from test_faults import NODE, Robot, odometry
 from zenoh_helpers import binary, free_port, net_flags, wait_for
 
 
-def in_order_within(sub, seq):
-    """Whether `sub` is `seq` with some of its items left out, the rest in order."""
-    rest = iter(seq)
-    return all(any(x == y for y in rest) for x in sub)
-
-
-def test_in_order_within_needs_the_order_and_every_item():
-    assert in_order_within([0.0, 0.2, 0.0], [0.0, 0.1, 0.2, 0.0, 0.0])
-    assert not in_order_within([0.2, 0.1], [0.1, 0.2])
-    assert not in_order_within([0.3], [0.1, 0.2])
+# The node sends its stop this many times (`RobotNode::stop`).
+STOP_COPIES = 3
 
 
 def test_the_recording_decodes_with_the_mcap_packages(tmp_path, processes):
@@ -62,13 +54,15 @@ def test_the_recording_decodes_with_the_mcap_packages(tmp_path, processes):
     assert 30 <= len(odoms) <= sent
     ys = [o.pose.pose.position.y for o in odoms]
     assert ys == sorted(ys) and all(o.pose.pose.position.x == 1.6 for o in odoms)
-    # The commands recorded are those sent; the robot received them in order, ending with the
-    # stop. On the wall clock a command goes express and is dropped under congestion (a late
-    # one is worse than a lost one) and the stop goes out three times: a loaded machine lost
-    # one of its copies once, so the robot's may lack a few.
+    # The commands recorded are those the robot received, in order, ending with the stop. On
+    # the wall clock commands go express and are dropped under congestion (a late one is worse
+    # than a lost one), so the stop goes out STOP_COPIES times: a loaded machine lost one copy
+    # once. Every other command must arrive, and at least one copy of the stop.
     recorded = [c.linear.x for c in commands]
-    assert in_order_within(received, recorded) and len(recorded) - len(received) <= 3, (received, recorded)
-    assert received[-1] == 0.0
+    body, stops = recorded[:-STOP_COPIES], recorded[-STOP_COPIES:]
+    assert stops == [0.0] * STOP_COPIES, recorded
+    assert received[: len(body)] == body, (received, recorded)
+    assert received[len(body):] in [[0.0] * k for k in range(1, STOP_COPIES + 1)], (received, recorded)
     assert len(recorded) >= 40 and recorded[-1] == 0.0 and any(v != 0.0 for v in recorded)
     assert telemetry and {"t", "J", "state", "v"} <= set(telemetry[-1])
     assert [t["v"] for t in telemetry] == recorded[: len(telemetry)]
