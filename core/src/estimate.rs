@@ -85,6 +85,49 @@ impl SourceFit {
         }
     }
 
+    /// The same fit with coordinates and readings relative to `origin` (x, y, J). The sums are
+    /// exact in any origin, but far from it the features `1, dx, dy, dx² + dy²` of a small
+    /// dither are nearly collinear: 1 m from the start, a 0.16 mm dither (Table 1's) left the
+    /// normal matrix singular to rounding and the minimiser 0.2 m off. Moved along with the
+    /// robot, the origin keeps each step of the move short.
+    pub fn recentred(&self, origin: (f64, f64, f64)) -> Self {
+        let Some((x0, y0, j0)) = self.origin else {
+            return Self::with_origin(origin);
+        };
+        let (a, b, c) = (origin.0 - x0, origin.1 - y0, origin.2 - j0);
+        // The new features are T times the old ones.
+        let t = [
+            [1.0, 0.0, 0.0, 0.0],
+            [-a, 1.0, 0.0, 0.0],
+            [-b, 0.0, 1.0, 0.0],
+            [a * a + b * b, -2.0 * a, -2.0 * b, 1.0],
+        ];
+        let congruent = |m: &[[f64; 4]; 4]| {
+            let mut out = [[0.0; 4]; 4];
+            for (i, row) in out.iter_mut().enumerate() {
+                for (k, cell) in row.iter_mut().enumerate() {
+                    *cell = (0..4)
+                        .map(|p| (0..4).map(|q| t[i][p] * m[p][q] * t[k][q]).sum::<f64>())
+                        .sum();
+                }
+            }
+            out
+        };
+        let shifted: Vec<f64> = (0..4).map(|p| self.moment[p] - c * self.normal[p][0]).collect();
+        let mut moment = [0.0; 4];
+        for (i, m) in moment.iter_mut().enumerate() {
+            *m = (0..4).map(|p| t[i][p] * shifted[p]).sum();
+        }
+        Self {
+            origin: Some(origin),
+            normal: congruent(&self.normal),
+            square_normal: congruent(&self.square_normal),
+            moment,
+            squares: self.squares - 2.0 * c * self.moment[0] + c * c * self.normal[0][0],
+            ..*self
+        }
+    }
+
     /// Adds the pairs of `older` (a fit of the same origin that ended earlier), their weights
     /// scaled by `keep` as if they had been added to this fit before its own pairs.
     pub fn absorb(&mut self, older: &SourceFit, keep: f64) {
@@ -190,7 +233,7 @@ pub struct SourceLocator {
     /// The readings since the robot began to settle and in the [`LOOKBACK_WINDOWS`] before.
     #[serde(default)]
     recent: SourceFit,
-    /// The pair every fit's coordinates are relative to.
+    /// The pair every fit's coordinates are relative to: the robot's at the current block's start.
     #[serde(default)]
     origin: Option<(f64, f64, f64)>,
     /// While it seeks: the readings of the current block and of the one before.
@@ -234,7 +277,6 @@ impl SourceLocator {
 
     /// The reading `j` at (x, y) at time `t`, in the supervisor's `phase`.
     pub fn observe(&mut self, t: f64, phase: RestPhase, x: f64, y: f64, j: f64) {
-        let origin = *self.origin.get_or_insert((x, y, j));
         let was = std::mem::replace(&mut self.phase, phase);
         if phase == RestPhase::Resting {
             return;
@@ -247,10 +289,10 @@ impl SourceLocator {
                 if was != RestPhase::Seeking {
                     self.blocks = [Block::default(); 2];
                 }
-                self.observe_seeking(origin, t, x, y, j);
+                self.observe_seeking(t, x, y, j);
             }
             (RestPhase::Seeking, _) => {
-                self.observe_seeking(origin, t, x, y, j);
+                self.observe_seeking(t, x, y, j);
                 let [older, newer] = self.blocks;
                 self.recent = newer.fit;
                 if let (Some(older_last), Some(newer_last)) = (older.last, newer.last) {
@@ -262,11 +304,18 @@ impl SourceLocator {
         }
     }
 
-    fn observe_seeking(&mut self, origin: (f64, f64, f64), t: f64, x: f64, y: f64, j: f64) {
+    fn observe_seeking(&mut self, t: f64, x: f64, y: f64, j: f64) {
         let newer = &self.blocks[1];
         let lookback = self.memory * LOOKBACK_WINDOWS / MEMORY_WINDOWS;
         if newer.last.is_none() || t - newer.start >= lookback {
-            self.blocks[0] = self.blocks[1];
+            // Every fit moves its origin to where the robot is at each block's start.
+            let origin = (x, y, j);
+            self.origin = Some(origin);
+            self.fit = self.fit.recentred(origin);
+            self.blocks[0] = Block {
+                fit: self.blocks[1].fit.recentred(origin),
+                ..self.blocks[1]
+            };
             self.blocks[1] = Block {
                 fit: SourceFit::with_origin(origin),
                 start: t,
@@ -303,34 +352,48 @@ impl SourceLocator {
     }
 }
 
-/// The inverse of a symmetric 4×4 matrix by Gauss–Jordan elimination with partial pivoting
-/// (`None` when it is singular).
-fn invert(mut a: [[f64; 4]; 4]) -> Option<[[f64; 4]; 4]> {
-    let mut inverse = [[0.0; 4]; 4];
-    for (i, row) in inverse.iter_mut().enumerate() {
-        row[i] = 1.0;
+/// The inverse of a symmetric positive semi-definite 4×4 matrix (`None` when it is singular):
+/// Gauss–Jordan elimination with partial pivoting on the matrix scaled to a unit diagonal. The
+/// features differ by many orders of magnitude (1 against `dx² + dy²` ≈ 1e-10 m² inside Table
+/// 1's dither), so only a test on the scaled matrix tells a singular one from a small one.
+fn invert(a: [[f64; 4]; 4]) -> Option<[[f64; 4]; 4]> {
+    let scale: Vec<f64> = (0..4).map(|i| a[i][i].sqrt()).collect();
+    if scale.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
+        return None;
     }
-    let scale = a.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut m = [[0.0; 4]; 4];
+    let mut inverse = [[0.0; 4]; 4];
+    for i in 0..4 {
+        for k in 0..4 {
+            m[i][k] = a[i][k] / (scale[i] * scale[k]);
+        }
+        inverse[i][i] = 1.0;
+    }
     for column in 0..4 {
-        let pivot = (column..4).max_by(|&i, &k| a[i][column].abs().total_cmp(&a[k][column].abs()))?;
-        if a[pivot][column].abs() <= 1e-14 * scale {
+        let pivot = (column..4).max_by(|&i, &k| m[i][column].abs().total_cmp(&m[k][column].abs()))?;
+        if m[pivot][column].abs() <= 1e-12 {
             return None;
         }
-        a.swap(column, pivot);
+        m.swap(column, pivot);
         inverse.swap(column, pivot);
-        let p = a[column][column];
+        let p = m[column][column];
         for k in 0..4 {
-            a[column][k] /= p;
+            m[column][k] /= p;
             inverse[column][k] /= p;
         }
         for row in 0..4 {
             if row != column {
-                let f = a[row][column];
+                let f = m[row][column];
                 for k in 0..4 {
-                    a[row][k] -= f * a[column][k];
+                    m[row][k] -= f * m[column][k];
                     inverse[row][k] -= f * inverse[column][k];
                 }
             }
+        }
+    }
+    for (i, row) in inverse.iter_mut().enumerate() {
+        for (k, cell) in row.iter_mut().enumerate() {
+            *cell /= scale[i] * scale[k];
         }
     }
     Some(inverse)
@@ -340,6 +403,7 @@ fn invert(mut a: [[f64; 4]; 4]) -> Option<[[f64; 4]; 4]> {
 mod tests {
     use super::*;
     use crate::measurement::NoiseSource;
+    use std::f64::consts::TAU;
 
     #[test]
     fn noisy_readings_of_a_quadratic_around_a_dither_give_its_minimum_within_the_radius() {
@@ -417,6 +481,42 @@ mod tests {
             median >= e95 && median <= 1.45 * e95,
             "median radius {median}, the error's 95th percentile {e95}"
         );
+    }
+
+    /// Table 1's scales: a robot that drove 0.85 m to the minimum in 5 s, then settles there
+    /// with a dither of 0.16 mm (1 kHz, sampled at 100 kHz) while the readings vary by 1e-7 of
+    /// the first one.
+    #[test]
+    fn a_dither_far_smaller_than_the_approach_still_places_the_minimum() {
+        let mut locator = SourceLocator::for_window(0.27);
+        let field = |x: f64, y: f64| 0.3 * ((x - 1.0).powi(2) + (y + 2.0).powi(2));
+        let dt = 1e-5;
+        for k in 0..1_000_000 {
+            let t = k as f64 * dt;
+            let (phase, approach) = if t < 5.0 {
+                (RestPhase::Seeking, 1.0 - t / 5.0)
+            } else {
+                (RestPhase::Settling, 0.0)
+            };
+            let d = 1.6e-4 * (TAU * 1000.0 * t).cos();
+            let x = 1.0 + 0.6 * approach + d * (5.0 * t).cos();
+            let y = -2.0 + 0.6 * approach + d * (5.0 * t).sin();
+            locator.observe(t, phase, x, y, field(x, y));
+        }
+        let e = locator.estimate().expect("an estimate");
+        assert!((e.x - 1.0).hypot(e.y + 2.0) < 1e-6, "{e:?}");
+    }
+
+    #[test]
+    fn recentring_keeps_the_fit() {
+        let fit = settling_fit(3);
+        let moved = fit.recentred((0.81, -2.19, 1001.0));
+        let (a, b) = (fit.estimate().unwrap(), moved.estimate().unwrap());
+        assert!(
+            (a.x - b.x).abs() < 1e-9 && (a.y - b.y).abs() < 1e-9,
+            "{a:?} {b:?}"
+        );
+        assert!((a.radius / b.radius - 1.0).abs() < 1e-6, "{a:?} {b:?}");
     }
 
     #[test]

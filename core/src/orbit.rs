@@ -15,6 +15,10 @@ pub struct OrbitCentre {
     ys: Vec<f64>,
     next: usize,
     full: bool,
+    /// The length of the path through the grid positions, m: the distance travelled when the
+    /// grid resolves the dither, as output rows a dither period or more apart do not.
+    #[serde(default)]
+    path: f64,
 }
 
 impl OrbitCentre {
@@ -26,6 +30,7 @@ impl OrbitCentre {
             ys: vec![0.0; n],
             next: 0,
             full: false,
+            path: 0.0,
         }
     }
 
@@ -34,12 +39,21 @@ impl OrbitCentre {
     #[inline(always)]
     pub fn push(&mut self, x: f64, y: f64) -> bool {
         let i = self.next;
+        if self.full || i > 0 {
+            let last = if i == 0 { self.xs.len() - 1 } else { i - 1 };
+            self.path += chord(self.xs[last], self.ys[last], x, y);
+        }
         self.xs[i] = x;
         self.ys[i] = y;
         let wrapped = i + 1 == self.xs.len();
         self.next = if wrapped { 0 } else { i + 1 };
         self.full |= wrapped;
         wrapped
+    }
+
+    /// The distance travelled through the grid positions so far, m.
+    pub fn path(&self) -> f64 {
+        self.path
     }
 
     /// Whether a whole period has been seen.
@@ -66,6 +80,7 @@ pub struct OrbitLanes<const N: usize> {
     ys: Vec<[f64; N]>,
     next: usize,
     full: bool,
+    path: [f64; N],
 }
 
 impl<const N: usize> OrbitLanes<N> {
@@ -77,6 +92,7 @@ impl<const N: usize> OrbitLanes<N> {
             ys: vec![[0.0; N]; n],
             next: 0,
             full: false,
+            path: [0.0; N],
         }
     }
 
@@ -84,6 +100,13 @@ impl<const N: usize> OrbitLanes<N> {
     #[inline(always)]
     pub fn push(&mut self, x: &[f64; N], y: &[f64; N]) -> bool {
         let i = self.next;
+        if self.full || i > 0 {
+            let last = if i == 0 { self.xs.len() - 1 } else { i - 1 };
+            let (xs, ys) = (&self.xs[last], &self.ys[last]);
+            for l in 0..N {
+                self.path[l] += chord(xs[l], ys[l], x[l], y[l]);
+            }
+        }
         self.xs[i] = *x;
         self.ys[i] = *y;
         let wrapped = i + 1 == self.xs.len();
@@ -101,6 +124,11 @@ impl<const N: usize> OrbitLanes<N> {
         })
     }
 
+    /// Run `l`'s distance travelled, as [`OrbitCentre::path`].
+    pub fn path(&self, l: usize) -> f64 {
+        self.path[l]
+    }
+
     /// Run `l`'s window alone.
     pub fn lane(&self, l: usize) -> OrbitCentre {
         OrbitCentre {
@@ -108,6 +136,7 @@ impl<const N: usize> OrbitLanes<N> {
             ys: self.ys.iter().map(|p| p[l]).collect(),
             next: self.next,
             full: self.full,
+            path: self.path[l],
         }
     }
 }
@@ -119,8 +148,16 @@ impl From<&OrbitCentre> for OrbitLanes<1> {
             ys: orbit.ys.iter().map(|&y| [y]).collect(),
             next: orbit.next,
             full: orbit.full,
+            path: [orbit.path],
         }
     }
+}
+
+/// The distance between two grid positions.
+#[inline(always)]
+fn chord(x0: f64, y0: f64, x1: f64, y1: f64) -> f64 {
+    let (dx, dy) = (x1 - x0, y1 - y0);
+    (dx * dx + dy * dy).sqrt()
 }
 
 #[cfg(test)]

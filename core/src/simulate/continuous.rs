@@ -472,6 +472,7 @@ impl<F: Variant, M: Measure, const FILTER: bool, const LIMITED: bool, const N: u
             lost: false,
             source: (xd, yd),
             estimate: None,
+            path: self.orbits.path(l),
         }
     }
 }

@@ -68,6 +68,10 @@ pub struct Sample {
     /// CSV column.
     #[serde(skip)]
     pub estimate: Option<SourceEstimate>,
+    /// The distance the robot has travelled since the start, through the orbit window's grid
+    /// positions (m); not a CSV column.
+    #[serde(skip)]
+    pub path: f64,
 }
 
 /// Why and when a run was stopped.

@@ -165,6 +165,7 @@ impl Engine for Sampled {
             lost: self.controller.rest_state().lost,
             source: self.source_at(self.run.t),
             estimate: self.locator.estimate(),
+            path: self.orbit.path(),
         }
     }
 

@@ -47,7 +47,7 @@ pub struct Summary {
     /// The robot's largest distance to the source over the rows at rest in the last
     /// [`REST_WINDOW`] s of the run (none at rest there: absent), m.
     pub rest_distance: Option<f64>,
-    /// The mean |v| over the rows of the last [`REST_WINDOW`] s, m/s.
+    /// The mean speed over the last [`REST_WINDOW`] s (the distance travelled over the time), m/s.
     pub rest_speed: f64,
     /// The robot's path over the last [`REST_WINDOW`] s, per minute, m/min.
     pub path_at_rest: f64,
@@ -180,17 +180,16 @@ impl SummaryBuilder {
             .filter(|r| r.rest == RestPhase::Resting)
             .map(|r| (r.x - r.source.0).hypot(r.y - r.source.1))
             .reduce(f64::max);
-        let speed = rows.iter().map(|r| r.v.abs()).sum::<f64>() / rows.len().max(1) as f64;
-        let path: f64 = rows
-            .iter()
-            .zip(rows.iter().skip(1))
-            .map(|(a, b)| (b.x - a.x).hypot(b.y - a.y))
-            .sum();
-        let span = match (rows.front(), rows.back()) {
-            (Some(a), Some(b)) if b.time > a.time => b.time - a.time,
-            _ => f64::INFINITY,
-        };
-        (distance, speed, path / span * 60.0)
+        // The distance travelled between the first and last row, on the engine's grid: rows a
+        // dither period or more apart (Table 1's 1 ms dither, 10 ms rows) see neither the
+        // path nor the mean speed.
+        match (rows.front(), rows.back()) {
+            (Some(a), Some(b)) if b.time > a.time => {
+                let speed = (b.path - a.path) / (b.time - a.time);
+                (distance, speed, speed * 60.0)
+            }
+            _ => (distance, rows.back().map_or(0.0, |r| r.v.abs()), 0.0),
+        }
     }
 
     /// The summary of the rows added and of the run `sim`.
@@ -215,6 +214,7 @@ impl SummaryBuilder {
             lost: false,
             source: self.target,
             estimate: None,
+            path: 0.0,
         });
         let (rest_distance, rest_speed, path_at_rest) = self.rest_figures();
         let divergence = progress.divergence;

@@ -15,6 +15,12 @@
 //!    supervisor needs none of it), and at least four dither periods, so that the lock-in sum
 //!    averages whole dither turns.
 //! 3. `T_d = 4ε`: the speed decays over four dither periods.
+//!
+//! Readings without noise (a simulation's) leave the supervisor no noise floor to average
+//! against: τ = T_d = R / (κAπ²/16ω), the time the averaged robot takes to cross the
+//! tolerance, and at least four dither periods. The window then follows the approach's own
+//! time scale: Table 1's tuned design (1 ms dither, 0.185 m/s drift) rests 10.5 s into the
+//! run 0.4 mm from the source, where the 2 s window it would otherwise keep rests at 39 s.
 
 use super::TuneError;
 use crate::law::{noise_variance, Order, RestMode};
@@ -74,22 +80,38 @@ pub fn propose_rest(s: &Scenario, request: &RestRequest) -> Result<RestDesign, T
         .unwrap_or(0.0)
         .sqrt()
         .max(s.measurement.quantum / 12f64.sqrt());
-    if sigma == 0.0 {
-        return Err(TuneError::Request(format!(
-            "--rest auto: standing still {} s the robot read no noise ({} readings alike); the rest \
-             supervisor needs noisy readings (measurement.noise_variance > 0), which every real sensor \
-             gives",
-            request.stand,
-            readings.len()
-        )));
-    }
     let law = &s.law;
     let displacement = law.speed_amplitude / (TAU / law.epsilon);
     let bound_distance = request.tolerance / LOCK_IN_MARGIN;
     let gradient = least_gradient(s, bound_distance);
+    let shortest = WINDOW_PERIODS * law.epsilon;
+    if sigma == 0.0 {
+        let crossing = request.tolerance / s.bounded_law().normalised_drift_speed();
+        let window = crossing.max(shortest);
+        return Ok(RestDesign {
+            stood: request.stand,
+            readings: readings.len(),
+            noise_sigma: 0.0,
+            dither_displacement: displacement,
+            gradient,
+            window,
+            decay: window,
+            lock_in_bound: 0.0,
+            limited_by: Some(format!(
+                "readings without noise ({} alike): τ = T_d = the {crossing:.4} s the averaged robot \
+                 takes to cross the tolerance {} m{}",
+                readings.len(),
+                request.tolerance,
+                if crossing < shortest {
+                    ", raised to 4 dither periods"
+                } else {
+                    ""
+                }
+            )),
+        });
+    }
     let rate = s.control.rate_hz;
     let needed = (sigma / (gradient * displacement)).powi(2) / rate;
-    let shortest = WINDOW_PERIODS * law.epsilon;
     let (window, limited_by) = if needed > MAX_WINDOW {
         (
             MAX_WINDOW,
@@ -172,7 +194,7 @@ mod tests {
     use crate::law::noise_variance;
     use crate::measurement::NoiseSource;
     use crate::preset;
-    use std::f64::consts::TAU;
+    use std::f64::consts::{PI, TAU};
 
     #[test]
     fn second_differences_give_the_variance_of_white_noise() {
@@ -213,16 +235,33 @@ mod tests {
     }
 
     #[test]
-    fn readings_without_noise_are_refused_by_name() {
+    fn readings_without_noise_get_the_time_to_cross_the_tolerance() {
         let mut s = preset("burger-lamp").unwrap();
         s.measurement.noise_variance = 0.0;
         s.measurement.quantum = 0.0;
+        let law = &s.law;
+        // κAπ²/(16ω), ω = 2π/ε: 0.0775 m/s.
+        let drift = law.phase_gain * law.speed_amplitude * PI * PI / (16.0 * TAU / law.epsilon);
+        assert!((drift - 0.0775).abs() < 5e-4, "{drift}");
+        for (tolerance, window) in [(0.05, 4.0 * law.epsilon), (0.5, 0.5 / drift)] {
+            let request = RestRequest {
+                stand: 5.0,
+                tolerance,
+            };
+            let design = propose_rest(&s, &request).unwrap();
+            assert_eq!(design.noise_sigma, 0.0);
+            assert!(
+                (design.window - window).abs() < 1e-9,
+                "{} vs {window}",
+                design.window
+            );
+            assert_eq!(design.decay, design.window);
+            assert!(design.limited_by.unwrap().contains("without noise"));
+        }
         let request = RestRequest {
             stand: 5.0,
             tolerance: 0.05,
         };
-        let error = propose_rest(&s, &request).unwrap_err().to_string();
-        assert!(error.contains("read no noise"), "{error}");
         s.measurement.quantum = 1.0;
         let design = propose_rest(&s, &request).unwrap();
         assert!(
