@@ -20,7 +20,9 @@ LAMP = (0.8, -2.2)
 
 
 def simulate(out, preset, *sets):
-    args = [str(ESC), "simulate", "--preset", preset, "--out", str(out)]
+    """`esc simulate` of a preset, or of a scenario file when `preset` is a Path."""
+    source = ["--scenario", str(preset)] if isinstance(preset, Path) else ["--preset", preset]
+    args = [str(ESC), "simulate", *source, "--out", str(out)]
     for s in sets:
         args += ["--set", s]
     subprocess.run(args, check=True, capture_output=True)
@@ -54,12 +56,20 @@ def fmt(x, digits=3):
 
 def rest_rows(tmp):
     lines = []
-    for preset in ["burger-light-gaussian", "burger-light-flat", "burger-lamp"]:
-        off, off_rows = simulate(tmp / f"{preset}-off", preset, "law.rest=off")
-        on, _ = simulate(tmp / f"{preset}-on", preset, "law.rest=auto")
-        t05 = time_within(off_rows, lambda t: LAMP_OF[preset], 0.05)
+    # Table 1's robot: the bounded design `esc tune` proposes with rest settings (readings
+    # without noise: τ = T_d = the time to cross the 0.05 m tolerance).
+    table1 = tmp / "table1-rest.toml"
+    subprocess.run([str(ESC), "tune", "--preset", "table1", "--rest", "auto", "--out", str(table1)],
+                   check=True, capture_output=True)
+    runs = [(p, p, LAMP_OF[p], ()) for p in ["burger-light-gaussian", "burger-light-flat", "burger-lamp"]]
+    runs.append(("table1", table1, (1.0, -2.0), ("sim.t_end=100",)))
+    for preset, source, at, sets in runs:
+        off, off_rows = simulate(tmp / f"{preset}-off", source, "law.rest=off", *sets)
+        on, _ = simulate(tmp / f"{preset}-on", source, "law.rest=auto", *sets)
+        t05 = time_within(off_rows, lambda t: at, 0.05)
+        name = "`table1`, `esc tune --rest auto`" if preset == "table1" else f"`{preset}`"
         lines.append(
-            f"| `{preset}` | {fmt(off['rest_speed'])} m/s, {fmt(off['path_at_rest'])} m/min "
+            f"| {name} | {fmt(off['rest_speed'])} m/s, {fmt(off['path_at_rest'])} m/min "
             f"| {fmt(on['rest_distance'])} m | {fmt(on['rest_speed'])} m/s, {fmt(on['path_at_rest'])} m/min "
             f"| {fmt(on['time_to_rest'])} s (2 × {fmt(t05)} s = {fmt(None if t05 is None else 2 * t05)} s) |"
         )
