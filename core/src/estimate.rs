@@ -9,6 +9,7 @@
 //! radius is that of the 99 % circle of the largest principal axis, `√(9.21 λ_max)`.
 
 use crate::law::RestPhase;
+use crate::scenario::Scenario;
 use serde::{Deserialize, Serialize};
 
 /// The source's estimated position and the radius that should hold it.
@@ -128,6 +129,19 @@ impl SourceFit {
         }
     }
 
+    /// The root-mean-square distance of the fit's (weighted) positions from (x, y).
+    pub fn rms_distance(&self, x: f64, y: f64) -> Option<f64> {
+        let (x0, y0, _) = self.origin?;
+        let n = self.normal;
+        if n[0][0] <= 0.0 {
+            return None;
+        }
+        let (a, b) = (x - x0, y - y0);
+        // Σw|p − (a, b)|² = Σw r² − 2aΣw dx − 2bΣw dy + (a² + b²)Σw.
+        let total = n[0][3] - 2.0 * a * n[0][1] - 2.0 * b * n[0][2] + (a * a + b * b) * n[0][0];
+        Some((total / n[0][0]).max(0.0).sqrt())
+    }
+
     /// Adds the pairs of `older` (a fit of the same origin that ended earlier), their weights
     /// scaled by `keep` as if they had been added to this fit before its own pairs.
     pub fn absorb(&mut self, older: &SourceFit, keep: f64) {
@@ -217,17 +231,18 @@ impl SourceFit {
     }
 }
 
-/// The fits a rest-mode controller keeps, each pair weighted `exp(−age/memory)`: the whole
-/// history, and the readings taken since the robot began to settle and in the
-/// [`LOOKBACK_WINDOWS`] before. On a field quadratic over the approach (the lamp) the whole
-/// history's wider orbits resolve the curvature; on a narrower one (`burger-light-gaussian`'s
-/// light, of width 0.5 m) they misplace the minimum by 0.1 m, and the whole fit's residual
-/// variance exceeds the recent fit's by more than [`LACK_OF_FIT`]: the recent fit is reported
-/// then. At rest the robot stands still and the fits are kept as they were.
+/// The fits a rest-mode controller keeps, each pair weighted `exp(−age/memory)`: the readings
+/// taken since the robot began to settle and in the [`LOOKBACK_WINDOWS`] before (the recent
+/// fit), and the earlier readings in blocks of one window each. The estimate is the recent
+/// fit joined by every earlier block whose readings lie near where the robot is
+/// ([`NEAR_DITHERS`]): the wider orbits of the search near the source resolve the curvature
+/// the shrinking dither cannot, and the approach from afar, where the field is not quadratic,
+/// stays out of the fit (it has the leverage of its distance, the curvature term growing as
+/// r⁴, even at a small weight: a robot that arrived within 20 s had its estimate 0.1 m from
+/// the lamp). At rest the robot stands still and the fits are kept as they were.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct SourceLocator {
     memory: f64,
-    fit: SourceFit,
     last: Option<f64>,
     phase: RestPhase,
     /// The readings since the robot began to settle and in the [`LOOKBACK_WINDOWS`] before.
@@ -239,7 +254,31 @@ pub struct SourceLocator {
     /// While it seeks: the readings of the current block and of the one before.
     #[serde(default)]
     blocks: [Block; 2],
+    /// The blocks before those, newest at `history_next − 1` (a ring).
+    #[serde(default)]
+    history: [Block; HISTORY],
+    #[serde(default)]
+    history_next: usize,
+    /// The last position observed.
+    #[serde(default)]
+    position: Option<(f64, f64)>,
+    /// How near the robot an earlier block's readings must lie to join the fit, m.
+    #[serde(default)]
+    near: f64,
 }
+
+/// Blocks of readings kept before the last two: 16 windows τ.
+const HISTORY: usize = 16;
+
+/// How near the robot's position, in dither displacements A/ω, the readings of an earlier
+/// block must lie to join the fit: on `burger-lamp` (A/ω = 25 mm) readings farther than
+/// 0.15–0.2 m, where the lamp's field is no longer quadratic in counts, misplaced the
+/// minimum; 4 A/ω held the lamp inside the radius in 100 and 99 of 100 seeds at σ = 10 and
+/// 30 counts, 2 A/ω in 100 and 94.
+pub const NEAR_DITHERS: f64 = 4.0;
+
+/// The fading of earlier blocks, in memories: an age of 3 τ weighs e⁻¹.
+const HISTORY_MEMORIES: f64 = 2.0;
 
 /// The readings of one stretch of time.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -253,26 +292,30 @@ struct Block {
 /// the last block of this length and of the one being filled.
 const LOOKBACK_WINDOWS: f64 = 1.0;
 
-/// The ratio of the whole fit's residual variance to the recent one's beyond which the whole
-/// fit is taken to misdescribe the field (the approach readings of a field that is not
-/// quadratic out there) and the recent one is reported.
-const LACK_OF_FIT: f64 = 1.5;
-
 impl SourceLocator {
-    /// The locator of a supervisor whose window is τ = `window` s.
-    pub fn for_window(window: f64) -> Self {
+    /// The locator of a supervisor whose window is τ = `window` s, joining earlier readings
+    /// within `near` m of the robot.
+    pub fn new(window: f64, near: f64) -> Self {
         Self {
             memory: MEMORY_WINDOWS * window,
+            near,
             ..Self::default()
         }
     }
 
+    /// The locator of the run `s`: its rest window, and [`NEAR_DITHERS`] of its dither
+    /// displacement A/ω.
+    pub fn for_scenario(s: &Scenario) -> Self {
+        let law = s.bounded_law();
+        Self::new(
+            s.law.rest_window,
+            NEAR_DITHERS * law.speed_amplitude / law.dither_frequency,
+        )
+    }
+
     /// Forgets every reading (a controller that starts afresh).
     pub fn reset(&mut self) {
-        *self = Self {
-            memory: self.memory,
-            ..Self::default()
-        };
+        *self = Self::new(self.memory / MEMORY_WINDOWS, self.near);
     }
 
     /// The reading `j` at (x, y) at time `t`, in the supervisor's `phase`.
@@ -283,11 +326,12 @@ impl SourceLocator {
         }
         let keep = self.last.map_or(1.0, |last| self.fading(t - last));
         self.last = Some(t);
-        self.fit.add_forgetting(x, y, j, keep);
+        self.position = Some((x, y));
         match (was, phase) {
             (_, RestPhase::Seeking) => {
                 if was != RestPhase::Seeking {
                     self.blocks = [Block::default(); 2];
+                    self.history = [Block::default(); HISTORY];
                 }
                 self.observe_seeking(t, x, y, j);
             }
@@ -311,7 +355,10 @@ impl SourceLocator {
             // Every fit moves its origin to where the robot is at each block's start.
             let origin = (x, y, j);
             self.origin = Some(origin);
-            self.fit = self.fit.recentred(origin);
+            if self.blocks[0].last.is_some() {
+                self.history[self.history_next] = self.blocks[0];
+                self.history_next = (self.history_next + 1) % HISTORY;
+            }
             self.blocks[0] = Block {
                 fit: self.blocks[1].fit.recentred(origin),
                 ..self.blocks[1]
@@ -339,16 +386,28 @@ impl SourceLocator {
         if self.phase == RestPhase::Seeking {
             return None;
         }
-        match (self.fit.fitted(), self.recent.fitted()) {
-            (Some((all, all_residual)), Some((recent, recent_residual))) => {
-                Some(if all_residual > LACK_OF_FIT * recent_residual {
-                    recent
-                } else {
-                    all
-                })
+        self.nearby()
+            .and_then(|fit| fit.fitted())
+            .or_else(|| self.recent.fitted())
+            .map(|(estimate, _)| estimate)
+    }
+
+    /// The recent fit with every earlier block whose readings lie within [`Self::near`] of
+    /// where the robot is (root mean square), each faded by its age over
+    /// [`HISTORY_MEMORIES`] memories.
+    fn nearby(&self) -> Option<SourceFit> {
+        let ((x, y), now, origin) = (self.position?, self.last?, self.recent.origin?);
+        let mut fit = self.recent;
+        for block in &self.history {
+            let (Some(last), Some(distance)) = (block.last, block.fit.rms_distance(x, y)) else {
+                continue;
+            };
+            if distance <= self.near {
+                let keep = (-(now - last).max(0.0) / (HISTORY_MEMORIES * self.memory)).exp();
+                fit.absorb(&block.fit.recentred(origin), keep);
             }
-            (all, recent) => all.or(recent).map(|(estimate, _)| estimate),
         }
+        Some(fit)
     }
 }
 
@@ -488,7 +547,7 @@ mod tests {
     /// the first one.
     #[test]
     fn a_dither_far_smaller_than_the_approach_still_places_the_minimum() {
-        let mut locator = SourceLocator::for_window(0.27);
+        let mut locator = SourceLocator::new(0.27, 6.4e-4);
         let field = |x: f64, y: f64| 0.3 * ((x - 1.0).powi(2) + (y + 2.0).powi(2));
         let dt = 1e-5;
         for k in 0..1_000_000 {

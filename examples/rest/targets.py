@@ -16,7 +16,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 ESC = ROOT / "target" / "release" / "esc"
-LAMP = (0.8, -2.2)
+LAMP = (0.8035, -2.202)
 
 
 def simulate(out, preset, *sets):

@@ -14,7 +14,7 @@ from fmpy import read_model_description, simulate_fmu
 from fmu_helpers import ROOT, Slave, esc_binary, esc_scenario, start_values
 from test_fmi3 import Slave3, fmus3, unpacked3  # noqa: F401  (fixtures)
 
-LAMP = (0.8, -2.2)
+LAMP = (0.8035, -2.202)
 REST_OUTPUTS = ["at_rest", "source_known", "lost", "source_x", "source_y", "source_radius", "x", "y", "v"]
 
 

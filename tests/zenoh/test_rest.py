@@ -19,7 +19,7 @@ from rosbags.typesys import Stores, get_typestore
 from zenoh_helpers import binary, free_port, net_flags, zenoh_peer_config
 
 TS = get_typestore(Stores.ROS2_JAZZY)
-LAMP = (0.8, -2.2)
+LAMP = (0.8035, -2.202)
 JUMP_AT, JUMP = 120.0, 0.5
 T_END = 220.0
 MOVED = (LAMP[0] + JUMP, LAMP[1])

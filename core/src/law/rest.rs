@@ -185,6 +185,12 @@ impl RestSupervisor {
                 self.track_gradient(state, dt, dj, sent);
                 self.judge_motion(state, t, dt);
                 self.track_trend(state, t, j);
+                if state.phase == RestPhase::Settling && self.readings_rose(state, t, j) {
+                    state.phase = RestPhase::Seeking;
+                    state.scale = 1.0;
+                    state.since = t;
+                    state.quiet_since = None;
+                }
             }
             RestPhase::Resting => {
                 if self.readings_changed(state, t, j) {
@@ -277,6 +283,8 @@ impl RestSupervisor {
                     if t - since >= 0.5 * self.window && (resolved || !self.descending(state)) {
                         state.phase = RestPhase::Settling;
                         state.since = t;
+                        state.baseline = Mean::default();
+                        state.watch = Mean::default();
                     }
                 } else {
                     state.quiet_since = None;
@@ -353,21 +361,44 @@ impl RestSupervisor {
 
     /// At rest: the baseline over the first τ, then each τ/2 window's mean against it.
     fn readings_changed(&self, state: &mut RestState, t: f64, j: f64) -> bool {
-        if t - state.since < self.window {
+        self.change_from_baseline(state, t, j, self.window)
+            .is_some_and(|(change, bound)| change.abs() > bound)
+    }
+
+    /// Settling: the readings' mean over a τ/2 window above that of the first τ/2. A robot
+    /// that settled 6 cm behind a lamp moving at 0.03 m/s (the gradient test dips below its
+    /// threshold now and then while it follows) would otherwise rest there and watch the lamp
+    /// leave: 0.35 m away before the rest test restarted it.
+    fn readings_rose(&self, state: &mut RestState, t: f64, j: f64) -> bool {
+        self.change_from_baseline(state, t, j, 0.5 * self.window)
+            .is_some_and(|(change, bound)| change > bound)
+    }
+
+    /// Once a τ/2 window completes after a baseline of `baseline` s from the phase's start:
+    /// the change of its mean from the baseline's, and [`RESTART_SIGMAS`] standard errors of
+    /// the difference of the two means.
+    fn change_from_baseline(
+        &self,
+        state: &mut RestState,
+        t: f64,
+        j: f64,
+        baseline: f64,
+    ) -> Option<(f64, f64)> {
+        if t - state.since < baseline {
             state.baseline.push(j);
             state.watch_start = t;
-            return false;
+            return None;
         }
         state.watch.push(j);
         if t - state.watch_start < 0.5 * self.window {
-            return false;
+            return None;
         }
         let (n_w, n_b) = (state.watch.count, state.baseline.count);
-        let change = (state.watch.value() - state.baseline.value()).abs();
+        let change = state.watch.value() - state.baseline.value();
         let bound = RESTART_SIGMAS * state.noise_variance.sqrt() * (1.0 / n_w + 1.0 / n_b).sqrt();
         state.watch = Mean::default();
         state.watch_start = t;
-        change > bound
+        Some((change, bound))
     }
 }
 

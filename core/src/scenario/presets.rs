@@ -191,8 +191,16 @@ fn burger_light(profile: LightProfile) -> Scenario {
 /// The lamp read with noise σ (counts); the rest window grows with σ as the lock-in bound
 /// σ / (d H √(f τ)) asks: τ = 4 s at σ = 30 held all 100 seeds within 0.07 m, τ = 2 s left
 /// them up to 0.1 m away.
+///
+/// The law is tuned for a moving lamp: ε = 0.75 s, κ = 2 ω and Ω = 2 rad/s follow a lamp
+/// moving at 0.03 m/s 0.10 m behind (median of 16 seeds; ε = 0.5 s, κ = 0.6 ω, Ω = 1 rad/s
+/// fell 0.5 m behind and lost it), and rest in half the time. A higher gain (κ ≥ 2.2 ω)
+/// lost the lamp in a third of the seeds.
 fn burger_lamp(sigma: f64) -> Scenario {
     let mut s = burger_light(LightProfile::Gaussian);
+    s.law.epsilon = 0.75;
+    s.law.phase_gain = 2.0 * 2.0 * std::f64::consts::PI / s.law.epsilon;
+    s.law.omega = 2.0;
     s.objective.kind = ObjectiveKind::Lamp;
     s.measurement.lag = 0.025;
     s.measurement.noise_variance = sigma * sigma;

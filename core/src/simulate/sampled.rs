@@ -57,7 +57,7 @@ impl Sampled {
             last_measured: j0,
             orbit: OrbitCentre::new(s.velocity_law().dither_period(), grid_step),
             motion: s.motion(),
-            locator: SourceLocator::for_window(s.law.rest_window),
+            locator: SourceLocator::for_scenario(s),
         };
         this.orbit.push(pose.x, pose.y);
         this.grid_event();

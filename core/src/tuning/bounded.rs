@@ -17,10 +17,14 @@
 //!    a jump of held sensor noise cannot kick the phase.
 //! 5. **Noisy readings** (a design with rest settings). Near the source the noise dominates G,
 //!    the running mean of |ΔJ|/Δt, so the law's drift falls as `κ A² |∇J| / N` (N the noise's
-//!    share of G): A is the robot's whole speed budget, `0.95 robot.v_max`, and `κ = 0.6 ω`.
+//!    share of G): A is the robot's whole speed budget, `0.95 robot.v_max`, and `κ = 2 ω`.
 //!    Measured on `burger-lamp` (3 seeds): A = 0.124 m/s and κ = 0.3 ω did not rest within
-//!    200 s; A = 0.21 m/s rested at 114–117 s, and with κ = 0.6 ω at 59.5–62.5 s.
+//!    200 s; A = 0.21 m/s rested at 114–117 s, with κ = 0.6 ω at 59.5–62.5 s, and with κ = 2 ω
+//!    at 30.5 s (the supervisor's return to seeking on rising readings keeps the higher gain
+//!    from resting behind the source). Readings without noise keep the design of step 4: on
+//!    Table 1 at 100 kHz κ = 2 ω never rested.
 
+use super::rest::standing_noise;
 use super::tune::{set_output, Proposal, TuneError, TuneRequest};
 use super::{effective_delay, initial_distance};
 use crate::law::{BoundedLaw, Order};
@@ -43,7 +47,7 @@ pub const DESIGN_SAMPLES_PER_PERIOD: f64 = 100.0;
 pub const INCREMENT_CLIP: f64 = 4.0;
 /// κ/ω of the design, and of a design for noisy readings (rest mode).
 pub const PHASE_GAIN: f64 = 0.3;
-pub const NOISY_PHASE_GAIN: f64 = 0.6;
+pub const NOISY_PHASE_GAIN: f64 = 2.0;
 
 /// The bounded law's part of a [`Proposal`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -82,7 +86,10 @@ pub(super) fn tune_bounded(base: &Scenario, request: &TuneRequest) -> Result<Pro
         s.control.rate_hz = DESIGN_SAMPLES_PER_PERIOD / epsilon;
         s.sim.step = Some(epsilon / DESIGN_SAMPLES_PER_PERIOD);
     }
-    let noisy = request.rest.is_some();
+    // A design with rest settings on readings the robot finds noisy standing still.
+    let noisy = request
+        .rest
+        .is_some_and(|rest| standing_noise(&s, rest.stand).0 > 0.0);
     let (omega, amplitude, speed_limit) = turn_and_speed(&s, dither_frequency, noisy)?;
     limited_by = speed_limit.unwrap_or(limited_by);
     s.law.epsilon = epsilon;

@@ -73,13 +73,7 @@ pub struct RestDesign {
 /// standing still at its start.
 pub fn propose_rest(s: &Scenario, request: &RestRequest) -> Result<RestDesign, TuneError> {
     check_request(s, request)?;
-    let readings = stand_still(s, request.stand);
-    // Integer counts hide a small noise from a robot standing still; moving, it reads their
-    // rounding, q/√12.
-    let sigma = noise_variance(&readings)
-        .unwrap_or(0.0)
-        .sqrt()
-        .max(s.measurement.quantum / 12f64.sqrt());
+    let (sigma, readings) = standing_noise(s, request.stand);
     let law = &s.law;
     let displacement = law.speed_amplitude / (TAU / law.epsilon);
     let bound_distance = request.tolerance / LOCK_IN_MARGIN;
@@ -90,7 +84,7 @@ pub fn propose_rest(s: &Scenario, request: &RestRequest) -> Result<RestDesign, T
         let window = crossing.max(shortest);
         return Ok(RestDesign {
             stood: request.stand,
-            readings: readings.len(),
+            readings,
             noise_sigma: 0.0,
             dither_displacement: displacement,
             gradient,
@@ -98,9 +92,8 @@ pub fn propose_rest(s: &Scenario, request: &RestRequest) -> Result<RestDesign, T
             decay: window,
             lock_in_bound: 0.0,
             limited_by: Some(format!(
-                "readings without noise ({} alike): τ = T_d = the {crossing:.4} s the averaged robot \
-                 takes to cross the tolerance {} m{}",
-                readings.len(),
+                "readings without noise ({readings} alike): τ = T_d = the {crossing:.4} s the averaged \
+                 robot takes to cross the tolerance {} m{}",
                 request.tolerance,
                 if crossing < shortest {
                     ", raised to 4 dither periods"
@@ -128,7 +121,7 @@ pub fn propose_rest(s: &Scenario, request: &RestRequest) -> Result<RestDesign, T
     };
     Ok(RestDesign {
         stood: request.stand,
-        readings: readings.len(),
+        readings,
         noise_sigma: sigma,
         dither_displacement: displacement,
         gradient,
@@ -138,6 +131,18 @@ pub fn propose_rest(s: &Scenario, request: &RestRequest) -> Result<RestDesign, T
         lock_in_bound: sigma / (gradient / bound_distance * displacement * (rate * window).sqrt()),
         limited_by,
     })
+}
+
+/// σ of the readings `s`'s robot takes standing still at its start for `stand` s (from their
+/// second differences, as the supervisor measures it), and how many it took. Integer counts
+/// hide a small noise from a robot standing still; moving, it reads their rounding, q/√12.
+pub fn standing_noise(s: &Scenario, stand: f64) -> (f64, usize) {
+    let readings = stand_still(s, stand);
+    let sigma = noise_variance(&readings)
+        .unwrap_or(0.0)
+        .sqrt()
+        .max(s.measurement.quantum / 12f64.sqrt());
+    (sigma, readings.len())
 }
 
 /// `s` with the rest settings of `design`.
@@ -211,7 +216,9 @@ mod tests {
 
     #[test]
     fn the_window_puts_the_lock_in_bound_at_a_sixth_of_the_tolerance() {
-        let s = preset("burger-lamp-noisy").unwrap();
+        let mut s = preset("burger-lamp-noisy").unwrap();
+        // A dither of 0.5 s (A/ω = 17 mm), where the noise, not four dither periods, sets τ.
+        s.law.epsilon = 0.5;
         let request = RestRequest {
             stand: 60.0,
             tolerance: 0.05,
@@ -240,10 +247,10 @@ mod tests {
         s.measurement.noise_variance = 0.0;
         s.measurement.quantum = 0.0;
         let law = &s.law;
-        // κAπ²/(16ω), ω = 2π/ε: 0.0775 m/s.
+        // κAπ²/(16ω), ω = 2π/ε, κ = 2ω, A = 0.21 m/s: 0.259 m/s.
         let drift = law.phase_gain * law.speed_amplitude * PI * PI / (16.0 * TAU / law.epsilon);
-        assert!((drift - 0.0775).abs() < 5e-4, "{drift}");
-        for (tolerance, window) in [(0.05, 4.0 * law.epsilon), (0.5, 0.5 / drift)] {
+        assert!((drift - 0.259).abs() < 1e-3, "{drift}");
+        for (tolerance, window) in [(0.05, 4.0 * law.epsilon), (1.0, 1.0 / drift)] {
             let request = RestRequest {
                 stand: 5.0,
                 tolerance,

@@ -155,7 +155,7 @@ fn build(values: &Values) -> Result<Box<dyn Running>, ModelError> {
     let s = scenario(&table2(), values)?;
     Ok(Box::new(EscController {
         controller: Controller::from_scenario(&s),
-        locator: SourceLocator::for_window(s.law.rest_window),
+        locator: SourceLocator::for_scenario(&s),
         rest: RestOutputs::resolve(values),
         pose: [values.real_var("x"), values.real_var("y")],
         gains: Gains::resolve(values),

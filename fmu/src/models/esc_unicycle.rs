@@ -401,7 +401,7 @@ impl ExternalLoop {
                 t: 0.0,
                 next_sample: 0,
                 last_measured: j0,
-                locator: SourceLocator::for_window(s.law.rest_window),
+                locator: SourceLocator::for_scenario(s),
             },
             controller,
             period: match s.control.mode {

@@ -257,7 +257,7 @@ impl RobotControl {
             stamp_window: None,
             sources: Sources::default(),
             second_source: SecondSource::Fault,
-            locator: SourceLocator::for_window(scenario.law.rest_window),
+            locator: SourceLocator::for_scenario(scenario),
             last_t: None,
         }
     }
