@@ -248,9 +248,6 @@ pub struct SourceLocator {
     /// The readings since the robot began to settle and in the [`LOOKBACK_WINDOWS`] before.
     #[serde(default)]
     recent: SourceFit,
-    /// The pair every fit's coordinates are relative to: the robot's at the current block's start.
-    #[serde(default)]
-    origin: Option<(f64, f64, f64)>,
     /// While it seeks: the readings of the current block and of the one before.
     #[serde(default)]
     blocks: [Block; 2],
@@ -352,9 +349,8 @@ impl SourceLocator {
         let newer = &self.blocks[1];
         let lookback = self.memory * LOOKBACK_WINDOWS / MEMORY_WINDOWS;
         if newer.last.is_none() || t - newer.start >= lookback {
-            // Every fit moves its origin to where the robot is at each block's start.
+            // The fits move their origin to where the robot is at each block's start.
             let origin = (x, y, j);
-            self.origin = Some(origin);
             if self.blocks[0].last.is_some() {
                 self.history[self.history_next] = self.blocks[0];
                 self.history_next = (self.history_next + 1) % HISTORY;
@@ -392,8 +388,8 @@ impl SourceLocator {
             .map(|(estimate, _)| estimate)
     }
 
-    /// The recent fit with every earlier block whose readings lie within [`Self::near`] of
-    /// where the robot is (root mean square), each faded by its age over
+    /// The recent fit with every earlier block whose readings lie within `near` of where the
+    /// robot is (root mean square), each faded by its age over
     /// [`HISTORY_MEMORIES`] memories.
     fn nearby(&self) -> Option<SourceFit> {
         let ((x, y), now, origin) = (self.position?, self.last?, self.recent.origin?);
