@@ -252,8 +252,8 @@ fn the_gaussian_light_is_inside_the_estimates_radius_read_with_noise() {
         }
     }
     // σ = 1 count on every sample. The fit of the whole history put the minimum 0.08–0.11 m
-    // from the light with radii near 0.011 m (0 of 100 seeds inside); the recent fit, which
-    // the whole one's lack of fit selects, holds it in 100 of 100 with radii ≤ 0.009 m.
+    // from the light with radii near 0.011 m (0 of 100 seeds inside); the recent fit joined
+    // by the earlier readings within 4 A/ω holds it in 100 of 100 (`examples/rest/targets.py`).
     assert!(misses.len() <= 1, "{misses:?}");
 }
 
