@@ -186,10 +186,7 @@ impl RestSupervisor {
                 self.judge_motion(state, t, dt);
                 self.track_trend(state, t, j);
                 if state.phase == RestPhase::Settling && self.readings_rose(state, t, j) {
-                    state.phase = RestPhase::Seeking;
-                    state.scale = 1.0;
-                    state.since = t;
-                    state.quiet_since = None;
+                    seek_again(state, t);
                 }
             }
             RestPhase::Resting => {
@@ -292,10 +289,7 @@ impl RestSupervisor {
             }
             RestPhase::Settling => {
                 if state.z > SEEK_ABOVE / SETTLE_BELOW * settle_below {
-                    state.phase = RestPhase::Seeking;
-                    state.scale = 1.0;
-                    state.since = t;
-                    state.quiet_since = None;
+                    seek_again(state, t);
                     return;
                 }
                 state.scale *= (-dt / self.decay).exp();
@@ -400,6 +394,14 @@ impl RestSupervisor {
         state.watch_start = t;
         Some((change, bound))
     }
+}
+
+/// A settling robot back to seeking at full speed from `t` (the law goes on where it was).
+fn seek_again(state: &mut RestState, t: f64) {
+    state.phase = RestPhase::Seeking;
+    state.scale = 1.0;
+    state.since = t;
+    state.quiet_since = None;
 }
 
 /// σ² of readings taken standing still, from their second differences as the supervisor
