@@ -78,6 +78,15 @@ pub struct Controller {
     rest_state: RestState,
 }
 
+/// Whether the bounded law's G at rest is the readings' noise, `E|Δn|/Δt = 2σ/(√π Δt)` (within
+/// a factor of two), the G a warm-up would measure again: a robot restarting on noisy readings
+/// then drifts at once instead of standing a dither period (2 cm behind a lamp moving at
+/// 3 cm/s). On readings without noise G decays at rest and the warm-up measures it afresh.
+fn noise_sets_rate(law: &BoundedState, rest: &RestState, dt: f64) -> bool {
+    let noise_rate = 2.0 * rest.noise_variance().sqrt() / (std::f64::consts::PI.sqrt() * dt);
+    dt > 0.0 && law.rate > 0.0 && law.rate >= 0.5 * noise_rate
+}
+
 impl Controller {
     /// A controller of `law`, turn rate Ω (rad/s), an optional filter and `limits`, truncating commands.
     pub fn new(law: VelocityLaw, turn_rate: f64, filter: Option<HighPass>, limits: Limits) -> Self {
@@ -153,7 +162,8 @@ impl Controller {
                     j_measured,
                     (self.command.v, self.command.omega),
                 );
-                if restarted {
+                let dt = self.previous.map_or(0.0, |(previous, _)| t - previous);
+                if restarted && !noise_sets_rate(&bounded_state, &rest_state, dt) {
                     // The law starts afresh (the bounded law's warm-up measures G again), where
                     // it stands: the phase is kept.
                     bounded_state = BoundedState {

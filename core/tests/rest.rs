@@ -85,14 +85,17 @@ fn a_source_that_stops_after_a_ramp_is_rested_on_within_a_minute_of_its_stop() {
 }
 
 /// Issue 22's target 3, the moving lamp: the orbit centre's largest distance to a lamp moving
-/// at 0.03 m/s from 150 s to 210 s. Measured over 16 seeds: median 0.101 m, largest 0.133 m
-/// (the target, 0.1 m, holds in 7 of 16: docs/rest.md); the design before, ε = 0.5 s,
+/// at 0.03 m/s from 150 s to 210 s, every one of 16 seeds within the target, 0.1 m. Measured:
+/// median 0.093 m, largest 0.098 m. It is largest just after the restart: the robot rests
+/// 2 s while the readings' mean crosses its bound and falls behind while it turns. Tested
+/// only when a τ/2 window completed, and with a dither period's warm-up on restarting, the
+/// median was 0.101 m and the largest 0.133 m (7 of 16 within 0.1 m); the design before, ε = 0.5 s,
 /// κ = 0.6 ω, Ω = 1 rad/s, fell 0.51 m behind (median) and lost the lamp; without the
 /// settling robot's return to seeking when its readings rise, one seed in 16 settled behind
 /// the lamp and was 0.40 m away when it restarted.
 #[test]
 fn a_lamp_moving_at_three_centimetres_a_second_is_followed_a_tenth_of_a_metre_behind() {
-    let mut lags: Vec<f64> = (1..=16)
+    let lags: Vec<f64> = (1..=16)
         .map(|seed| {
             let s = preset("burger-lamp")
                 .unwrap()
@@ -121,9 +124,7 @@ fn a_lamp_moving_at_three_centimetres_a_second_is_followed_a_tenth_of_a_metre_be
             lag
         })
         .collect();
-    lags.sort_by(f64::total_cmp);
-    let median = 0.5 * (lags[7] + lags[8]);
-    assert!(median <= 0.11 && lags[15] <= 0.15, "{lags:?}");
+    assert!(lags.iter().all(|&lag| lag <= 0.1), "{lags:?}");
 }
 
 #[test]

@@ -24,11 +24,16 @@
 //!   further unless a gradient far above the noise appears (`z > 25`: back to seeking). Below
 //!   `s = 0.02` the robot is **resting**.
 //! * **Resting** (`s = 0`, the command is STOP): the mean reading over the first τ is the
-//!   baseline; afterwards every mean over τ/2 is compared with it. A change beyond
-//!   `6 σ √(1/n_w + 1/n_b)` — six standard errors of the difference of the two means, with
-//!   the σ the readings show at rest — means the field moved under the robot (a source moved,
-//!   the robot was pushed): seeking again, at full amplitude. At rest J is constant but for
-//!   noise, so the false-restart rate is that of a 6σ Gaussian event per half window.
+//!   baseline; afterwards, at every reading, a mean fading over τ/4 (the noise of a mean over
+//!   τ/2) is compared with it. A change beyond `6 σ √(Σw²/(Σw)² + 1/n_b)` — six standard
+//!   errors of the difference of the two means, with the σ the readings showed while the
+//!   robot moved — means the field moved under the robot (a source moved, the robot was
+//!   pushed): seeking again, at full amplitude (the bounded law keeps its phase and, on noisy
+//!   readings, its G: no warm-up).
+//!   At rest J is constant but for noise, so a false restart needs a 6σ Gaussian event (none
+//!   in 100 seeds × 900 s on `burger-lamp` and `burger-lamp-noisy`). Tested at every reading,
+//!   a source leaving at 3 cm/s is noticed 2.0 s after it starts (a mean tested once a τ/2
+//!   window completes waits up to a window longer).
 //!
 //! * **Lost**: while it seeks, the mean reading over each τ is compared with the last one. When
 //!   it has risen by more than three standard errors in three windows in a row, the robot is
@@ -109,6 +114,39 @@ impl Mean {
     }
 }
 
+/// An exponentially weighted mean of time constant T, normalised from its first sample: the
+/// mean of every reading so far, the newest weighted most. Its noise is exact for white noise
+/// of variance σ²: `σ² · Σw²/(Σw)²`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+struct FadingMean {
+    sum: f64,
+    weight: f64,
+    weight_squared: f64,
+}
+
+impl FadingMean {
+    fn push(&mut self, x: f64, dt: f64, time_constant: f64) {
+        let alpha = if self.weight == 0.0 {
+            1.0
+        } else {
+            (dt / time_constant).min(1.0)
+        };
+        let keep = 1.0 - alpha;
+        self.sum = keep * self.sum + alpha * x;
+        self.weight = keep * self.weight + alpha;
+        self.weight_squared = keep * keep * self.weight_squared + alpha * alpha;
+    }
+
+    fn value(&self) -> f64 {
+        self.sum / self.weight
+    }
+
+    /// The variance of the mean in units of the readings' σ².
+    fn variance_share(&self) -> f64 {
+        self.weight_squared / (self.weight * self.weight)
+    }
+}
+
 /// What the supervisor remembers between samples.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct RestState {
@@ -130,8 +168,8 @@ pub struct RestState {
     noise_weight: f64,
     quiet_since: Option<f64>,
     baseline: Mean,
-    watch: Mean,
-    watch_start: f64,
+    #[serde(default)]
+    watch: FadingMean,
     /// The source is getting away from a seeking robot.
     #[serde(default)]
     pub lost: bool,
@@ -151,6 +189,13 @@ pub struct RestState {
     /// The largest z of this search at full dither.
     #[serde(default)]
     peak_z: f64,
+}
+
+impl RestState {
+    /// σ², the variance of the readings' noise the supervisor measured while the robot moved.
+    pub fn noise_variance(&self) -> f64 {
+        self.noise_variance
+    }
 }
 
 impl RestSupervisor {
@@ -185,12 +230,12 @@ impl RestSupervisor {
                 self.track_gradient(state, dt, dj, sent);
                 self.judge_motion(state, t, dt);
                 self.track_trend(state, t, j);
-                if state.phase == RestPhase::Settling && self.readings_rose(state, t, j) {
+                if state.phase == RestPhase::Settling && self.readings_rose(state, t, dt, j) {
                     seek_again(state, t);
                 }
             }
             RestPhase::Resting => {
-                if self.readings_changed(state, t, j) {
+                if self.readings_changed(state, t, dt, j) {
                     *state = RestState {
                         phase: RestPhase::Seeking,
                         scale: 1.0,
@@ -281,7 +326,7 @@ impl RestSupervisor {
                         state.phase = RestPhase::Settling;
                         state.since = t;
                         state.baseline = Mean::default();
-                        state.watch = Mean::default();
+                        state.watch = FadingMean::default();
                     }
                 } else {
                     state.quiet_since = None;
@@ -298,7 +343,7 @@ impl RestSupervisor {
                     state.scale = 0.0;
                     state.since = t;
                     state.baseline = Mean::default();
-                    state.watch = Mean::default();
+                    state.watch = FadingMean::default();
                 }
             }
             RestPhase::Resting => {}
@@ -353,45 +398,41 @@ impl RestSupervisor {
         state.window_means[0] - state.window_means[DESCENT_WINDOWS] > RISE_SIGMAS * error
     }
 
-    /// At rest: the baseline over the first τ, then each τ/2 window's mean against it.
-    fn readings_changed(&self, state: &mut RestState, t: f64, j: f64) -> bool {
-        self.change_from_baseline(state, t, j, self.window)
+    /// At rest: the baseline over the first τ, then the fading mean against it.
+    fn readings_changed(&self, state: &mut RestState, t: f64, dt: f64, j: f64) -> bool {
+        self.change_from_baseline(state, t, dt, j, self.window)
             .is_some_and(|(change, bound)| change.abs() > bound)
     }
 
-    /// Settling: the readings' mean over a τ/2 window above that of the first τ/2. A robot
+    /// Settling: the readings' fading mean above the mean of the first τ/2. A robot
     /// that settled 6 cm behind a lamp moving at 0.03 m/s (the gradient test dips below its
     /// threshold now and then while it follows) would otherwise rest there and watch the lamp
     /// leave: 0.35 m away before the rest test restarted it.
-    fn readings_rose(&self, state: &mut RestState, t: f64, j: f64) -> bool {
-        self.change_from_baseline(state, t, j, 0.5 * self.window)
+    fn readings_rose(&self, state: &mut RestState, t: f64, dt: f64, j: f64) -> bool {
+        self.change_from_baseline(state, t, dt, j, 0.5 * self.window)
             .is_some_and(|(change, bound)| change > bound)
     }
 
-    /// Once a τ/2 window completes after a baseline of `baseline` s from the phase's start:
-    /// the change of its mean from the baseline's, and [`RESTART_SIGMAS`] standard errors of
-    /// the difference of the two means.
+    /// After a baseline of `baseline` s from the phase's start, at every reading: the change
+    /// from the baseline's mean of a mean fading over τ/4 (the noise of a τ/2 window's mean,
+    /// with no wait for a window to complete), and [`RESTART_SIGMAS`] standard errors of the
+    /// difference of the two means.
     fn change_from_baseline(
         &self,
         state: &mut RestState,
         t: f64,
+        dt: f64,
         j: f64,
         baseline: f64,
     ) -> Option<(f64, f64)> {
         if t - state.since < baseline {
             state.baseline.push(j);
-            state.watch_start = t;
             return None;
         }
-        state.watch.push(j);
-        if t - state.watch_start < 0.5 * self.window {
-            return None;
-        }
-        let (n_w, n_b) = (state.watch.count, state.baseline.count);
+        state.watch.push(j, dt, 0.25 * self.window);
+        let share = state.watch.variance_share() + 1.0 / state.baseline.count.max(1.0);
         let change = state.watch.value() - state.baseline.value();
-        let bound = RESTART_SIGMAS * state.noise_variance.sqrt() * (1.0 / n_w + 1.0 / n_b).sqrt();
-        state.watch = Mean::default();
-        state.watch_start = t;
+        let bound = RESTART_SIGMAS * (state.noise_variance * share).sqrt();
         Some((change, bound))
     }
 }
@@ -532,6 +573,29 @@ mod tests {
             "the gradient test alone would settle: z = {}",
             state.z
         );
+    }
+
+    #[test]
+    fn a_resting_robot_notices_a_source_leaving_it_as_soon_as_the_mean_can_tell() {
+        // A lamp of curvature 8100 counts/m² leaving at 3 cm/s: J rises 4.05 t² counts. The
+        // fading mean crosses six standard errors (10.5 counts) at t ≈ 2.0 s; a mean tested
+        // only when a τ/2 window completes waits up to a window longer.
+        let mut times: Vec<f64> = (1..=16)
+            .map(|seed| {
+                let mut state = run(10.0, 0.0, 30.0);
+                assert_eq!(state.phase, RestPhase::Resting);
+                let mut rng = crate::measurement::NoiseSource::new(seed);
+                (0..(10.0 * 50.0) as usize)
+                    .map(|k| k as f64 / 50.0)
+                    .find(|&t| {
+                        let j = 1000.0 + 4.05 * t * t + 10.0 * rng.standard_normal();
+                        SUPERVISOR.update(&mut state, 30.0 + t, j, (0.0, 0.0)).1
+                    })
+                    .unwrap_or(f64::INFINITY)
+            })
+            .collect();
+        times.sort_by(f64::total_cmp);
+        assert!(times[0] > 1.4 && times[15] < 2.4, "{times:?}");
     }
 
     #[test]
