@@ -126,6 +126,31 @@ def stays_rows(tmp, seeds):
     return f"{len(fractions)}/{len(runs)} seeds rest; the least of them at rest {fractions[0]:.3f} of the time after first resting (300 s and more)"
 
 
+def largest_lag(rows, source, start, end):
+    """The orbit centre's largest distance to the source from `start` to `end`."""
+    return max(
+        math.dist((float(r["x_avg"]), float(r["y_avg"])), source(float(r["time"])))
+        for r in rows
+        if start <= float(r["time"]) <= end
+    )
+
+
+def ramp_lags(tmp, seeds):
+    """The 0.03 m/s ramp's largest lag over `seeds` seeds: median, largest, seeds within 0.1 m."""
+    sets = ["objective.motion=ramp", "objective.motion_start=150", "objective.motion_end=210", "objective.motion_vx=0.03", "sim.t_end=240"]
+    lags = sorted(
+        largest_lag(
+            simulate(tmp / f"ramp_seed_{seed}", "burger-lamp", f"measurement.seed={seed}", *sets)[1],
+            lambda t: (LAMP[0] + 0.03 * (min(max(t, 150.0), 210.0) - 150.0), LAMP[1]),
+            150.0,
+            210.0,
+        )
+        for seed in range(1, seeds + 1)
+    )
+    within = sum(lag <= 0.1 for lag in lags)
+    return f"median {fmt(lags[len(lags) // 2])} m, largest {fmt(lags[-1])} m, {within} of {seeds} within 0.1 m"
+
+
 def motion_rows(tmp):
     lines = []
     cases = [
@@ -152,11 +177,7 @@ def motion_rows(tmp):
                 return (LAMP[0] + (dx if t >= start else 0.0), LAMP[1])
             return (LAMP[0] + vx * (min(max(t, start), end) - start), LAMP[1])
 
-        lag = max(
-            math.dist((float(r["x_avg"]), float(r["y_avg"])), source(float(r["time"])))
-            for r in rows
-            if start + 5 <= float(r["time"]) <= end
-        ) if end > start else None
+        lag = largest_lag(rows, source, start, end) if end > start else None
         within = time_within([r for r in rows if float(r["time"]) >= start], source, 0.05)
         lines.append(
             f"| {name} | {fmt(None if within is None else within - start)} s | {fmt(s['reacquire_time'])} s "
@@ -185,6 +206,8 @@ def main():
         print("| `burger-lamp`, the source moves | within 0.05 m again after | at rest again after its stop | largest orbit-centre lag while it moves | `time_lost` | robot to source at the end |")
         print("|---|---|---|---|---|---|")
         print("\n".join(motion_rows(tmp)))
+        print()
+        print(f"The ramp at 0.03 m/s over 16 seeds, the largest orbit-centre lag while it moves: {ramp_lags(tmp, 16)}.")
 
 
 if __name__ == "__main__":
