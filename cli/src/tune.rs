@@ -45,8 +45,10 @@ use std::time::Instant;
 /// still --stand seconds at its start and σ of its readings (from their second differences,
 /// as the rest supervisor measures it) sets law.rest_window τ, the shortest with the lock-in
 /// bound σ/(|∇J| d √(f τ)) at a sixth of --rest-tolerance (d = A/ω; |∇J| the field's least
-/// gradient a sixth of the tolerance from the source), and at least 4 dither periods;
-/// law.rest_decay = 4 dither periods.
+/// gradient a sixth of the tolerance from the source), and at least 4 dither periods, and long
+/// enough that the weakest gradient between the tolerance and twice the start's distance stands
+/// clear of the noise (|∇J|² d² f τ/σ² ≥ 25, the supervisor's threshold of a clear gradient: a
+/// robot must not settle on the way); law.rest_decay = 4 dither periods.
 ///
 /// Writes the design as a scenario file (--out), checks it, and simulates it (sampled,
 /// saturated and delayed as the scenario says) to report time_to_0.01 (with law.rest = auto:

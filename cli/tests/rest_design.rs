@@ -29,13 +29,31 @@ fn tune_proposes_the_rest_window_from_the_noise_and_the_lamp_rests() {
     let s: toml::Table = std::fs::read_to_string(&file).unwrap().parse().unwrap();
     let float = |key: &str| s["law"][key].as_float().unwrap();
     assert_eq!(s["law"]["rest"].as_str(), Some("auto"));
-    // The lock-in bound σ/(H d √(f τ)) at a sixth of 0.05 m: σ = 30 counts, H = 14 575
-    // counts/m² (docs/rest.md), d = A/ω, f = 50 Hz.
+    // σ = 30 counts, d = A/ω, f = 50 Hz. The lock-in bound σ/(H d √(f τ)) at a sixth of
+    // 0.05 m (H = 14 575 counts/m², docs/rest.md) needs τ = 2.1 s; seeing the gradient at
+    // 1.7 m (twice the start's distance) 25 times above the noise, z = |∇J|² d² f τ/σ², needs
+    // more: the lamp's reading N·R/(R + ρ), R = ((h² + r²)/h²)^((m+3)γ/2), differenced there.
     let d = float("speed_amplitude") * float("epsilon") / std::f64::consts::TAU;
-    let expected = (30.0 / (14_575.0 * 0.05 / 6.0 * d)).powi(2) / 50.0;
+    let near = (30.0 / (14_575.0 * 0.05 / 6.0 * d)).powi(2) / 50.0;
+    let lamp = &s["objective"];
+    let key = |k: &str| lamp[k].as_float().unwrap();
+    let (h2, exponent) = (
+        key("lamp_height").powi(2),
+        0.5 * (key("lambertian_order") + 3.0) * key("photo_gamma"),
+    );
+    let reading = |r: f64| {
+        let resistance = ((h2 + r * r) / h2).powf(exponent);
+        4095.0 * resistance / (resistance + key("divider_ratio"))
+    };
+    let gradient = (reading(1.701) - reading(1.699)) / 0.002;
+    let far = 25.0 * (30.0 / (gradient * d)).powi(2) / 50.0;
     let window = float("rest_window");
-    assert!((window / expected - 1.0).abs() < 0.1, "{window} vs {expected}");
-    assert!(text.contains("8/8 converged at 0.850 m"), "{text}");
+    assert!(far > 2.0 * near, "{far} vs {near}");
+    assert!((window / far - 1.0).abs() < 0.1, "{window} vs {far}");
+    assert!(
+        text.contains("8/8 converged at 0.850 m, 8/8 at 1.700 m"),
+        "{text}"
+    );
 }
 
 /// The first row after which the robot itself stays within `distance` of Table 1's source (1, −2).

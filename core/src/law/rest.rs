@@ -71,8 +71,8 @@ pub enum RestPhase {
 
 /// z below which the gradient counts as lost in the noise.
 const SETTLE_BELOW: f64 = 6.0;
-/// z above which a settling robot seeks again.
-const SEEK_ABOVE: f64 = 25.0;
+/// z above which a settling robot seeks again: a gradient clear of the noise.
+pub const SEEK_ABOVE: f64 = 25.0;
 /// The scale below which the robot stops.
 const STOP_SCALE: f64 = 0.02;
 /// Standard errors of the change of the mean reading that restart a resting robot.

@@ -14,7 +14,13 @@
 //!    gradient at R/6 from the source over 16 directions (the design tool knows the field; the
 //!    supervisor needs none of it), and at least four dither periods, so that the lock-in sum
 //!    averages whole dither turns.
-//! 3. `T_d = 4ε`: the speed decays over four dither periods.
+//! 3. τ is also long enough that the supervisor sees the gradient clearly all the way out:
+//!    `|∇J|² d² f τ / σ² ≥ 25` (z's mean, the supervisor's own threshold of a clear gradient)
+//!    at the weakest gradient between the tolerance and twice the start's distance (the
+//!    farthest start the design is verified from). A shorter window lets z dip below its
+//!    settling threshold far out: `esc tune --preset burger-lamp-noisy` (τ = 4.67 s, z's mean
+//!    12 at 1.7 m) rested 1.5–1.7 m from the lamp from 5 of 8 starts at 1.7 m.
+//! 4. `T_d = 4ε`: the speed decays over four dither periods.
 //!
 //! Readings without noise (a simulation's) leave the supervisor no noise floor to average
 //! against: τ = T_d = R / (κAπ²/16ω), the time the averaged robot takes to cross the
@@ -22,7 +28,8 @@
 //! time scale: Table 1's tuned design (1 ms dither, 0.185 m/s drift) rests 10.5 s into the
 //! run 0.4 mm from the source, where the 2 s window it would otherwise keep rests at 39 s.
 
-use super::TuneError;
+use super::{initial_distance, TuneError};
+use crate::law::rest::SEEK_ABOVE;
 use crate::law::{noise_variance, Order, RestMode};
 use crate::objective::Field;
 use crate::scenario::Scenario;
@@ -65,6 +72,10 @@ pub struct RestDesign {
     pub decay: f64,
     /// The lock-in bound at τ, m: where `|∇J| d √(f τ) = σ`, for a locally quadratic field.
     pub lock_in_bound: f64,
+    /// The weakest |∇J| between the tolerance and twice the start's distance, per m, and where.
+    pub approach_gradient: f64,
+    /// Its distance from the source, m.
+    pub approach_distance: f64,
     /// Why τ is longer than the noise needs, if it is.
     pub limited_by: Option<String>,
 }
@@ -78,6 +89,7 @@ pub fn propose_rest(s: &Scenario, request: &RestRequest) -> Result<RestDesign, T
     let displacement = law.speed_amplitude / (TAU / law.epsilon);
     let bound_distance = request.tolerance / LOCK_IN_MARGIN;
     let gradient = least_gradient(s, bound_distance);
+    let (approach_distance, approach_gradient) = weakest_approach(s, request.tolerance);
     let shortest = WINDOW_PERIODS * law.epsilon;
     if sigma == 0.0 {
         let crossing = request.tolerance / s.bounded_law().normalised_drift_speed();
@@ -91,6 +103,8 @@ pub fn propose_rest(s: &Scenario, request: &RestRequest) -> Result<RestDesign, T
             window,
             decay: window,
             lock_in_bound: 0.0,
+            approach_gradient,
+            approach_distance,
             limited_by: Some(format!(
                 "readings without noise ({readings} alike): τ = T_d = the {crossing:.4} s the averaged \
                  robot takes to cross the tolerance {} m{}",
@@ -104,14 +118,25 @@ pub fn propose_rest(s: &Scenario, request: &RestRequest) -> Result<RestDesign, T
         });
     }
     let rate = s.control.rate_hz;
-    let needed = (sigma / (gradient * displacement)).powi(2) / rate;
-    let (window, limited_by) = if needed > MAX_WINDOW {
+    let window_for = |gradient: f64, z: f64| z * (sigma / (gradient * displacement)).powi(2) / rate;
+    let needed = window_for(gradient, 1.0);
+    let clear = window_for(approach_gradient, SEEK_ABOVE);
+    let (window, limited_by) = if needed.max(clear) > MAX_WINDOW {
         (
             MAX_WINDOW,
             Some(format!(
-                "σ = {sigma:.4e}: resting within {} m needs τ = {needed:.1} s; longer than {MAX_WINDOW} s \
-                 (raise law.speed_amplitude, the control rate, or the tolerance)",
-                request.tolerance
+                "σ = {sigma:.4e}: resting within {} m from {approach_distance:.3} m needs τ = {:.1} s; longer \
+                 than {MAX_WINDOW} s (raise law.speed_amplitude, the control rate, or the tolerance)",
+                request.tolerance,
+                needed.max(clear)
+            )),
+        )
+    } else if clear > needed.max(shortest) {
+        (
+            clear,
+            Some(format!(
+                "the gradient {approach_gradient:.4e} at {approach_distance:.3} m (the weakest between the \
+                 tolerance and twice the start's distance) kept clear of the noise, z = {SEEK_ABOVE}"
             )),
         )
     } else if needed < shortest {
@@ -129,6 +154,8 @@ pub fn propose_rest(s: &Scenario, request: &RestRequest) -> Result<RestDesign, T
         decay: WINDOW_PERIODS * law.epsilon,
         // H = |∇J(R/6)| / (R/6), the curvature of a locally quadratic field.
         lock_in_bound: sigma / (gradient / bound_distance * displacement * (rate * window).sqrt()),
+        approach_gradient,
+        approach_distance,
         limited_by,
     })
 }
@@ -181,6 +208,25 @@ fn check_request(s: &Scenario, request: &RestRequest) -> Result<(), TuneError> {
 }
 
 /// The least |∇J| at `distance` from the source over 16 directions.
+/// The weakest of the least gradients at 32 distances from the tolerance R out to twice the
+/// start's distance (geometrically spaced), and where it is.
+fn weakest_approach(s: &Scenario, tolerance: f64) -> (f64, f64) {
+    let farthest = (2.0 * initial_distance(s)).max(tolerance);
+    let ratio = farthest / tolerance;
+    (0..=32)
+        .map(|k| {
+            let distance = tolerance * ratio.powf(f64::from(k) / 32.0);
+            (distance, least_gradient(s, distance))
+        })
+        .fold((farthest, f64::INFINITY), |weakest, here| {
+            if here.1 < weakest.1 {
+                here
+            } else {
+                weakest
+            }
+        })
+}
+
 fn least_gradient(s: &Scenario, distance: f64) -> f64 {
     let field = s.objective();
     let (xd, yd) = field.target();
@@ -217,8 +263,12 @@ mod tests {
     #[test]
     fn the_window_puts_the_lock_in_bound_at_a_sixth_of_the_tolerance() {
         let mut s = preset("burger-lamp-noisy").unwrap();
-        // A dither of 0.5 s (A/ω = 17 mm), where the noise, not four dither periods, sets τ.
+        // A dither of 0.5 s (A/ω = 17 mm), where the noise, not four dither periods, sets τ;
+        // a start 0.3 m from the lamp, whose gradient out to 0.6 m is no weaker than at the
+        // tolerance (the window to see it 25 times above the noise is the shorter).
         s.law.epsilon = 0.5;
+        s.robot.x0 = s.objective.xd + 0.3;
+        s.robot.y0 = s.objective.yd;
         let request = RestRequest {
             stand: 60.0,
             tolerance: 0.05,
