@@ -193,9 +193,16 @@ fn burger_light(profile: LightProfile) -> Scenario {
 /// them up to 0.1 m away.
 ///
 /// The law is tuned for a moving lamp: ε = 0.75 s, κ = 2 ω and Ω = 2 rad/s follow a lamp
-/// moving at 0.03 m/s 0.10 m behind (median of 16 seeds; ε = 0.5 s, κ = 0.6 ω, Ω = 1 rad/s
-/// fell 0.5 m behind and lost it), and rest in half the time. A higher gain (κ ≥ 2.2 ω)
-/// lost the lamp in a third of the seeds.
+/// moving at 0.03 m/s within 0.1 m (16 of 16 seeds; ε = 0.5 s, κ = 0.6 ω, Ω = 1 rad/s fell
+/// 0.5 m behind and lost it), and rest in half the time. A higher gain (κ ≥ 2.2 ω) lost the
+/// lamp in a third of the seeds.
+///
+/// It settles once the gradient has fallen to a tenth of the steepest its search measured
+/// (z below 1 % of z's peak, 14 on `burger-lamp`) and decays with T_d = 1 s: at rest 20.2 s
+/// into the run, where at the noise floor with T_d = 2 s it rested at 30.0 s, the robot
+/// hovering 5–9 mm from the lamp for 9 s while z flickered about 6 (100 seeds: median 21.1 s,
+/// largest 28.0 s, against 29.6 s and 45.9 s). With σ = 30 the resolution changed nothing
+/// over 100 seeds (z's peak stays below 600): the noise floor decides.
 fn burger_lamp(sigma: f64) -> Scenario {
     let mut s = burger_light(LightProfile::Gaussian);
     s.law.epsilon = 0.75;
@@ -208,6 +215,8 @@ fn burger_lamp(sigma: f64) -> Scenario {
     s.measurement.quantum = 1.0;
     s.law.rest = RestMode::Auto;
     s.law.rest_window = if sigma > 10.0 { 4.0 } else { 2.0 };
+    s.law.rest_resolution = 0.1;
+    s.law.rest_decay = 1.0;
     s
 }
 
