@@ -64,12 +64,19 @@ def rest_rows(tmp):
     runs = [(p, p, LAMP_OF[p], ()) for p in ["burger-light-gaussian", "burger-light-flat", "burger-lamp"]]
     runs.append(("table1", table1, (1.0, -2.0), ("sim.t_end=100",)))
     for preset, source, at, sets in runs:
+        # The paper's third-order law: Table 1's own design, or the preset's robot with it.
+        paper, _ = (
+            simulate(tmp / f"{preset}-paper", "table1", *sets)
+            if preset == "table1"
+            else simulate(tmp / f"{preset}-paper", preset, "law.order=third", "law.rest=off")
+        )
         off, off_rows = simulate(tmp / f"{preset}-off", source, "law.rest=off", *sets)
         on, _ = simulate(tmp / f"{preset}-on", source, "law.rest=auto", *sets)
         t05 = time_within(off_rows, lambda t: at, 0.05)
         name = "`table1`, `esc tune --rest auto`" if preset == "table1" else f"`{preset}`"
         lines.append(
-            f"| {name} | {fmt(off['rest_speed'])} m/s, {fmt(off['path_at_rest'])} m/min "
+            f"| {name} | {fmt(paper['final_distance'])} m, {fmt(paper['rest_speed'])} m/s, {fmt(paper['path_at_rest'])} m/min "
+            f"| {fmt(off['rest_speed'])} m/s, {fmt(off['path_at_rest'])} m/min "
             f"| {fmt(on['rest_distance'])} m | {fmt(on['rest_speed'])} m/s, {fmt(on['path_at_rest'])} m/min "
             f"| {fmt(on['time_to_rest'])} s (2 × {fmt(t05)} s = {fmt(None if t05 is None else 2 * t05)} s) |"
         )
@@ -192,8 +199,8 @@ def main():
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as d:
         tmp = Path(d)
-        print("| preset | without rest: mean \\|v\\|, path (last 60 s) | with `law.rest = auto`: robot to source | mean \\|v\\|, path | time to rest (target 2 × time to 0.05 m) |")
-        print("|---|---|---|---|---|")
+        print("| preset | the paper's third-order law: orbit centre to source at the end, mean \\|v\\|, path (last 60 s) | the bounded law without rest: mean \\|v\\|, path | with `law.rest = auto`: robot to source | mean \\|v\\|, path | time to rest (target 2 × time to 0.05 m) |")
+        print("|---|---|---|---|---|---|")
         print("\n".join(rest_rows(tmp)))
         print()
         print(f"| preset, {args.seeds} seeds | at rest | source inside the estimate's radius | radius |")

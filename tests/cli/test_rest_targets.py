@@ -1,5 +1,6 @@
 """`examples/rest/targets.py`, the generator of docs/rest.md's tables, runs on the shipped
-`esc` and reports issue 22's rest and noise targets held (here on 10 seeds)."""
+`esc` and reports issue 22's rest, noise and moving-lamp targets held (here on 10 seeds; the ramp
+on 16)."""
 
 import subprocess
 import sys
@@ -21,6 +22,13 @@ def test_the_targets_script_prints_the_tables_with_the_targets_held():
     # At rest the robot sends zero velocity and travels nothing.
     for preset in ("`burger-light-gaussian`", "`burger-light-flat`", "`burger-lamp`"):
         assert "| 0 m/s, 0 m/min |" in rows[preset], rows[preset]
+    # Target 1: at rest within twice the time the same law takes to 0.05 m without rest mode,
+    # the last column "T s (2 × t s = 2t s)".
+    for preset, line in rows.items():
+        rest, bound = line.rstrip(" |").split("|")[-1].strip().split(" s (2 × ")
+        assert float(rest) <= float(bound.split("= ")[1].rstrip(" s)")), (preset, line)
+    ramp = next(line for line in out.splitlines() if line.startswith("The ramp at 0.03 m/s over 16 seeds"))
+    assert "16 of 16 within 0.1 m" in ramp, ramp
     lamp = [line for line in out.splitlines() if line.startswith("| `burger-lamp` | 10/10")]
     assert lamp and "10/10 inside" in lamp[0], out
     assert "| `burger-lamp-noisy` | 10/10 at rest within 0.08 m by 300 s" in out, out
