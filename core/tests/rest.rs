@@ -292,12 +292,27 @@ fn the_new_keys_are_refused_outside_the_sampled_mode_by_name() {
     }
 }
 
+/// The paper's third-order law rests too: Table 1's own design, sampled at 100 kHz (a hundred
+/// samples a dither period), readings without noise. Measured: at rest at 39.8 s, 2.2 mm
+/// from the source, the estimate 0.5 µm from it with a radius of 41 µm; without rest mode it
+/// dithers on at a mean 449 m/s.
 #[test]
-fn rest_is_refused_for_the_papers_laws_by_name() {
-    let err = preset("table2-burger")
-        .unwrap()
-        .with_assignments(&["law.rest=\"auto\""])
-        .unwrap_err()
-        .to_string();
-    assert!(err.contains("law.rest") && err.contains("bounded"), "{err}");
+fn the_papers_third_order_law_rests_on_table1_within_a_centimetre() {
+    let r = lamp(
+        "table1",
+        &[
+            "control.mode=\"sampled\"".into(),
+            "control.rate_hz=100000".into(),
+            "law.rest=\"auto\"".into(),
+            "sim.t_end=100".into(),
+        ],
+    );
+    assert!(r.time_to_rest.is_some_and(|t| t < 60.0), "{r:?}");
+    assert!(r.rest_distance.is_some_and(|d| d <= 0.01), "{r:?}");
+    assert_eq!((r.rest_speed, r.path_at_rest), (0.0, 0.0), "{r:?}");
+    let e = r.source_estimate.expect("an estimate at rest");
+    assert!(
+        (e.x - 1.0).hypot(e.y + 2.0) <= e.radius && e.radius < 0.01,
+        "{e:?}"
+    );
 }

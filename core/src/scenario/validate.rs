@@ -139,15 +139,6 @@ impl Scenario {
         positive("law.rest_decay", l.rest_decay)?;
         fraction("law.rest_resolution", l.rest_resolution)?;
         self.sampled_only("law.rest", "\"auto\"", l.rest != RestMode::Off)?;
-        if l.rest != RestMode::Off && l.order != Order::Bounded {
-            // Measured: table2-burger with noise 1e-4 came to rest at 12.4 s, 0.86 m away.
-            return Err(invalid(
-                "law.rest",
-                "\"auto\"",
-                "rests only the bounded law (law.order = \"bounded\"); with the paper's laws the gradient \
-                 test stops the robot far from the source",
-            ));
-        }
         if l.order == Order::Bounded && self.control.mode != ControlMode::Sampled {
             return Err(invalid(
                 "law.order",

@@ -184,7 +184,9 @@ pub fn with_rest(s: &Scenario, design: &RestDesign) -> Scenario {
 fn check_request(s: &Scenario, request: &RestRequest) -> Result<(), TuneError> {
     if s.law.order != Order::Bounded {
         return Err(TuneError::Request(
-            "--rest auto: the rest supervisor rests only the bounded law (without --law third)".to_string(),
+            "--rest auto: the rest settings are designed for the bounded law (without --law third); \
+             the paper's law rests with law.rest = \"auto\" set in its scenario (the default window)"
+                .to_string(),
         ));
     }
     for (name, value) in [
