@@ -83,6 +83,17 @@ def rest_rows(tmp):
     return lines
 
 
+def paper_rest_line(tmp):
+    """The paper's third-order law with rest mode: Table 1's own design, sampled at 100 kHz."""
+    r, _ = simulate(tmp / "table1-paper-rest", "table1", "control.mode=sampled",
+                    "control.rate_hz=100000", "law.rest=auto", "sim.t_end=100")
+    e = r["source_estimate"]
+    off = None if e is None else math.dist((e["x"], e["y"]), (1.0, -2.0))
+    return (f"The paper's third-order law with `law.rest = auto` (Table 1's design sampled at 100 kHz): "
+            f"at rest {fmt(r['time_to_rest'])} s, {fmt(r['rest_distance'])} m from the source, "
+            f"{fmt(r['rest_speed'])} m/s; its estimate {fmt(off)} m from the source, radius {fmt(e and e['radius'])} m.")
+
+
 LAMP_OF = {"burger-light-gaussian": (0.8035, -2.202), "burger-light-flat": (0.8035, -2.202), "burger-lamp": LAMP}
 
 
@@ -202,6 +213,8 @@ def main():
         print("| preset | the paper's third-order law: orbit centre to source at the end, mean \\|v\\|, path (last 60 s) | the bounded law without rest: mean \\|v\\|, path | with `law.rest = auto`: robot to source | mean \\|v\\|, path | time to rest (target 2 × time to 0.05 m) |")
         print("|---|---|---|---|---|---|")
         print("\n".join(rest_rows(tmp)))
+        print()
+        print(paper_rest_line(tmp))
         print()
         print(f"| preset, {args.seeds} seeds | at rest | source inside the estimate's radius | radius |")
         print("|---|---|---|---|")

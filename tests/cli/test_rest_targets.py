@@ -27,6 +27,10 @@ def test_the_targets_script_prints_the_tables_with_the_targets_held():
     for preset, line in rows.items():
         rest, bound = line.rstrip(" |").split("|")[-1].strip().split(" s (2 × ")
         assert float(rest) <= float(bound.split("= ")[1].rstrip(" s)")), (preset, line)
+    # The paper's third-order law rests too (Table 1: the robot within 0.01 m, zero speed).
+    paper = next(line for line in out.splitlines() if line.startswith("The paper's third-order law with"))
+    distance = float(paper.split(" m from the source")[0].rsplit(", ", 1)[1])
+    assert distance <= 0.01 and ", 0 m/s;" in paper, paper
     ramp = next(line for line in out.splitlines() if line.startswith("The ramp at 0.03 m/s over 16 seeds"))
     assert "16 of 16 within 0.1 m" in ramp, ramp
     lamp = [line for line in out.splitlines() if line.startswith("| `burger-lamp` | 10/10")]

@@ -53,15 +53,17 @@ def test_the_lamp_loop_rests_and_reports_the_summarys_estimate(fmus, tmp_path, v
     assert np.hypot(last["source_x"] - LAMP[0], last["source_y"] - LAMP[1]) <= last["source_radius"]
 
 
-@pytest.mark.parametrize("version", ["2.0", "3.0", "2.0 items"])
-def test_the_controller_rests_on_a_flat_reading_and_restarts_when_it_jumps(unpacked, unpacked3, version):
+@pytest.mark.parametrize(
+    "version, order", [("2.0", "bounded"), ("3.0", "bounded"), ("2.0 items", "bounded"), ("2.0", "third"), ("3.0", "third")]
+)
+def test_the_controller_rests_on_a_flat_reading_and_restarts_when_it_jumps(unpacked, unpacked3, version, order):
     model = unpacked3["EscController"] if version == "3.0" else unpacked["EscController"]
-    c = Slave3(model, "rest-controller-3") if version == "3.0" else Slave(model, f"rest-controller {version}")
+    c = Slave3(model, "rest-controller-3") if version == "3.0" else Slave(model, f"rest-controller {version} {order}")
     item = lambda key, name: next(int(i.value) for i in c.variables[key].declaredType.items if i.name == name)
-    # Rest mode is for the bounded law (the paper's laws are refused with it). A master that
-    # ignores Enumeration variables (libcosim) sets the Integer item aliases instead.
+    # The bounded law and the paper's third-order law (the controller's default, Table 2) both
+    # rest. A master that ignores Enumeration variables (libcosim) sets the Integer item aliases.
     keys = ("law.order_item", "law.rest_item") if version == "2.0 items" else ("law.order", "law.rest")
-    choice = {keys[0]: item("law.order", "bounded"), keys[1]: item("law.rest", "auto")}
+    choice = {keys[0]: item("law.order", order), keys[1]: item("law.rest", "auto")}
     c.start(stop_time=60.0, **choice)
     rng = np.random.default_rng(4)
     h, rested_at, restarted_at = 0.02, None, None
@@ -82,12 +84,3 @@ def test_the_controller_rests_on_a_flat_reading_and_restarts_when_it_jumps(unpac
     # τ = 2 s to judge, τ/2 held, then the decay from 1 to 0.02 over 2 ln 50 = 7.8 s.
     assert rested_at is not None and rested_at < 20.0, rested_at
     assert restarted_at is not None and restarted_at - 30.0 < 3.0, restarted_at
-
-
-def test_rest_with_the_papers_law_is_refused_by_name(unpacked):
-    c = Slave(unpacked["EscController"], "rest-refused")
-    auto = next(int(i.value) for i in c.variables["law.rest"].declaredType.items if i.name == "auto")
-    with pytest.raises(Exception):
-        c.start(stop_time=60.0, **{"law.rest": auto})
-    assert any("law.rest" in e and "bounded" in e for e in c.errors()), c.messages
-    c.free()
