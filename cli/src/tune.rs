@@ -374,7 +374,7 @@ fn verify(s: &Scenario, tolerance: f64, text: &mut String) -> Result<bool> {
     let wall = started.elapsed().as_secs_f64();
     if s.law.rest == RestMode::Auto {
         add_line(text, format!(
-            "  at rest (law.rest = auto): time_to_rest = {}, rest_distance = {} (counts as converged within {tolerance} m)",
+            "  at rest (law.rest = auto): time_to_rest = {}, rest_distance = {} (a run converges when it rests within {tolerance} m)",
             summary.time_to_rest.map_or("null".to_string(), |t| format!("{t} s")),
             summary.rest_distance.map_or("null".to_string(), |d| format!("{d:.3e} m")),
         ));

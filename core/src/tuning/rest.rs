@@ -89,60 +89,21 @@ pub fn propose_rest(s: &Scenario, request: &RestRequest) -> Result<RestDesign, T
     let displacement = law.speed_amplitude / (TAU / law.epsilon);
     let bound_distance = request.tolerance / LOCK_IN_MARGIN;
     let gradient = least_gradient(s, bound_distance);
-    let (approach_distance, approach_gradient) = weakest_approach(s, request.tolerance);
-    let shortest = WINDOW_PERIODS * law.epsilon;
-    if sigma == 0.0 {
-        let crossing = request.tolerance / s.bounded_law().normalised_drift_speed();
-        let window = crossing.max(shortest);
-        return Ok(RestDesign {
-            stood: request.stand,
-            readings,
-            noise_sigma: 0.0,
-            dither_displacement: displacement,
-            gradient,
-            window,
-            decay: window,
-            lock_in_bound: 0.0,
-            approach_gradient,
-            approach_distance,
-            limited_by: Some(format!(
-                "readings without noise ({readings} alike): τ = T_d = the {crossing:.4} s the averaged \
-                 robot takes to cross the tolerance {} m{}",
-                request.tolerance,
-                if crossing < shortest {
-                    ", raised to 4 dither periods"
-                } else {
-                    ""
-                }
-            )),
-        });
-    }
-    let rate = s.control.rate_hz;
-    let window_for = |gradient: f64, z: f64| z * (sigma / (gradient * displacement)).powi(2) / rate;
-    let needed = window_for(gradient, 1.0);
-    let clear = window_for(approach_gradient, SEEK_ABOVE);
-    let (window, limited_by) = if needed.max(clear) > MAX_WINDOW {
-        (
-            MAX_WINDOW,
-            Some(format!(
-                "σ = {sigma:.4e}: resting within {} m from {approach_distance:.3} m needs τ = {:.1} s; longer \
-                 than {MAX_WINDOW} s (raise law.speed_amplitude, the control rate, or the tolerance)",
-                request.tolerance,
-                needed.max(clear)
-            )),
-        )
-    } else if clear > needed.max(shortest) {
-        (
-            clear,
-            Some(format!(
-                "the gradient {approach_gradient:.4e} at {approach_distance:.3} m (the weakest between the \
-                 tolerance and twice the start's distance) kept clear of the noise, z = {SEEK_ABOVE}"
-            )),
-        )
-    } else if needed < shortest {
-        (shortest, Some(format!("{WINDOW_PERIODS} dither periods")))
+    let approach = weakest_approach(s, request.tolerance);
+    let (window, decay, limited_by, lock_in_bound) = if sigma == 0.0 {
+        let (window, why) = crossing_window(s, request.tolerance);
+        let why = format!("readings without noise ({readings} alike): {why}");
+        (window, window, Some(why), 0.0)
     } else {
-        (needed, None)
+        let lock_in = LockIn {
+            sigma,
+            displacement,
+            rate: s.control.rate_hz,
+        };
+        let (window, why) = lock_in.window(law.epsilon, gradient, approach, request.tolerance);
+        // H = |∇J(R/6)| / (R/6), the curvature of a locally quadratic field.
+        let bound = lock_in.bound(gradient / bound_distance, window);
+        (window, WINDOW_PERIODS * law.epsilon, why, bound)
     };
     Ok(RestDesign {
         stood: request.stand,
@@ -151,13 +112,83 @@ pub fn propose_rest(s: &Scenario, request: &RestRequest) -> Result<RestDesign, T
         dither_displacement: displacement,
         gradient,
         window,
-        decay: WINDOW_PERIODS * law.epsilon,
-        // H = |∇J(R/6)| / (R/6), the curvature of a locally quadratic field.
-        lock_in_bound: sigma / (gradient / bound_distance * displacement * (rate * window).sqrt()),
-        approach_gradient,
-        approach_distance,
+        decay,
+        lock_in_bound,
+        approach_gradient: approach.1,
+        approach_distance: approach.0,
         limited_by,
     })
+}
+
+/// On readings without noise: τ = T_d = the time the averaged robot takes to cross the
+/// tolerance, at least [`WINDOW_PERIODS`] dither periods, and why.
+fn crossing_window(s: &Scenario, tolerance: f64) -> (f64, String) {
+    let shortest = WINDOW_PERIODS * s.law.epsilon;
+    let crossing = tolerance / s.bounded_law().normalised_drift_speed();
+    let raised = if crossing < shortest {
+        ", raised to 4 dither periods"
+    } else {
+        ""
+    };
+    let why = format!(
+        "τ = T_d = the {crossing:.4} s the averaged robot takes to cross the tolerance {tolerance} m{raised}"
+    );
+    (crossing.max(shortest), why)
+}
+
+/// The lock-in test on noisy readings: σ the readings' noise, d the dither displacement, f the
+/// sample rate.
+struct LockIn {
+    sigma: f64,
+    displacement: f64,
+    rate: f64,
+}
+
+impl LockIn {
+    /// The averaging time τ at which a gradient reaches the statistic z: `z (σ/(|∇J| d))² / f`.
+    fn window_for(&self, gradient: f64, z: f64) -> f64 {
+        z * (self.sigma / (gradient * self.displacement)).powi(2) / self.rate
+    }
+
+    /// The distance at which `|∇J| d √(f τ) = σ` on a field of curvature H.
+    fn bound(&self, curvature: f64, window: f64) -> f64 {
+        self.sigma / (curvature * self.displacement * (self.rate * window).sqrt())
+    }
+
+    /// τ: the gradient at the tolerance measurable, the weakest approach gradient
+    /// `(distance, gradient)` clear of the noise, at least [`WINDOW_PERIODS`] dither periods
+    /// `epsilon` and at most [`MAX_WINDOW`]; and what set it, if not the first.
+    fn window(
+        &self,
+        epsilon: f64,
+        gradient: f64,
+        approach: (f64, f64),
+        tolerance: f64,
+    ) -> (f64, Option<String>) {
+        let (approach_distance, approach_gradient) = approach;
+        let shortest = WINDOW_PERIODS * epsilon;
+        let needed = self.window_for(gradient, 1.0);
+        let clear = self.window_for(approach_gradient, SEEK_ABOVE);
+        if needed.max(clear) > MAX_WINDOW {
+            let why = format!(
+                "σ = {:.4e}: resting within {tolerance} m from {approach_distance:.3} m needs τ = {:.1} s; longer \
+                 than {MAX_WINDOW} s (raise law.speed_amplitude, the control rate, or the tolerance)",
+                self.sigma,
+                needed.max(clear)
+            );
+            (MAX_WINDOW, Some(why))
+        } else if clear > needed.max(shortest) {
+            let why = format!(
+                "the gradient {approach_gradient:.4e} at {approach_distance:.3} m (the weakest between the \
+                 tolerance and twice the start's distance) kept clear of the noise, z = {SEEK_ABOVE}"
+            );
+            (clear, Some(why))
+        } else if needed < shortest {
+            (shortest, Some(format!("{WINDOW_PERIODS} dither periods")))
+        } else {
+            (needed, None)
+        }
+    }
 }
 
 /// σ of the readings `s`'s robot takes standing still at its start for `stand` s (from their
