@@ -135,46 +135,16 @@ impl Controller {
     /// The command for measurement `j_measured` taken at `t`. Between updates the filter
     /// integrates the previous measurement held constant.
     pub fn update(&mut self, t: f64, j_measured: f64) -> Result<Command, ControllerError> {
-        if !t.is_finite() {
-            return Err(ControllerError::NonFiniteTime(t));
-        }
-        if !j_measured.is_finite() {
-            return Err(ControllerError::NonFiniteMeasurement(j_measured));
-        }
-        if let Some((previous, j_previous)) = self.previous {
-            if t < previous {
-                return Err(ControllerError::TimeWentBack { previous, now: t });
-            }
-            if let Some(f) = &mut self.filter {
-                f.hold_step(j_previous, t - previous);
-            }
+        self.check_sample(t, j_measured)?;
+        if let (Some((previous, j_previous)), Some(f)) = (self.previous, &mut self.filter) {
+            f.hold_step(j_previous, t - previous);
         }
         let j_tilde = match &self.filter {
             Some(f) => HighPass::output(f.e, f.h, j_measured),
             None => j_measured,
         };
         let (mut bounded_state, mut rest_state) = (self.bounded_state, self.rest_state);
-        let scale = match &self.rest {
-            Some(rest) => {
-                let (scale, restarted) = rest.update(
-                    &mut rest_state,
-                    t,
-                    j_measured,
-                    (self.command.v, self.command.omega),
-                );
-                let dt = self.previous.map_or(0.0, |(previous, _)| t - previous);
-                if restarted && !noise_sets_rate(&bounded_state, &rest_state, dt) {
-                    // The law starts afresh (the bounded law's warm-up measures G again), where
-                    // it stands: the phase is kept.
-                    bounded_state = BoundedState {
-                        phase: bounded_state.phase,
-                        ..BoundedState::default()
-                    };
-                }
-                scale
-            }
-            None => 1.0,
-        };
+        let scale = self.rest_scale(&mut bounded_state, &mut rest_state, t, j_measured);
         let v = match &self.bounded {
             Some(law) => law.update(&mut bounded_state, t, j_tilde),
             None => self.law.velocity_at(t, j_tilde),
@@ -189,12 +159,56 @@ impl Controller {
         if rest_state.phase == RestPhase::Resting {
             self.carried = Command::STOP;
             self.command = Command::STOP;
-            return Ok(self.command);
+        } else {
+            self.send(Command {
+                v: v * scale,
+                omega: self.turn_rate,
+            });
         }
-        let wanted = Command {
-            v: v * scale,
-            omega: self.turn_rate,
+        Ok(self.command)
+    }
+
+    /// A sample the controller can take: finite, and not before the last one.
+    fn check_sample(&self, t: f64, j_measured: f64) -> Result<(), ControllerError> {
+        if !t.is_finite() {
+            return Err(ControllerError::NonFiniteTime(t));
+        }
+        if !j_measured.is_finite() {
+            return Err(ControllerError::NonFiniteMeasurement(j_measured));
+        }
+        match self.previous {
+            Some((previous, _)) if t < previous => Err(ControllerError::TimeWentBack { previous, now: t }),
+            _ => Ok(()),
+        }
+    }
+
+    /// The rest supervisor's scale of the law's speed (1 without rest mode); on a restart the
+    /// law starts afresh unless the noise already sets its rate.
+    fn rest_scale(
+        &self,
+        bounded_state: &mut BoundedState,
+        rest_state: &mut RestState,
+        t: f64,
+        j: f64,
+    ) -> f64 {
+        let Some(rest) = &self.rest else {
+            return 1.0;
         };
+        let (scale, restarted) = rest.update(rest_state, t, j, (self.command.v, self.command.omega));
+        let dt = self.previous.map_or(0.0, |(previous, _)| t - previous);
+        if restarted && !noise_sets_rate(bounded_state, rest_state, dt) {
+            // The law starts afresh (the bounded law's warm-up measures G again), where it
+            // stands: the phase is kept.
+            *bounded_state = BoundedState {
+                phase: bounded_state.phase,
+                ..BoundedState::default()
+            };
+        }
+        scale
+    }
+
+    /// Sends `wanted` through the robot's limits and the speed quantum.
+    fn send(&mut self, wanted: Command) {
         self.command = match self.quantisation {
             Quantisation::Truncate => self.limits.apply(wanted),
             Quantisation::ErrorFeedback => {
@@ -203,7 +217,6 @@ impl Controller {
                 sent
             }
         };
-        Ok(self.command)
     }
 
     /// Forgets the history: the next update starts the filter from its initial state.
