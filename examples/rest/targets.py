@@ -153,13 +153,20 @@ def largest_lag(rows, source, start, end):
     )
 
 
+def ramp(vx, t_end, start=150.0, end=210.0):
+    """The `--set`s of the lamp moving along x at `vx` from `start` to `end`, and where it is at t."""
+    sets = ["objective.motion=ramp", f"objective.motion_start={start:g}", f"objective.motion_end={end:g}",
+            f"objective.motion_vx={vx:g}", f"sim.t_end={t_end:g}"]
+    return sets, lambda t: (LAMP[0] + vx * (min(max(t, start), end) - start), LAMP[1])
+
+
 def ramp_lags(tmp, seeds):
     """The 0.03 m/s ramp's largest lag over `seeds` seeds: median, largest, seeds within 0.1 m."""
-    sets = ["objective.motion=ramp", "objective.motion_start=150", "objective.motion_end=210", "objective.motion_vx=0.03", "sim.t_end=240"]
+    sets, source = ramp(0.03, 240)
     lags = sorted(
         largest_lag(
             simulate(tmp / f"ramp_seed_{seed}", "burger-lamp", f"measurement.seed={seed}", *sets)[1],
-            lambda t: (LAMP[0] + 0.03 * (min(max(t, 150.0), 210.0) - 150.0), LAMP[1]),
+            source,
             150.0,
             210.0,
         )
@@ -171,31 +178,16 @@ def ramp_lags(tmp, seeds):
 
 def motion_rows(tmp):
     lines = []
+    start, end = 150.0, 210.0
+    step = ["objective.motion=step", "objective.motion_start=150", "objective.motion_dx=0.5", "sim.t_end=300"]
     cases = [
-        ("step 0.5 m at 150 s", ["objective.motion=step", "objective.motion_start=150", "objective.motion_dx=0.5", "sim.t_end=300"]),
-        (
-            "ramp 0.03 m/s, 150–210 s",
-            ["objective.motion=ramp", "objective.motion_start=150", "objective.motion_end=210", "objective.motion_vx=0.03", "sim.t_end=330"],
-        ),
-        (
-            "ramp 0.15 m/s, 150–210 s",
-            ["objective.motion=ramp", "objective.motion_start=150", "objective.motion_end=210", "objective.motion_vx=0.15", "sim.t_end=330"],
-        ),
+        ("step 0.5 m at 150 s", step, lambda t: (LAMP[0] + (0.5 if t >= start else 0.0), LAMP[1]), False),
+        ("ramp 0.03 m/s, 150–210 s", *ramp(0.03, 330), True),
+        ("ramp 0.15 m/s, 150–210 s", *ramp(0.15, 330), True),
     ]
-    for name, sets in cases:
+    for name, sets, source, moves in cases:
         s, rows = simulate(tmp / name.replace(" ", "_").replace("/", "_"), "burger-lamp", *sets)
-        motion = dict(x.split("=") for x in sets)
-        start = float(motion["objective.motion_start"])
-        end = float(motion.get("objective.motion_end", start))
-        vx = float(motion.get("objective.motion_vx", 0))
-        dx = float(motion.get("objective.motion_dx", 0))
-
-        def source(t):
-            if motion["objective.motion"] == "step":
-                return (LAMP[0] + (dx if t >= start else 0.0), LAMP[1])
-            return (LAMP[0] + vx * (min(max(t, start), end) - start), LAMP[1])
-
-        lag = largest_lag(rows, source, start, end) if end > start else None
+        lag = largest_lag(rows, source, start, end) if moves else None
         within = time_within([r for r in rows if float(r["time"]) >= start], source, 0.05)
         lines.append(
             f"| {name} | {fmt(None if within is None else within - start)} s | {fmt(s['reacquire_time'])} s "

@@ -126,9 +126,9 @@ fn crossing_window(s: &Scenario, tolerance: f64) -> (f64, String) {
     let shortest = WINDOW_PERIODS * s.law.epsilon;
     let crossing = tolerance / s.bounded_law().normalised_drift_speed();
     let raised = if crossing < shortest {
-        ", raised to 4 dither periods"
+        format!(", raised to {WINDOW_PERIODS} dither periods")
     } else {
-        ""
+        String::new()
     };
     let why = format!(
         "τ = T_d = the {crossing:.4} s the averaged robot takes to cross the tolerance {tolerance} m{raised}"
@@ -169,12 +169,12 @@ impl LockIn {
         let shortest = WINDOW_PERIODS * epsilon;
         let needed = self.window_for(gradient, 1.0);
         let clear = self.window_for(approach_gradient, SEEK_ABOVE);
-        if needed.max(clear) > MAX_WINDOW {
+        let longest = needed.max(clear);
+        if longest > MAX_WINDOW {
             let why = format!(
-                "σ = {:.4e}: resting within {tolerance} m from {approach_distance:.3} m needs τ = {:.1} s; longer \
-                 than {MAX_WINDOW} s (raise law.speed_amplitude, the control rate, or the tolerance)",
-                self.sigma,
-                needed.max(clear)
+                "σ = {:.4e}: resting within {tolerance} m from {approach_distance:.3} m needs τ = {longest:.1} s; \
+                 longer than {MAX_WINDOW} s (raise law.speed_amplitude, the control rate, or the tolerance)",
+                self.sigma
             );
             (MAX_WINDOW, Some(why))
         } else if clear > needed.max(shortest) {
@@ -240,7 +240,6 @@ fn check_request(s: &Scenario, request: &RestRequest) -> Result<(), TuneError> {
     Ok(())
 }
 
-/// The least |∇J| at `distance` from the source over 16 directions.
 /// The weakest of the least gradients at 32 distances from the tolerance R out to twice the
 /// start's distance (geometrically spaced), and where it is.
 fn weakest_approach(s: &Scenario, tolerance: f64) -> (f64, f64) {
@@ -260,6 +259,7 @@ fn weakest_approach(s: &Scenario, tolerance: f64) -> (f64, f64) {
         })
 }
 
+/// The least |∇J| at `distance` from the source over 16 directions.
 fn least_gradient(s: &Scenario, distance: f64) -> f64 {
     let field = s.objective();
     let (xd, yd) = field.target();
